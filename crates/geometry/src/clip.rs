@@ -1,0 +1,369 @@
+//! Convex polygons that remember which curve each edge came from, and their exact clipping by
+//! convex curved regions.
+//!
+//! Written by hand: no well-kept crate clips by a *curve*. Boolean-operation crates (geo's
+//! i_overlay) only take polygons, so a hyperbola or an ellipse would have to be sampled into a long
+//! polygon first (over the whole window, snapped to an integer grid). Here the crossings of every
+//! polygon edge with the curve are solved exactly, and only the arcs between crossings are
+//! flattened, to the chord tolerance. The output keeps, for every edge, the curve and the curve
+//! parameters it approximates, which the coverage gradients need.
+
+use geo::{Coord, LineString, Polygon};
+
+use crate::Tolerance;
+use crate::region::{ConvexRegion, lerp};
+
+/// Identifies the curve an edge approximates; [`CurveId::NONE`] for edges that are exactly straight
+/// parts of the input polygon.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct CurveId(pub u32);
+
+impl CurveId {
+    /// Not on any tagged curve.
+    pub const NONE: Self = Self(u32::MAX);
+}
+
+/// Where an edge of a [`CurvedPolygon`] comes from: a chord of curve `curve` between parameters
+/// `t0` and `t1` (or a straight edge, `curve == CurveId::NONE`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeTag {
+    /// The curve the edge approximates.
+    pub curve: CurveId,
+    /// Curve parameter at the edge's start.
+    pub t0: f64,
+    /// Curve parameter at the edge's end.
+    pub t1: f64,
+}
+
+impl EdgeTag {
+    /// A straight edge.
+    pub const STRAIGHT: Self = Self { curve: CurveId::NONE, t0: 0.0, t1: 0.0 };
+
+    fn sub(self, s0: f64, s1: f64) -> Self {
+        let dt = self.t1 - self.t0;
+        Self { curve: self.curve, t0: self.t0 + s0 * dt, t1: self.t0 + s1 * dt }
+    }
+}
+
+/// A convex polygon, counter-clockwise, whose edge `k` runs from `points[k]` to `points[k + 1]`
+/// (cyclically) and approximates the part of curve `edges[k].curve` described by `edges[k]`.
+///
+/// An empty polygon (no points) is the empty set.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CurvedPolygon {
+    /// Vertices, counter-clockwise, without a repeated closing vertex.
+    pub points: Vec<Coord<f64>>,
+    /// One tag per edge.
+    pub edges: Vec<EdgeTag>,
+}
+
+impl CurvedPolygon {
+    /// The empty set.
+    pub fn empty() -> Self {
+        Self::default()
+    }
+
+    /// Whether the polygon is empty.
+    pub fn is_empty(&self) -> bool {
+        self.points.len() < 3
+    }
+
+    /// A convex polygon from counter-clockwise vertices, all edges straight.
+    ///
+    /// Clockwise input is reversed; the caller promises convexity.
+    pub fn from_convex_ring(points: &[Coord<f64>]) -> Self {
+        let mut pts: Vec<Coord<f64>> = points.to_vec();
+        if pts.len() > 1 && pts.first() == pts.last() {
+            pts.pop();
+        }
+        if signed_area(&pts) < 0.0 {
+            pts.reverse();
+        }
+        let edges = vec![EdgeTag::STRAIGHT; pts.len()];
+        let mut poly = Self { points: pts, edges };
+        if poly.points.len() < 3 {
+            poly = Self::empty();
+        }
+        poly
+    }
+
+    /// An axis-aligned rectangle.
+    pub fn rectangle(min: Coord<f64>, max: Coord<f64>) -> Self {
+        Self::from_convex_ring(&[min, Coord { x: max.x, y: min.y }, max, Coord { x: min.x, y: max.y }])
+    }
+
+    /// The whole boundary of a bounded region, flattened to `tol`, with every edge tagged `id`.
+    ///
+    /// Unbounded or empty regions give the empty polygon.
+    pub fn from_region<R: ConvexRegion + ?Sized>(region: &R, id: CurveId, tol: &Tolerance) -> Self {
+        let Some(period) = region.period() else {
+            return Self::empty();
+        };
+        if region.is_empty() {
+            return Self::empty();
+        }
+        let mut arc = vec![(region.point(0.0), 0.0)];
+        // At least four pieces, so that the turning bound sees arcs shorter than half a turn.
+        for k in 0..4 {
+            let (t0, t1) = (period * k as f64 / 4.0, period * (k + 1) as f64 / 4.0);
+            region.flatten_arc(t0, t1, tol, &mut arc);
+            if k < 3 {
+                arc.push((region.point(t1), t1));
+            }
+        }
+        let n = arc.len();
+        let mut poly = Self { points: Vec::with_capacity(n), edges: Vec::with_capacity(n) };
+        for k in 0..n {
+            let t1 = if k + 1 < n { arc[k + 1].1 } else { period };
+            poly.points.push(arc[k].0);
+            poly.edges.push(EdgeTag { curve: id, t0: arc[k].1, t1 });
+        }
+        poly
+    }
+
+    /// The area (the polygon is counter-clockwise, so it is non-negative).
+    pub fn area(&self) -> f64 {
+        signed_area(&self.points).max(0.0)
+    }
+
+    /// As a `geo` polygon (closed ring, counter-clockwise, no holes).
+    pub fn to_polygon(&self) -> Polygon<f64> {
+        let mut ring = self.points.clone();
+        if let Some(&first) = ring.first() {
+            ring.push(first);
+        }
+        Polygon::new(LineString::new(ring), vec![])
+    }
+
+    /// The axis-aligned bounding box `(min, max)`, or `None` when empty.
+    pub fn bounds(&self) -> Option<(Coord<f64>, Coord<f64>)> {
+        if self.is_empty() {
+            return None;
+        }
+        let mut min = self.points[0];
+        let mut max = self.points[0];
+        for p in &self.points[1..] {
+            min.x = min.x.min(p.x);
+            min.y = min.y.min(p.y);
+            max.x = max.x.max(p.x);
+            max.y = max.y.max(p.y);
+        }
+        Some((min, max))
+    }
+}
+
+/// Twice-signed shoelace area of a ring given without its closing vertex, halved.
+pub fn signed_area(points: &[Coord<f64>]) -> f64 {
+    let n = points.len();
+    if n < 3 {
+        return 0.0;
+    }
+    let o = points[0];
+    let mut s = 0.0;
+    for k in 1..n - 1 {
+        let (a, b) = (points[k] - o, points[k + 1] - o);
+        s += a.x * b.y - a.y * b.x;
+    }
+    0.5 * s
+}
+
+/// `poly ∩ region`, for a convex `poly` and a convex region, with new boundary arcs tagged `id`.
+///
+/// The result is convex. Edge crossings are solved exactly; arcs of the region's boundary between
+/// an exit and the next entry are flattened to `tol`. When the region lies wholly inside the
+/// polygon, the result is the region's whole flattened boundary.
+///
+/// ```
+/// use gvcover_geometry::{clip_convex, CurveId, CurvedPolygon, Ellipse, Tolerance};
+/// use geo::Coord;
+/// let square = CurvedPolygon::rectangle(Coord { x: 0.0, y: 0.0 }, Coord { x: 2.0, y: 2.0 });
+/// let disk = Ellipse::circle(Coord { x: 2.0, y: 2.0 }, 1.0);
+/// let quarter = clip_convex(&square, &disk, CurveId(0), &Tolerance::for_extent(2.0));
+/// assert!((quarter.area() - std::f64::consts::FRAC_PI_4).abs() < 1e-4);
+/// ```
+pub fn clip_convex<R: ConvexRegion + ?Sized>(
+    poly: &CurvedPolygon,
+    region: &R,
+    id: CurveId,
+    tol: &Tolerance,
+) -> CurvedPolygon {
+    if poly.is_empty() || region.is_empty() {
+        return CurvedPolygon::empty();
+    }
+    let n = poly.points.len();
+    let levels: Vec<f64> = poly.points.iter().map(|&p| region.level(p)).collect();
+    if levels.iter().any(|l| l.is_nan()) {
+        return CurvedPolygon::empty();
+    }
+    if levels.iter().all(|&l| l <= 0.0) {
+        return poly.clone();
+    }
+
+    let mut out = Builder::new(n);
+    for k in 0..n {
+        let (a, b) = (poly.points[k], poly.points[(k + 1) % n]);
+        let (la, lb) = (levels[k], levels[(k + 1) % n]);
+        let tag = poly.edges[k];
+        let cross = region.crossings(a, b, la, lb);
+        let cs = cross.as_slice();
+        if la <= 0.0 {
+            // Inside vertex; the edge from it runs to the first crossing (an exit) or to `b`.
+            let s_end = cs.first().copied().unwrap_or(1.0);
+            out.push(a, tag.sub(0.0, s_end));
+            if let Some(&s) = cs.first() {
+                out.exit(lerp(a, b, s), region);
+            }
+        } else {
+            match cs {
+                [s] => {
+                    let next = 1.0;
+                    out.entry(lerp(a, b, *s), tag.sub(*s, next), region, id, tol);
+                }
+                [s0, s1] => {
+                    out.entry(lerp(a, b, *s0), tag.sub(*s0, *s1), region, id, tol);
+                    out.exit(lerp(a, b, *s1), region);
+                }
+                _ => {}
+            }
+        }
+    }
+    if out.points.is_empty() {
+        // No vertex inside and no crossing: the region is inside the polygon, or disjoint from it.
+        return match region.period() {
+            Some(_) if point_in_convex(&poly.points, region.point(0.0)) => {
+                CurvedPolygon::from_region(region, id, tol)
+            }
+            _ => CurvedPolygon::empty(),
+        };
+    }
+    out.finish(region, id, tol)
+}
+
+/// Whether `p` lies in the closed counter-clockwise convex polygon `ring`.
+pub fn point_in_convex(ring: &[Coord<f64>], p: Coord<f64>) -> bool {
+    let n = ring.len();
+    if n < 3 {
+        return false;
+    }
+    (0..n).all(|k| crate::orient2d(ring[k], ring[(k + 1) % n], p) >= 0.0)
+}
+
+/// Accumulates the clipped polygon; an exit leaves an arc pending until the next entry.
+struct Builder {
+    points: Vec<Coord<f64>>,
+    edges: Vec<EdgeTag>,
+    /// Index in `points` of the last exit point and its curve parameter, waiting for its arc.
+    pending: Option<(usize, f64)>,
+    /// Parameter of the first entry seen before any exit (the arc of the last exit wraps to it).
+    first_entry: Option<f64>,
+}
+
+impl Builder {
+    fn new(n: usize) -> Self {
+        Self { points: Vec::with_capacity(n + 8), edges: Vec::with_capacity(n + 8), pending: None, first_entry: None }
+    }
+
+    fn push(&mut self, p: Coord<f64>, tag: EdgeTag) {
+        self.points.push(p);
+        self.edges.push(tag);
+    }
+
+    fn exit<R: ConvexRegion + ?Sized>(&mut self, p: Coord<f64>, region: &R) {
+        self.points.push(p);
+        self.edges.push(EdgeTag::STRAIGHT); // replaced when the arc is known
+        self.pending = Some((self.points.len() - 1, region.param(p)));
+    }
+
+    fn entry<R: ConvexRegion + ?Sized>(
+        &mut self,
+        p: Coord<f64>,
+        tag: EdgeTag,
+        region: &R,
+        id: CurveId,
+        tol: &Tolerance,
+    ) {
+        let t_entry = region.param(p);
+        match self.pending.take() {
+            Some((idx, t_exit)) => self.arc(idx, t_exit, p, t_entry, region, id, tol),
+            None => self.first_entry = Some(t_entry),
+        }
+        self.push(p, tag);
+    }
+
+    /// Fills in the arc from the exit point at `idx` to the entry point `to`.
+    #[allow(clippy::too_many_arguments)]
+    fn arc<R: ConvexRegion + ?Sized>(
+        &mut self,
+        idx: usize,
+        t_exit: f64,
+        to: Coord<f64>,
+        t_entry: f64,
+        region: &R,
+        id: CurveId,
+        tol: &Tolerance,
+    ) {
+        let from = self.points[idx];
+        let mut t_end = t_entry;
+        if let Some(period) = region.period() {
+            t_end = t_exit + (t_entry - t_exit).rem_euclid(period);
+        }
+        let gap = (to - from).x.hypot((to - from).y);
+        if gap <= tol.merge_m || t_end <= t_exit || region.is_straight() {
+            self.edges[idx] = EdgeTag { curve: id, t0: t_exit, t1: t_end.max(t_exit) };
+            return;
+        }
+        let mut arc = Vec::new();
+        region.flatten_arc(t_exit, t_end, tol, &mut arc);
+        let mut t_prev = t_exit;
+        let mut at = idx;
+        for (p, t) in arc {
+            self.edges[at] = EdgeTag { curve: id, t0: t_prev, t1: t };
+            self.points.push(p);
+            self.edges.push(EdgeTag::STRAIGHT);
+            at = self.points.len() - 1;
+            t_prev = t;
+        }
+        self.edges[at] = EdgeTag { curve: id, t0: t_prev, t1: t_end };
+    }
+
+    fn finish<R: ConvexRegion + ?Sized>(mut self, region: &R, id: CurveId, tol: &Tolerance) -> CurvedPolygon {
+        if let (Some((idx, t_exit)), Some(t_entry)) = (self.pending.take(), self.first_entry) {
+            // The wrapped arc ends at the first entry point, the first point pushed after it.
+            let to = first_entry_point(&self);
+            self.arc(idx, t_exit, to, t_entry, region, id, tol);
+        }
+        let mut poly = CurvedPolygon { points: self.points, edges: self.edges };
+        merge_close(&mut poly, tol.merge_m);
+        if poly.points.len() < 3 || poly.area() <= tol.sliver_m2 {
+            return CurvedPolygon::empty();
+        }
+        poly
+    }
+}
+
+fn first_entry_point(b: &Builder) -> Coord<f64> {
+    // The first entry is pushed before any exit, and every vertex before it would be an inside
+    // vertex, which is impossible (an inside vertex precedes its exit): it is the first point.
+    b.points[0]
+}
+
+/// Removes vertices within `eps` of their successor (the edge leaving the successor is kept).
+fn merge_close(poly: &mut CurvedPolygon, eps: f64) {
+    let n = poly.points.len();
+    if n < 2 {
+        return;
+    }
+    let mut keep_pts = Vec::with_capacity(n);
+    let mut keep_edges = Vec::with_capacity(n);
+    for k in 0..n {
+        let p = poly.points[k];
+        let q = poly.points[(k + 1) % n];
+        let d = (q - p).x.hypot((q - p).y);
+        if d > eps || (k + 1 == n && keep_pts.is_empty()) {
+            keep_pts.push(p);
+            keep_edges.push(poly.edges[k]);
+        }
+    }
+    poly.points = keep_pts;
+    poly.edges = keep_edges;
+}

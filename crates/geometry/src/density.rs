@@ -1,0 +1,189 @@
+//! Importance densities `φ(q)` and their integrals over polygons and along polylines.
+
+use geo::{Coord, MultiPolygon, Polygon, TriangulateEarcut};
+use thiserror::Error;
+
+use crate::boolean::multi_area;
+
+/// Why a density cannot be built.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DensityError {
+    /// A mean or covariance entry is NaN or infinite. Remedy: give finite numbers.
+    #[error("the Gaussian's mean and covariance must be finite")]
+    NonFinite,
+    /// The covariance is not symmetric. Remedy: make `[[a, b], [b, c]]` symmetric.
+    #[error("the covariance matrix must be symmetric, got off-diagonal entries {0} and {1}")]
+    NotSymmetric(f64, f64),
+    /// The covariance is not positive definite. Remedy: variances must be positive and
+    /// `a c > b²`.
+    #[error("the covariance matrix must be positive definite (determinant {det}, trace {trace})")]
+    NotPositiveDefinite {
+        /// Its determinant.
+        det: f64,
+        /// Its trace.
+        trace: f64,
+    },
+}
+
+/// A bivariate normal density (Eq. 28 of the paper).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gaussian {
+    /// Mean `μ`.
+    pub mean: Coord<f64>,
+    /// Covariance `Σ`, row-major.
+    pub covariance: [[f64; 2]; 2],
+    inverse: [[f64; 2]; 2],
+    norm: f64,
+}
+
+impl Gaussian {
+    /// A Gaussian with mean `mean` and covariance `covariance`, which must be symmetric positive
+    /// definite.
+    pub fn new(mean: Coord<f64>, covariance: [[f64; 2]; 2]) -> Result<Self, DensityError> {
+        let [[a, b], [b2, c]] = covariance;
+        if ![mean.x, mean.y, a, b, b2, c].iter().all(|v| v.is_finite()) {
+            return Err(DensityError::NonFinite);
+        }
+        if (b - b2).abs() > 1e-12 * (a.abs() + c.abs()) {
+            return Err(DensityError::NotSymmetric(b, b2));
+        }
+        let det = a * c - b * b;
+        if !(a > 0.0 && c > 0.0 && det > 0.0) {
+            return Err(DensityError::NotPositiveDefinite { det, trace: a + c });
+        }
+        let inverse = [[c / det, -b / det], [-b / det, a / det]];
+        let norm = 1.0 / (2.0 * std::f64::consts::PI * det.sqrt());
+        Ok(Self { mean, covariance, inverse, norm })
+    }
+
+    /// `φ(p)`.
+    pub fn value(&self, p: Coord<f64>) -> f64 {
+        let (dx, dy) = (p.x - self.mean.x, p.y - self.mean.y);
+        let m = &self.inverse;
+        let q = dx * (m[0][0] * dx + m[0][1] * dy) + dy * (m[1][0] * dx + m[1][1] * dy);
+        self.norm * (-0.5 * q).exp()
+    }
+
+    /// The largest value of the density, `1 / (2π sqrt|Σ|)`.
+    pub fn peak(&self) -> f64 {
+        self.norm
+    }
+}
+
+/// The importance density over the region.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Density {
+    /// `φ ≡ 1`: integrals are areas.
+    #[default]
+    Uniform,
+    /// A normalised bivariate Gaussian.
+    Gaussian(Gaussian),
+}
+
+/// Relative accuracy of the adaptive triangle quadrature for non-uniform densities, measured
+/// against `peak · area` of the polygon integrated.
+pub const QUADRATURE_REL_ACCURACY: f64 = 1e-10;
+
+impl Density {
+    /// `φ(p)`.
+    pub fn value(&self, p: Coord<f64>) -> f64 {
+        match self {
+            Density::Uniform => 1.0,
+            Density::Gaussian(g) => g.value(p),
+        }
+    }
+
+    /// Whether `φ` is constant (integrals are exact areas).
+    pub fn is_uniform(&self) -> bool {
+        matches!(self, Density::Uniform)
+    }
+
+    /// `∫_P φ` over a polygon with holes.
+    ///
+    /// Exact for a uniform density. For a Gaussian: the polygon is triangulated (earcut) and each
+    /// triangle integrated with Radon's 7-point rule (degree 5), bisected adaptively (four
+    /// sub-triangles) until the rule and its refinement agree to [`QUADRATURE_REL_ACCURACY`].
+    ///
+    /// ```
+    /// use gvcover_geometry::{Coord, Density, Gaussian, Polygon, LineString};
+    /// let g = Density::Gaussian(Gaussian::new(Coord { x: 0.0, y: 0.0 }, [[1.0, 0.0], [0.0, 1.0]]).unwrap());
+    /// let big = Polygon::new(LineString::from(vec![(-9.0, -9.0), (9.0, -9.0), (9.0, 9.0), (-9.0, 9.0), (-9.0, -9.0)]), vec![]);
+    /// assert!((g.integrate_polygon(&big) - 1.0).abs() < 1e-9);
+    /// ```
+    pub fn integrate_polygon(&self, poly: &Polygon<f64>) -> f64 {
+        match self {
+            Density::Uniform => multi_area(&MultiPolygon::new(vec![poly.clone()])),
+            Density::Gaussian(g) => {
+                let area = multi_area(&MultiPolygon::new(vec![poly.clone()]));
+                if area <= 0.0 {
+                    return 0.0;
+                }
+                let eps = QUADRATURE_REL_ACCURACY * g.peak() * area;
+                poly.earcut_triangles_iter()
+                    .map(|t| {
+                        let (a, b, c) = (t.v1(), t.v2(), t.v3());
+                        let ta = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
+                        adaptive_triangle(g, a, b, c, eps * ta / area, 0)
+                    })
+                    .sum()
+            }
+        }
+    }
+
+    /// `∫ φ` over a multipolygon.
+    pub fn integrate(&self, mp: &MultiPolygon<f64>) -> f64 {
+        match self {
+            Density::Uniform => multi_area(mp),
+            _ => mp.0.iter().map(|p| self.integrate_polygon(p)).sum(),
+        }
+    }
+}
+
+const RADON_A: f64 = 0.101_286_507_323_456_34; // (6 − √15)/21
+const RADON_B: f64 = 0.470_142_064_105_115_1; // (6 + √15)/21
+const RADON_WA: f64 = 0.125_939_180_544_827_15; // (155 − √15)/1200
+const RADON_WB: f64 = 0.132_394_152_788_506_18; // (155 + √15)/1200
+
+/// Radon's 7-point degree-5 rule on the triangle `a, b, c`.
+fn radon7(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> f64 {
+    let area = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
+    let at = |l0: f64, l1: f64, l2: f64| g.value(Coord { x: l0 * a.x + l1 * b.x + l2 * c.x, y: l0 * a.y + l1 * b.y + l2 * c.y });
+    let centre = at(1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0);
+    let (pa, pb) = (1.0 - 2.0 * RADON_A, 1.0 - 2.0 * RADON_B);
+    let sa = at(RADON_A, RADON_A, pa) + at(RADON_A, pa, RADON_A) + at(pa, RADON_A, RADON_A);
+    let sb = at(RADON_B, RADON_B, pb) + at(RADON_B, pb, RADON_B) + at(pb, RADON_B, RADON_B);
+    area * (0.225 * centre + RADON_WA * sa + RADON_WB * sb)
+}
+
+fn adaptive_triangle(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>, eps: f64, depth: u32) -> f64 {
+    let mid = |p: Coord<f64>, q: Coord<f64>| Coord { x: 0.5 * (p.x + q.x), y: 0.5 * (p.y + q.y) };
+    let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
+    let coarse = radon7(g, a, b, c);
+    let parts = [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)];
+    let fine: f64 = parts.iter().map(|&(p, q, r)| radon7(g, p, q, r)).sum();
+    if (fine - coarse).abs() <= eps || depth >= 10 {
+        return fine;
+    }
+    parts.iter().map(|&(p, q, r)| adaptive_triangle(g, p, q, r, 0.25 * eps, depth + 1)).sum()
+}
+
+/// Gauss–Legendre nodes and weights on `[0, 1]`, five points (exact for degree 9).
+pub const GAUSS5: [(f64, f64); 5] = [
+    (0.046_910_077_030_668_0, 0.118_463_442_528_094_5),
+    (0.230_765_344_947_158_5, 0.239_314_335_249_683_2),
+    (0.5, 0.284_444_444_444_444_4),
+    (0.769_234_655_052_841_5, 0.239_314_335_249_683_2),
+    (0.953_089_922_969_332_0, 0.118_463_442_528_094_5),
+];
+
+/// `∫ f ds` along the polyline `points` (open), with five-point Gauss–Legendre on every segment.
+pub fn line_integral(points: &[Coord<f64>], f: impl Fn(Coord<f64>) -> f64) -> f64 {
+    points
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let len = (b - a).x.hypot((b - a).y);
+            len * GAUSS5.iter().map(|&(s, wt)| wt * f(crate::region::lerp(a, b, s))).sum::<f64>()
+        })
+        .sum()
+}

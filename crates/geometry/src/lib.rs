@@ -1,0 +1,37 @@
+//! Planar geometry for gvcover.
+//!
+//! What it does: convex regions bounded by curves ([`Ellipse`], [`HyperbolicHalfPlane`],
+//! [`HalfPlane`]) and their exact clipping ([`clip_convex`]) with flattening to a stated chord
+//! tolerance ([`Tolerance`]); polygonal regions with holes ([`Region`]) and boolean operations on
+//! them (on `geo`'s `BooleanOps`); areas, centroids, and integrals of a [`Density`] over polygons
+//! and along polylines; robust orientation predicates.
+//!
+//! What it does not: it knows nothing of UAVs, cameras, time or files.
+
+pub mod tolerance;
+pub use tolerance::Tolerance;
+
+// Convex curved regions and their clipping.
+pub mod region;
+pub use region::{ConvexRegion, Crossings};
+pub mod ellipse;
+pub use ellipse::Ellipse;
+pub mod hyperbola;
+pub use hyperbola::HyperbolicHalfPlane;
+pub mod halfplane;
+pub use halfplane::HalfPlane;
+pub mod clip;
+pub use clip::{CurveId, CurvedPolygon, EdgeTag, clip_convex, point_in_convex, signed_area};
+
+// Predicates.
+pub mod predicates;
+pub use predicates::{orient2d, segments_intersect};
+
+pub use geo::{Coord, LineString, MultiPolygon, Polygon};
+
+// Regions, boolean operations, densities.
+pub mod domain;
+pub use domain::{Region, RegionError, RingName};
+pub mod boolean;
+pub mod density;
+pub use density::{Density, DensityError, Gaussian, line_integral};

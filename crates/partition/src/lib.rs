@@ -1,0 +1,21 @@
+//! Partitions of a region among a swarm with uncertain positions, and the coverage objective.
+//!
+//! - [`gv`]: Guaranteed Voronoi cells (Eq. 17) with hyperbolic boundaries, and ordinary Voronoi
+//!   cells as the zero-radius case;
+//! - [`quality`]: the PTZ quality partition `W_i` (Eq. 22 with its missing condition restored), the
+//!   tie regions `W_c^l` (Eqs. 23-24) and the neutral zone;
+//! - [`evaluate`]: the objective `H` (Eqs. 21, 27, 29) and the coverage figures.
+//!
+//! Everything here is a pure function of (region, density, agents, tolerance). Degenerate input —
+//! empty cells, coincident agents, overlapping uncertainty, footprints outside the region — is
+//! ordinary data, never a panic; the only errors are sensor states for which a footprint is not
+//! defined.
+
+pub mod gv;
+pub use gv::{DiskPartitionKind, GvCells, gv_cells};
+
+pub mod quality;
+pub use quality::{QualityPartition, Tie, quality_partition};
+
+pub mod evaluate;
+pub use evaluate::{AgentReport, Evaluation, PartitionError, PtzAgent, evaluate_disk, evaluate_ptz};

@@ -1,0 +1,2 @@
+//! The `gvcover` command (stub).
+fn main() {}

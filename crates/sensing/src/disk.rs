@@ -1,0 +1,49 @@
+//! The disk sensor of Section 3 (Eq. 10).
+
+use gvcover_geometry::{Coord, CurveId, CurvedPolygon, Ellipse, Tolerance};
+
+use crate::SensingError;
+
+/// A disk-sensor agent: position, sensing radius `r^s` and uncertainty radius `r^u`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiskAgent {
+    /// Position `q`, metres.
+    pub q: Coord<f64>,
+    /// Sensing radius `r^s`, metres.
+    pub radius_m: f64,
+    /// Position uncertainty radius `r^u`, metres.
+    pub uncertainty_m: f64,
+}
+
+impl DiskAgent {
+    /// Checks for finite, non-negative values.
+    pub fn check(&self) -> Result<(), SensingError> {
+        for (field, value) in [("x", self.q.x), ("y", self.q.y), ("sensing radius", self.radius_m), ("uncertainty", self.uncertainty_m)] {
+            if !value.is_finite() {
+                return Err(SensingError::NonFinite { field, value });
+            }
+        }
+        for (field, value) in [("sensing radius", self.radius_m), ("uncertainty", self.uncertainty_m)] {
+            if value < 0.0 {
+                return Err(SensingError::NegativeLength { field, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// The guaranteed sensing disk `C^gs` of radius `r^s − r^u` (Eq. 10), `None` when
+    /// `r^u ≥ r^s`.
+    pub fn guaranteed_disk(&self) -> Option<Ellipse> {
+        let r = self.radius_m - self.uncertainty_m;
+        (r > 0.0).then(|| Ellipse::circle(self.q, r))
+    }
+}
+
+/// The flattened guaranteed sensing disk (edges tagged `CurveId(0)`), empty when `r^u ≥ r^s`.
+pub fn disk_guaranteed_footprint(agent: &DiskAgent, tol: &Tolerance) -> Result<CurvedPolygon, SensingError> {
+    agent.check()?;
+    Ok(match agent.guaranteed_disk() {
+        Some(e) => CurvedPolygon::from_region(&e, CurveId(0), tol),
+        None => CurvedPolygon::empty(),
+    })
+}

@@ -1,0 +1,48 @@
+//! The coverage quality `f` (Eq. 25; NOTES.md section 4).
+
+use crate::guaranteed::Uncertainty;
+use crate::ptz::{PtzLimits, PtzPose};
+
+/// `p(x; lo, hi) = (((x − lo)/(hi − lo))² − 1)²` and its derivative in `x`.
+fn p_and_dp(x: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let w = hi - lo;
+    let u = (x - lo) / w;
+    let v = u * u - 1.0;
+    (v * v, 4.0 * v * u / w)
+}
+
+/// The quality `f = (p(z) + p(|h|) + p(δ))/3`, with the altitude taken at its worst case
+/// `z + r^z`: `1` at the lower limits, `0` at the upper ones.
+///
+/// ```
+/// use gvcover_sensing::{quality, PtzLimits, PtzPose, Uncertainty};
+/// use gvcover_geometry::Coord;
+/// let limits = PtzLimits { z_min_m: 0.3, z_max_m: 2.3, tilt_max_rad: 0.5, half_fov_min_rad: 0.2, half_fov_max_rad: 0.6 };
+/// let best = PtzPose { q: Coord { x: 0.0, y: 0.0 }, z_m: 0.3, pan_rad: 0.0, tilt_rad: 0.0, half_fov_rad: 0.2 };
+/// assert!((quality(&limits, &best, &Uncertainty::default()) - 1.0).abs() < 1e-12);
+/// ```
+pub fn quality(limits: &PtzLimits, pose: &PtzPose, uncertainty: &Uncertainty) -> f64 {
+    let (pz, _) = p_and_dp(pose.z_m + uncertainty.vertical_m, limits.z_min_m, limits.z_max_m);
+    let (ph, _) = p_and_dp(pose.tilt_rad.abs(), 0.0, limits.tilt_max_rad);
+    let (pd, _) = p_and_dp(pose.half_fov_rad, limits.half_fov_min_rad, limits.half_fov_max_rad);
+    (pz + ph + pd) / 3.0
+}
+
+/// Partial derivatives of [`quality`] with respect to the state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct QualityGradient {
+    /// `∂f/∂z`, per metre.
+    pub dz: f64,
+    /// `∂f/∂h`, per radian (zero at `h = 0`, where `p(|h|)` is flat).
+    pub dtilt: f64,
+    /// `∂f/∂δ`, per radian.
+    pub dfov: f64,
+}
+
+/// The gradient of [`quality`].
+pub fn quality_gradient(limits: &PtzLimits, pose: &PtzPose, uncertainty: &Uncertainty) -> QualityGradient {
+    let (_, dz) = p_and_dp(pose.z_m + uncertainty.vertical_m, limits.z_min_m, limits.z_max_m);
+    let (_, dh) = p_and_dp(pose.tilt_rad.abs(), 0.0, limits.tilt_max_rad);
+    let (_, dd) = p_and_dp(pose.half_fov_rad, limits.half_fov_min_rad, limits.half_fov_max_rad);
+    QualityGradient { dz: dz / 3.0, dtilt: dh * pose.tilt_rad.signum() / 3.0, dfov: dd / 3.0 }
+}
