@@ -65,3 +65,9 @@ pub fn multi_area(mp: &MultiPolygon<f64>) -> f64 {
         })
         .sum()
 }
+
+/// Whether `p` lies in the closed multipolygon (boundary included).
+pub fn contains_point(mp: &MultiPolygon<f64>, p: geo::Coord<f64>) -> bool {
+    use geo::Intersects;
+    mp.intersects(&p)
+}

@@ -3,7 +3,11 @@
 use geo::{BooleanOps, Coord, LineString, MultiPolygon, Polygon};
 use thiserror::Error;
 
-use crate::clip::signed_area;
+use crate::clip::{CurveId, CurvedPolygon, clip_convex, signed_area};
+use crate::{HalfPlane, Tolerance};
+
+/// The curve id of polygon edges that lie on the region's boundary.
+pub const REGION_EDGE: CurveId = CurveId(u32::MAX - 1);
 use crate::predicates::{orient2d, segments_intersect};
 
 /// A problem with a region's rings. Rings are numbered `0` for the outer ring and `k + 1` for hole
@@ -219,9 +223,56 @@ impl Region {
         self.polygon.interiors().iter().all(|h| !in_open_ring(&h.0, p))
     }
 
-    /// `poly ∩ Ω`.
+    /// `poly ∩ Ω` for any polygon (a boolean operation).
     pub fn intersect(&self, poly: &Polygon<f64>) -> MultiPolygon<f64> {
+        if !crate::boolean::is_finite(poly) {
+            return MultiPolygon::new(vec![]);
+        }
         crate::boolean::sanitize(self.polygon.intersection(poly))
+    }
+
+    /// `poly ∩ Ω` for a convex polygon: exact clipping by the edges of a convex region, a boolean
+    /// operation otherwise. Polygons wholly inside the region's outer ring are returned as they are
+    /// when the region has no holes.
+    pub fn intersect_convex(&self, poly: &CurvedPolygon, tol: &Tolerance) -> MultiPolygon<f64> {
+        if poly.is_empty() {
+            return MultiPolygon::new(vec![]);
+        }
+        if self.convex {
+            let clipped = self.clip_convex(poly, tol);
+            return if clipped.is_empty() {
+                MultiPolygon::new(vec![])
+            } else {
+                MultiPolygon::new(vec![clipped.to_polygon()])
+            };
+        }
+        if let Some((min, max)) = poly.bounds() {
+            if max.x < self.min.x || min.x > self.max.x || max.y < self.min.y || min.y > self.max.y {
+                return MultiPolygon::new(vec![]);
+            }
+        }
+        self.intersect(&poly.to_polygon())
+    }
+
+    /// For a convex region: `poly ∩ Ω` by exact clipping, keeping edge tags (new edges on `∂Ω` are
+    /// tagged [`REGION_EDGE`]). For a non-convex region: `poly` clipped by the convex hull of
+    /// nothing, i.e. returned unchanged; use [`Region::intersect_convex`] instead.
+    pub fn clip_convex(&self, poly: &CurvedPolygon, tol: &Tolerance) -> CurvedPolygon {
+        if !self.convex {
+            return poly.clone();
+        }
+        let outer = self.outer();
+        let n = outer.len();
+        let mut out = poly.clone();
+        for k in 0..n {
+            if out.is_empty() {
+                break;
+            }
+            if let Some(h) = HalfPlane::left_of(outer[k], outer[(k + 1) % n]) {
+                out = clip_convex(&out, &h, REGION_EDGE, tol);
+            }
+        }
+        out
     }
 }
 

@@ -31,7 +31,7 @@ pub use geo::{Coord, LineString, MultiPolygon, Polygon};
 
 // Regions, boolean operations, densities.
 pub mod domain;
-pub use domain::{Region, RegionError, RingName};
+pub use domain::{REGION_EDGE, Region, RegionError, RingName};
 pub mod boolean;
 pub mod density;
 pub use density::{Density, DensityError, Gaussian, line_integral};

@@ -1,10 +1,15 @@
 //! The objective `H` and the reported coverage figures.
 
-use gvcover_geometry::{Coord, Density, MultiPolygon, Region, Tolerance};
-use gvcover_sensing::{DiskAgent, PtzCamera, PtzPose, SensingError, Uncertainty};
+use gvcover_geometry::boolean::{difference, intersection, union_all};
+use gvcover_geometry::{
+    Coord, CurveId, CurvedPolygon, Density, Ellipse, LineString, MultiPolygon, Polygon, Region, Tolerance, clip_convex,
+};
+use gvcover_sensing::{
+    DiskAgent, PtzCamera, PtzPose, SensingError, Uncertainty, footprint, guaranteed_footprint, quality,
+};
 use thiserror::Error;
 
-use crate::{DiskPartitionKind, Tie};
+use crate::{DiskPartitionKind, Tie, gv_cells, quality_partition};
 
 /// Why a swarm cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -70,6 +75,9 @@ pub struct Evaluation {
 }
 
 /// Evaluates a PTZ swarm with the quality partition.
+///
+/// `H = Σ_i f_i ∫_{W_i} φ + Σ_l f^l ∫_{W_c^l} φ` (Eq. 29), which equals
+/// `∫_Ω max_{i : q ∈ C_i^gs} f_i φ` (Eq. 27).
 pub fn evaluate_ptz(
     region: &Region,
     density: &Density,
@@ -77,11 +85,58 @@ pub fn evaluate_ptz(
     agents: &[PtzAgent],
     tol: &Tolerance,
 ) -> Result<Evaluation, PartitionError> {
-    let _ = (region, density, camera, agents, tol);
-    Ok(Evaluation::default_for(region, density))
+    let mut nominal = Vec::with_capacity(agents.len());
+    let mut guaranteed = Vec::with_capacity(agents.len());
+    let mut qualities = Vec::with_capacity(agents.len());
+    for (index, agent) in agents.iter().enumerate() {
+        let wrap = |source| PartitionError::Agent { index, source };
+        let fp = footprint(&agent.pose, camera.footprint).map_err(wrap)?;
+        let g = guaranteed_footprint(camera, &agent.pose, &agent.uncertainty, tol).map_err(wrap)?;
+        nominal.push(CurvedPolygon::from_region(&fp, CurveId(0), tol).points);
+        guaranteed.push(g.polygon);
+        qualities.push(quality(&camera.limits, &agent.pose, &agent.uncertainty));
+    }
+    let polygons: Vec<Polygon<f64>> =
+        guaranteed.iter().map(|g| if g.is_empty() { empty_polygon() } else { g.to_polygon() }).collect();
+    let partition = quality_partition(region, density, &polygons, &qualities, tol);
+
+    let region_measure = density.integrate_polygon(region.polygon());
+    let mut h = 0.0;
+    let mut covered = 0.0;
+    let mut reports = Vec::with_capacity(agents.len());
+    for (i, cell) in partition.cells.into_iter().enumerate() {
+        let m = density.integrate(&cell);
+        h += qualities[i] * m;
+        covered += m;
+        reports.push(AgentReport {
+            quality: Some(qualities[i]),
+            footprint: std::mem::take(&mut nominal[i]),
+            guaranteed_footprint: guaranteed[i].points.clone(),
+            cell,
+            cell_measure: m,
+            covered_measure: m,
+        });
+    }
+    for tie in &partition.ties {
+        h += tie.quality * tie.measure;
+        covered += tie.measure;
+    }
+    let uncovered = difference(region.multi_polygon(), &union_all(polygons.iter()));
+    Ok(Evaluation {
+        region_area: region.area(),
+        region_measure,
+        h,
+        coverage: ratio(covered, region_measure),
+        quality_ratio: ratio(h, region_measure),
+        neutral_measure: density.integrate(&uncovered),
+        ties: partition.ties,
+        agents: reports,
+    })
 }
 
 /// Evaluates a disk-sensor swarm with GV (or Voronoi) cells.
+///
+/// `H = Σ_i ∫_{V_i ∩ C_i^gs} φ` (Eq. 21), with `V_i` the GV or the Voronoi cell.
 pub fn evaluate_disk(
     region: &Region,
     density: &Density,
@@ -89,22 +144,65 @@ pub fn evaluate_disk(
     kind: DiskPartitionKind,
     tol: &Tolerance,
 ) -> Result<Evaluation, PartitionError> {
-    let _ = (region, density, agents, kind, tol);
-    Ok(Evaluation::default_for(region, density))
+    for (index, agent) in agents.iter().enumerate() {
+        agent.check().map_err(|source| PartitionError::Agent { index, source })?;
+    }
+    let cells = gv_cells(region, agents, kind, tol);
+    let region_measure = density.integrate_polygon(region.polygon());
+    let mut h = 0.0;
+    let mut footprint_measure = 0.0;
+    let mut discs = Vec::new();
+    let mut reports = Vec::with_capacity(agents.len());
+    for (i, agent) in agents.iter().enumerate() {
+        let sensing = if agent.radius_m > 0.0 {
+            CurvedPolygon::from_region(&Ellipse::circle(agent.q, agent.radius_m), CurveId(0), tol).points
+        } else {
+            Vec::new()
+        };
+        let (guaranteed, covered) = match agent.guaranteed_disk() {
+            Some(disk) => {
+                let g = CurvedPolygon::from_region(&disk, SENSING_CURVE, tol);
+                footprint_measure += density.integrate_polygon(&g.to_polygon());
+                discs.push(g.to_polygon());
+                let seen = clip_convex(&cells.convex[i], &disk, SENSING_CURVE, tol);
+                (g.points, region.intersect_convex(&seen, tol))
+            }
+            None => (Vec::new(), MultiPolygon::new(vec![])),
+        };
+        let covered_measure = density.integrate(&covered);
+        h += covered_measure;
+        let cell = cells.cells[i].clone();
+        reports.push(AgentReport {
+            quality: None,
+            footprint: sensing,
+            guaranteed_footprint: guaranteed,
+            cell_measure: density.integrate(&cell),
+            cell,
+            covered_measure,
+        });
+    }
+    let seen = intersection(region.multi_polygon(), &union_all(discs.iter()));
+    let in_cells: f64 = reports.iter().map(|r| r.cell_measure).sum();
+    Ok(Evaluation {
+        region_area: region.area(),
+        region_measure,
+        h,
+        coverage: ratio(density.integrate(&seen), region_measure),
+        quality_ratio: ratio(h, footprint_measure),
+        neutral_measure: (region_measure - in_cells).max(0.0),
+        ties: Vec::new(),
+        agents: reports,
+    })
 }
 
-impl Evaluation {
-    fn default_for(region: &Region, density: &Density) -> Self {
-        let m = density.integrate_polygon(region.polygon());
-        Self {
-            region_area: region.area(),
-            region_measure: m,
-            h: 0.0,
-            coverage: 0.0,
-            quality_ratio: 0.0,
-            neutral_measure: m,
-            ties: vec![],
-            agents: vec![],
-        }
-    }
+/// Curve id of the guaranteed sensing disk in a disk agent's covered polygon.
+pub const SENSING_CURVE: CurveId = CurveId(u32::MAX - 2);
+
+/// `num / den`, or `0` when the denominator vanishes (nothing to cover).
+fn ratio(num: f64, den: f64) -> f64 {
+    if den > 0.0 { num / den } else { 0.0 }
+}
+
+fn empty_polygon() -> Polygon<f64> {
+    Polygon::new(LineString::new(vec![]), vec![])
 }

@@ -1,7 +1,22 @@
 //! Guaranteed Voronoi cells (Eq. 17) and ordinary Voronoi cells.
+//!
+//! `V_i^g = Ω ∩ ⋂_{j≠i} H_ij^g`, where each `H_ij^g` is the convex region bounded by one branch of
+//! a hyperbola ([`HyperbolicHalfPlane`]). The cell is built by clipping a box around `Ω` by the
+//! candidates' regions, nearest first, with exact crossings ([`clip_convex`]), then intersecting
+//! with `Ω`.
+//!
+//! Candidate pruning is provably safe, not Delaunay-based (Delaunay pruning is wrong for unequal
+//! radii, see `docs/model.md`): with `R` the largest distance from `q_i` to the current cell, every
+//! cell point `p` satisfies `‖p − q_j‖ − r_j ≥ d_ij − R − r_j`, so agent `j` cannot cut the cell
+//! once `d_ij ≥ 2R + r_i + r_j`. Candidates come in increasing distance from an R*-tree, so the
+//! scan stops at the first `j` with `d_ij ≥ 2R + r_i + r_max`.
 
-use gvcover_geometry::{MultiPolygon, Region, Tolerance};
+use gvcover_geometry::{
+    ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon, Region, Tolerance, clip_convex,
+};
 use gvcover_sensing::DiskAgent;
+use rstar::RTree;
+use rstar::primitives::GeomWithData;
 
 /// Which cells disk sensors get.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -14,15 +29,110 @@ pub enum DiskPartitionKind {
     Voronoi,
 }
 
-/// GV cells clipped to the region, one per agent in input order (possibly empty).
+/// GV (or Voronoi) cells, one per agent in input order.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct GvCells {
-    /// The cells.
+    /// Each cell before the intersection with `Ω`: convex, within a box around `Ω`, edges tagged
+    /// `CurveId(j)` where they lie on the boundary against agent `j`. Empty when the agent's
+    /// uncertainty disk overlaps another's.
+    pub convex: Vec<CurvedPolygon>,
+    /// Each cell within `Ω`.
     pub cells: Vec<MultiPolygon<f64>>,
 }
 
+/// The radius the partition uses for agent `i`: its uncertainty for GV, zero for Voronoi.
+pub fn partition_radius(agent: &DiskAgent, kind: DiskPartitionKind) -> f64 {
+    match kind {
+        DiskPartitionKind::Gv => agent.uncertainty_m.max(0.0),
+        DiskPartitionKind::Voronoi => 0.0,
+    }
+}
+
 /// The GV (or Voronoi) cells of `agents` in `region`.
+///
+/// Degenerate input is ordinary data: agents whose uncertainty disks overlap or touch get empty GV
+/// cells (as the definition says); coincident agents without uncertainty share one Voronoi cell,
+/// which goes to the lower index (the others' cells are empty), so the cells still tile `Ω`.
+/// Agents with a non-finite position get an empty cell and do not affect the others.
 pub fn gv_cells(region: &Region, agents: &[DiskAgent], kind: DiskPartitionKind, tol: &Tolerance) -> GvCells {
-    let _ = (region, kind, tol);
-    GvCells { cells: vec![MultiPolygon::new(vec![]); agents.len()] }
+    let convex = convex_cells(region, agents, kind, tol);
+    let cells = convex.iter().map(|c| region.intersect_convex(c, tol)).collect();
+    GvCells { convex, cells }
+}
+
+/// The cells before the intersection with `Ω` (see [`GvCells::convex`]).
+pub fn convex_cells(region: &Region, agents: &[DiskAgent], kind: DiskPartitionKind, tol: &Tolerance) -> Vec<CurvedPolygon> {
+    let radii: Vec<f64> = agents.iter().map(|a| partition_radius(a, kind)).collect();
+    let finite = |a: &DiskAgent| a.q.x.is_finite() && a.q.y.is_finite();
+    let tree = RTree::bulk_load(
+        agents
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| finite(a))
+            .map(|(i, a)| GeomWithData::new([a.q.x, a.q.y], i))
+            .collect(),
+    );
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let frame = window(region);
+    agents
+        .iter()
+        .enumerate()
+        .map(|(i, a)| if finite(a) { cell_of(i, agents, &radii, r_max, &tree, &frame, tol) } else { CurvedPolygon::empty() })
+        .collect()
+}
+
+/// A box around `Ω`, slightly larger so that no cell edge coincides with `∂Ω` by construction.
+fn window(region: &Region) -> CurvedPolygon {
+    let (min, max) = region.bounds();
+    let pad = 0.01 * region.extent();
+    CurvedPolygon::rectangle(Coord { x: min.x - pad, y: min.y - pad }, Coord { x: max.x + pad, y: max.y + pad })
+}
+
+fn cell_of(
+    i: usize,
+    agents: &[DiskAgent],
+    radii: &[f64],
+    r_max: f64,
+    tree: &RTree<GeomWithData<[f64; 2], usize>>,
+    frame: &CurvedPolygon,
+    tol: &Tolerance,
+) -> CurvedPolygon {
+    let qi = agents[i].q;
+    let ri = radii[i];
+    let mut cell = frame.clone();
+    let mut reach = max_distance(&cell, qi);
+    for entry in tree.nearest_neighbor_iter([qi.x, qi.y]) {
+        let j = entry.data;
+        if j == i {
+            continue;
+        }
+        let qj = agents[j].q;
+        let d = (qj - qi).x.hypot((qj - qi).y);
+        if d >= 2.0 * reach + ri + r_max {
+            break;
+        }
+        let rj = radii[j];
+        if d == 0.0 && ri + rj == 0.0 {
+            // Coincident agents without uncertainty: the lower index keeps the shared cell.
+            if j < i {
+                return CurvedPolygon::empty();
+            }
+            continue;
+        }
+        let h = HyperbolicHalfPlane::new(qi, ri, qj, rj);
+        if h.is_empty() {
+            return CurvedPolygon::empty();
+        }
+        cell = clip_convex(&cell, &h, CurveId(j as u32), tol);
+        if cell.is_empty() {
+            return cell;
+        }
+        reach = max_distance(&cell, qi);
+    }
+    cell
+}
+
+/// The largest distance from `p` to the (convex) polygon: attained at a vertex.
+fn max_distance(poly: &CurvedPolygon, p: Coord<f64>) -> f64 {
+    poly.points.iter().map(|v| (*v - p).x.hypot((*v - p).y)).fold(0.0, f64::max)
 }

@@ -1,0 +1,7 @@
+//! Integration tests of the partitions: closed forms, invariants, Monte Carlo checks.
+
+#![allow(missing_docs, unreachable_pub)]
+
+mod common;
+mod disk;
+mod ptz;
