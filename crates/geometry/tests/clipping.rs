@@ -1,0 +1,85 @@
+//! Invariants of exact convex clipping.
+
+use gvcover_geometry::{ConvexRegion, Coord, CurveId, CurvedPolygon, Ellipse, Tolerance, clip_convex, point_in_convex};
+use proptest::prelude::*;
+
+fn c(x: f64, y: f64) -> Coord<f64> {
+    Coord { x, y }
+}
+
+fn ellipse() -> impl Strategy<Value = Ellipse> {
+    (-2.0..2.0f64, -2.0..2.0f64, 0.05..2.0f64, 0.05..2.0f64, -3.2..3.2f64).prop_map(|(x, y, a, b, t)| Ellipse::new(c(x, y), a, b, t))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn clipped_polygon_is_inside_both_and_convex(e1 in ellipse(), e2 in ellipse()) {
+        let tol = Tolerance::for_extent(4.0);
+        let p1 = CurvedPolygon::from_region(&e1, CurveId(0), &tol);
+        let out = clip_convex(&p1, &e2, CurveId(1), &tol);
+        let n = out.points.len();
+        for k in 0..n {
+            let p = out.points[k];
+            // Vertices lie in both sets (up to rounding).
+            prop_assert!(e1.level(p) <= 1e-9 && e2.level(p) <= 1e-9, "{p:?}");
+            // Convex, counter-clockwise.
+            let (a, b, d) = (out.points[k], out.points[(k + 1) % n], out.points[(k + 2) % n]);
+            prop_assert!(gvcover_geometry::orient2d(a, b, d) >= -1e-12, "not convex at {k}");
+        }
+        // Symmetric: clipping the other way gives the same area to the flattening accuracy.
+        let p2 = CurvedPolygon::from_region(&e2, CurveId(1), &tol);
+        let back = clip_convex(&p2, &e1, CurveId(0), &tol);
+        let scale = e1.area().min(e2.area());
+        prop_assert!((out.area() - back.area()).abs() <= 2e-4 * scale, "{} vs {}", out.area(), back.area());
+    }
+
+    #[test]
+    fn clipping_agrees_with_exact_membership(e1 in ellipse(), e2 in ellipse(), pts in proptest::collection::vec((-4.0..4.0f64, -4.0..4.0f64), 200)) {
+        let tol = Tolerance::for_extent(4.0);
+        let p1 = CurvedPolygon::from_region(&e1, CurveId(0), &tol);
+        let out = clip_convex(&p1, &e2, CurveId(1), &tol);
+        for (x, y) in pts {
+            let p = c(x, y);
+            let exact = e1.level(p) <= 0.0 && e2.level(p) <= 0.0;
+            let poly = point_in_convex(&out.points, p);
+            // Inscribed flattening: the polygon never holds points outside the true set, and misses
+            // only points within the chord tolerance of a boundary.
+            prop_assert!(!poly || exact || e1.level(p).max(e2.level(p)) < 1e-9);
+            if exact && !poly {
+                let depth = -(e1.level(p).max(e2.level(p)));
+                let scale = e1.a.min(e1.b).min(e2.a).min(e2.b);
+                prop_assert!(depth * scale <= 2.0 * tol.chord_m, "missed a point {depth} deep");
+            }
+        }
+    }
+}
+
+#[test]
+fn region_inside_the_polygon_is_returned_whole() {
+    let tol = Tolerance::default();
+    let big = CurvedPolygon::rectangle(c(-10.0, -10.0), c(10.0, 10.0));
+    let e = Ellipse::new(c(1.0, 1.0), 1.0, 0.5, 0.3);
+    let out = clip_convex(&big, &e, CurveId(2), &tol);
+    assert_eq!(out, CurvedPolygon::from_region(&e, CurveId(2), &tol));
+}
+
+#[test]
+fn disjoint_and_empty_inputs_give_empty() {
+    let tol = Tolerance::default();
+    let square = CurvedPolygon::rectangle(c(0.0, 0.0), c(1.0, 1.0));
+    assert!(clip_convex(&square, &Ellipse::circle(c(5.0, 5.0), 1.0), CurveId(0), &tol).is_empty());
+    assert!(clip_convex(&square, &Ellipse::circle(c(0.5, 0.5), 0.0), CurveId(0), &tol).is_empty());
+    assert!(clip_convex(&CurvedPolygon::empty(), &Ellipse::circle(c(0.5, 0.5), 1.0), CurveId(0), &tol).is_empty());
+    // A NaN region never panics.
+    assert!(clip_convex(&square, &Ellipse::circle(c(f64::NAN, 0.5), 1.0), CurveId(0), &tol).is_empty());
+}
+
+#[test]
+fn tangent_disks_meet_in_nothing() {
+    let tol = Tolerance::default();
+    let a = CurvedPolygon::from_region(&Ellipse::circle(c(0.0, 0.0), 1.0), CurveId(0), &tol);
+    let out = clip_convex(&a, &Ellipse::circle(c(2.0, 0.0), 1.0), CurveId(1), &tol);
+    assert!(out.area() <= 1e-12);
+}

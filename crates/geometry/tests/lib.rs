@@ -1,0 +1,8 @@
+//! Integration tests of the geometry crate: closed-form areas, flattening bounds, clipping
+//! invariants, density integrals.
+
+#![allow(missing_docs, unreachable_pub)]
+
+mod areas;
+mod clipping;
+mod density;
