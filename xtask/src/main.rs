@@ -8,7 +8,9 @@ use anyhow::{Result, bail};
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
-        Some("reproduce") => bail!("`cargo xtask reproduce` is not implemented yet (see the reproduction issue)"),
+        Some("reproduce") => {
+            bail!("`cargo xtask reproduce` is not implemented yet (see the reproduction issue)")
+        }
         _ => {
             eprintln!("usage: cargo xtask <reproduce>");
             std::process::exit(2);

@@ -9,14 +9,17 @@ use crate::clip::signed_area;
 
 /// Whether every coordinate of the polygon is finite.
 pub fn is_finite(p: &Polygon<f64>) -> bool {
-    p.exterior().0.iter().chain(p.interiors().iter().flat_map(|r| r.0.iter())).all(|c| c.x.is_finite() && c.y.is_finite())
+    p.exterior()
+        .0
+        .iter()
+        .chain(p.interiors().iter().flat_map(|r| r.0.iter()))
+        .all(|c| c.x.is_finite() && c.y.is_finite())
 }
 
 /// Drops parts whose outer ring has (numerically) no area.
 pub fn sanitize(mp: MultiPolygon<f64>) -> MultiPolygon<f64> {
     MultiPolygon::new(
-        mp.0
-            .into_iter()
+        mp.0.into_iter()
             .filter(|p| {
                 let r = &p.exterior().0;
                 r.len() >= 4 && signed_area(&r[..r.len() - 1]).abs() > 0.0
@@ -27,7 +30,8 @@ pub fn sanitize(mp: MultiPolygon<f64>) -> MultiPolygon<f64> {
 
 /// `a ∩ b`; empty when either has a non-finite coordinate.
 pub fn intersection(a: &MultiPolygon<f64>, b: &MultiPolygon<f64>) -> MultiPolygon<f64> {
-    if a.0.is_empty() || b.0.is_empty() || !a.0.iter().all(is_finite) || !b.0.iter().all(is_finite) {
+    if a.0.is_empty() || b.0.is_empty() || !a.0.iter().all(is_finite) || !b.0.iter().all(is_finite)
+    {
         return MultiPolygon::new(vec![]);
     }
     sanitize(a.intersection(b))
@@ -46,7 +50,11 @@ pub fn difference(a: &MultiPolygon<f64>, b: &MultiPolygon<f64>) -> MultiPolygon<
 
 /// The union of many polygons (non-finite ones are skipped).
 pub fn union_all<'a>(parts: impl IntoIterator<Item = &'a Polygon<f64>>) -> MultiPolygon<f64> {
-    let polys: Vec<Polygon<f64>> = parts.into_iter().filter(|p| is_finite(p) && p.exterior().0.len() >= 4).cloned().collect();
+    let polys: Vec<Polygon<f64>> = parts
+        .into_iter()
+        .filter(|p| is_finite(p) && p.exterior().0.len() >= 4)
+        .cloned()
+        .collect();
     if polys.is_empty() {
         return MultiPolygon::new(vec![]);
     }
@@ -59,7 +67,11 @@ pub fn multi_area(mp: &MultiPolygon<f64>) -> f64 {
         .map(|p| {
             let ring_area = |r: &geo::LineString<f64>| {
                 let c = &r.0;
-                if c.len() < 4 { 0.0 } else { signed_area(&c[..c.len() - 1]).abs() }
+                if c.len() < 4 {
+                    0.0
+                } else {
+                    signed_area(&c[..c.len() - 1]).abs()
+                }
             };
             ring_area(p.exterior()) - p.interiors().iter().map(ring_area).sum::<f64>()
         })

@@ -37,11 +37,19 @@ pub struct EdgeTag {
 
 impl EdgeTag {
     /// A straight edge.
-    pub const STRAIGHT: Self = Self { curve: CurveId::NONE, t0: 0.0, t1: 0.0 };
+    pub const STRAIGHT: Self = Self {
+        curve: CurveId::NONE,
+        t0: 0.0,
+        t1: 0.0,
+    };
 
     fn sub(self, s0: f64, s1: f64) -> Self {
         let dt = self.t1 - self.t0;
-        Self { curve: self.curve, t0: self.t0 + s0 * dt, t1: self.t0 + s1 * dt }
+        Self {
+            curve: self.curve,
+            t0: self.t0 + s0 * dt,
+            t1: self.t0 + s1 * dt,
+        }
     }
 }
 
@@ -89,7 +97,12 @@ impl CurvedPolygon {
 
     /// An axis-aligned rectangle.
     pub fn rectangle(min: Coord<f64>, max: Coord<f64>) -> Self {
-        Self::from_convex_ring(&[min, Coord { x: max.x, y: min.y }, max, Coord { x: min.x, y: max.y }])
+        Self::from_convex_ring(&[
+            min,
+            Coord { x: max.x, y: min.y },
+            max,
+            Coord { x: min.x, y: max.y },
+        ])
     }
 
     /// The whole boundary of a bounded region, flattened to `tol`, with every edge tagged `id`.
@@ -112,11 +125,18 @@ impl CurvedPolygon {
             }
         }
         let n = arc.len();
-        let mut poly = Self { points: Vec::with_capacity(n), edges: Vec::with_capacity(n) };
+        let mut poly = Self {
+            points: Vec::with_capacity(n),
+            edges: Vec::with_capacity(n),
+        };
         for k in 0..n {
             let t1 = if k + 1 < n { arc[k + 1].1 } else { period };
             poly.points.push(arc[k].0);
-            poly.edges.push(EdgeTag { curve: id, t0: arc[k].1, t1 });
+            poly.edges.push(EdgeTag {
+                curve: id,
+                t0: arc[k].1,
+                t1,
+            });
         }
         poly
     }
@@ -260,7 +280,12 @@ struct Builder {
 
 impl Builder {
     fn new(n: usize) -> Self {
-        Self { points: Vec::with_capacity(n + 8), edges: Vec::with_capacity(n + 8), pending: None, first_entry: None }
+        Self {
+            points: Vec::with_capacity(n + 8),
+            edges: Vec::with_capacity(n + 8),
+            pending: None,
+            first_entry: None,
+        }
     }
 
     fn push(&mut self, p: Coord<f64>, tag: EdgeTag) {
@@ -309,7 +334,11 @@ impl Builder {
         }
         let gap = (to - from).x.hypot((to - from).y);
         if gap <= tol.merge_m || t_end <= t_exit || region.is_straight() {
-            self.edges[idx] = EdgeTag { curve: id, t0: t_exit, t1: t_end.max(t_exit) };
+            self.edges[idx] = EdgeTag {
+                curve: id,
+                t0: t_exit,
+                t1: t_end.max(t_exit),
+            };
             return;
         }
         let mut arc = Vec::new();
@@ -317,22 +346,38 @@ impl Builder {
         let mut t_prev = t_exit;
         let mut at = idx;
         for (p, t) in arc {
-            self.edges[at] = EdgeTag { curve: id, t0: t_prev, t1: t };
+            self.edges[at] = EdgeTag {
+                curve: id,
+                t0: t_prev,
+                t1: t,
+            };
             self.points.push(p);
             self.edges.push(EdgeTag::STRAIGHT);
             at = self.points.len() - 1;
             t_prev = t;
         }
-        self.edges[at] = EdgeTag { curve: id, t0: t_prev, t1: t_end };
+        self.edges[at] = EdgeTag {
+            curve: id,
+            t0: t_prev,
+            t1: t_end,
+        };
     }
 
-    fn finish<R: ConvexRegion + ?Sized>(mut self, region: &R, id: CurveId, tol: &Tolerance) -> CurvedPolygon {
+    fn finish<R: ConvexRegion + ?Sized>(
+        mut self,
+        region: &R,
+        id: CurveId,
+        tol: &Tolerance,
+    ) -> CurvedPolygon {
         if let (Some((idx, t_exit)), Some(t_entry)) = (self.pending.take(), self.first_entry) {
             // The wrapped arc ends at the first entry point, the first point pushed after it.
             let to = first_entry_point(&self);
             self.arc(idx, t_exit, to, t_entry, region, id, tol);
         }
-        let mut poly = CurvedPolygon { points: self.points, edges: self.edges };
+        let mut poly = CurvedPolygon {
+            points: self.points,
+            edges: self.edges,
+        };
         merge_close(&mut poly, tol.merge_m);
         if poly.points.len() < 3 || poly.area() <= tol.sliver_m2 {
             return CurvedPolygon::empty();

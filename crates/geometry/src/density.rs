@@ -53,7 +53,12 @@ impl Gaussian {
         }
         let inverse = [[c / det, -b / det], [-b / det, a / det]];
         let norm = 1.0 / (2.0 * std::f64::consts::PI * det.sqrt());
-        Ok(Self { mean, covariance, inverse, norm })
+        Ok(Self {
+            mean,
+            covariance,
+            inverse,
+            norm,
+        })
     }
 
     /// `φ(p)`.
@@ -142,12 +147,17 @@ impl Density {
 const RADON_A: f64 = 0.101_286_507_323_456_34; // (6 − √15)/21
 const RADON_B: f64 = 0.470_142_064_105_115_1; // (6 + √15)/21
 const RADON_WA: f64 = 0.125_939_180_544_827_15; // (155 − √15)/1200
-const RADON_WB: f64 = 0.132_394_152_788_506_18; // (155 + √15)/1200
+const RADON_WB: f64 = 0.132_394_152_788_506_2; // (155 + √15)/1200
 
 /// Radon's 7-point degree-5 rule on the triangle `a, b, c`.
 fn radon7(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> f64 {
     let area = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
-    let at = |l0: f64, l1: f64, l2: f64| g.value(Coord { x: l0 * a.x + l1 * b.x + l2 * c.x, y: l0 * a.y + l1 * b.y + l2 * c.y });
+    let at = |l0: f64, l1: f64, l2: f64| {
+        g.value(Coord {
+            x: l0 * a.x + l1 * b.x + l2 * c.x,
+            y: l0 * a.y + l1 * b.y + l2 * c.y,
+        })
+    };
     let centre = at(1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0);
     let (pa, pb) = (1.0 - 2.0 * RADON_A, 1.0 - 2.0 * RADON_B);
     let sa = at(RADON_A, RADON_A, pa) + at(RADON_A, pa, RADON_A) + at(pa, RADON_A, RADON_A);
@@ -155,8 +165,18 @@ fn radon7(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> f64 {
     area * (0.225 * centre + RADON_WA * sa + RADON_WB * sb)
 }
 
-fn adaptive_triangle(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>, eps: f64, depth: u32) -> f64 {
-    let mid = |p: Coord<f64>, q: Coord<f64>| Coord { x: 0.5 * (p.x + q.x), y: 0.5 * (p.y + q.y) };
+fn adaptive_triangle(
+    g: &Gaussian,
+    a: Coord<f64>,
+    b: Coord<f64>,
+    c: Coord<f64>,
+    eps: f64,
+    depth: u32,
+) -> f64 {
+    let mid = |p: Coord<f64>, q: Coord<f64>| Coord {
+        x: 0.5 * (p.x + q.x),
+        y: 0.5 * (p.y + q.y),
+    };
     let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
     let coarse = radon7(g, a, b, c);
     let parts = [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)];
@@ -164,7 +184,10 @@ fn adaptive_triangle(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>, 
     if (fine - coarse).abs() <= eps || depth >= 10 {
         return fine;
     }
-    parts.iter().map(|&(p, q, r)| adaptive_triangle(g, p, q, r, 0.25 * eps, depth + 1)).sum()
+    parts
+        .iter()
+        .map(|&(p, q, r)| adaptive_triangle(g, p, q, r, 0.25 * eps, depth + 1))
+        .sum()
 }
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, five points (exact for degree 9).
@@ -173,7 +196,7 @@ pub const GAUSS5: [(f64, f64); 5] = [
     (0.230_765_344_947_158_5, 0.239_314_335_249_683_2),
     (0.5, 0.284_444_444_444_444_4),
     (0.769_234_655_052_841_5, 0.239_314_335_249_683_2),
-    (0.953_089_922_969_332_0, 0.118_463_442_528_094_5),
+    (0.953_089_922_969_332, 0.118_463_442_528_094_5),
 ];
 
 /// `∫ f ds` along the polyline `points` (open), with five-point Gauss–Legendre on every segment.
@@ -183,7 +206,10 @@ pub fn line_integral(points: &[Coord<f64>], f: impl Fn(Coord<f64>) -> f64) -> f6
         .map(|w| {
             let (a, b) = (w[0], w[1]);
             let len = (b - a).x.hypot((b - a).y);
-            len * GAUSS5.iter().map(|&(s, wt)| wt * f(crate::region::lerp(a, b, s))).sum::<f64>()
+            len * GAUSS5
+                .iter()
+                .map(|&(s, wt)| wt * f(crate::region::lerp(a, b, s)))
+                .sum::<f64>()
         })
         .sum()
 }

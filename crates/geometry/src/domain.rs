@@ -38,7 +38,9 @@ pub enum RegionError {
     },
     /// Two edges of one ring cross or touch away from their shared vertex. Remedy: list the
     /// vertices in boundary order, without loops.
-    #[error("{ring}: edge {first} (from vertex {first}) and edge {second} intersect; the ring must not cross itself")]
+    #[error(
+        "{ring}: edge {first} (from vertex {first}) and edge {second} intersect; the ring must not cross itself"
+    )]
     SelfIntersecting {
         /// Which ring.
         ring: RingName,
@@ -137,15 +139,28 @@ impl Region {
         };
         let polygon = Polygon::new(close(outer), holes.into_iter().map(close).collect());
         let multi = MultiPolygon::new(vec![polygon.clone()]);
-        Ok(Self { polygon, multi, convex, min, max })
+        Ok(Self {
+            polygon,
+            multi,
+            convex,
+            min,
+            max,
+        })
     }
 
     /// Every problem with the rings, in ring order (empty for a valid region).
     pub fn problems(outer: &[Coord<f64>], holes: &[Vec<Coord<f64>>]) -> Vec<RegionError> {
         let mut errors = Vec::new();
         let mut good = Vec::new();
-        for (k, ring) in std::iter::once(outer).chain(holes.iter().map(Vec::as_slice)).enumerate() {
-            let name = if k == 0 { RingName::Outer } else { RingName::Hole(k - 1) };
+        for (k, ring) in std::iter::once(outer)
+            .chain(holes.iter().map(Vec::as_slice))
+            .enumerate()
+        {
+            let name = if k == 0 {
+                RingName::Outer
+            } else {
+                RingName::Hole(k - 1)
+            };
             match ring_problems(ring, name) {
                 Ok(clean) => good.push((name, clean)),
                 Err(mut e) => errors.append(&mut e),
@@ -156,7 +171,8 @@ impl Region {
         };
         let hole_rings: Vec<_> = good.iter().skip(1).cloned().collect();
         for (name, h) in &hole_rings {
-            let inside = h.iter().all(|&p| strictly_inside(&outer_ring, p)) && !rings_touch(&outer_ring, h);
+            let inside =
+                h.iter().all(|&p| strictly_inside(&outer_ring, p)) && !rings_touch(&outer_ring, h);
             if !inside {
                 errors.push(RegionError::HoleOutside { ring: *name });
             }
@@ -164,7 +180,10 @@ impl Region {
         for (i, (ni, hi)) in hole_rings.iter().enumerate() {
             for (nj, hj) in hole_rings.iter().skip(i + 1) {
                 if rings_touch(hi, hj) || strictly_inside(hi, hj[0]) || strictly_inside(hj, hi[0]) {
-                    errors.push(RegionError::HolesOverlap { first: *ni, second: *nj });
+                    errors.push(RegionError::HolesOverlap {
+                        first: *ni,
+                        second: *nj,
+                    });
                 }
             }
         }
@@ -220,7 +239,10 @@ impl Region {
         if !in_closed_ring(outer, p) {
             return false;
         }
-        self.polygon.interiors().iter().all(|h| !in_open_ring(&h.0, p))
+        self.polygon
+            .interiors()
+            .iter()
+            .all(|h| !in_open_ring(&h.0, p))
     }
 
     /// `poly ∩ Ω` for any polygon (a boolean operation).
@@ -246,10 +268,13 @@ impl Region {
                 MultiPolygon::new(vec![clipped.to_polygon()])
             };
         }
-        if let Some((min, max)) = poly.bounds() {
-            if max.x < self.min.x || min.x > self.max.x || max.y < self.min.y || min.y > self.max.y {
-                return MultiPolygon::new(vec![]);
-            }
+        if let Some((min, max)) = poly.bounds()
+            && (max.x < self.min.x
+                || min.x > self.max.x
+                || max.y < self.min.y
+                || min.y > self.max.y)
+        {
+            return MultiPolygon::new(vec![]);
         }
         self.intersect(&poly.to_polygon())
     }
@@ -291,7 +316,10 @@ fn clean_ring(ring: &[Coord<f64>]) -> Vec<Coord<f64>> {
 }
 
 fn ring_problems(ring: &[Coord<f64>], name: RingName) -> Result<Vec<Coord<f64>>, Vec<RegionError>> {
-    if let Some(vertex) = ring.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
+    if let Some(vertex) = ring
+        .iter()
+        .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+    {
         return Err(vec![RegionError::NonFinite { ring: name, vertex }]);
     }
     let clean = clean_ring(ring);
@@ -299,7 +327,10 @@ fn ring_problems(ring: &[Coord<f64>], name: RingName) -> Result<Vec<Coord<f64>>,
     distinct.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     distinct.dedup();
     if distinct.len() < 3 {
-        return Err(vec![RegionError::TooFewVertices { ring: name, distinct: distinct.len() }]);
+        return Err(vec![RegionError::TooFewVertices {
+            ring: name,
+            distinct: distinct.len(),
+        }]);
     }
     let n = clean.len();
     if (0..n).all(|k| orient2d(clean[0], clean[k], clean[(k + 1) % n]) == 0.0) {
@@ -313,18 +344,31 @@ fn ring_problems(ring: &[Coord<f64>], name: RingName) -> Result<Vec<Coord<f64>>,
             let (b0, b1) = (clean[j], clean[(j + 1) % n]);
             let hit = if adjacent {
                 // Adjacent edges share one vertex; they may not overlap along a line.
-                let (shared, p, q) = if j == i + 1 { (a1, a0, b1) } else { (a0, a1, b0) };
-                orient2d(p, shared, q) == 0.0 && (p - shared).x * (q - shared).x + (p - shared).y * (q - shared).y > 0.0
+                let (shared, p, q) = if j == i + 1 {
+                    (a1, a0, b1)
+                } else {
+                    (a0, a1, b0)
+                };
+                orient2d(p, shared, q) == 0.0
+                    && (p - shared).x * (q - shared).x + (p - shared).y * (q - shared).y > 0.0
             } else {
                 segments_intersect(a0, a1, b0, b1)
             };
             if hit {
-                errors.push(RegionError::SelfIntersecting { ring: name, first: i, second: j });
+                errors.push(RegionError::SelfIntersecting {
+                    ring: name,
+                    first: i,
+                    second: j,
+                });
                 break 'outer;
             }
         }
     }
-    if errors.is_empty() { Ok(clean) } else { Err(errors) }
+    if errors.is_empty() {
+        Ok(clean)
+    } else {
+        Err(errors)
+    }
 }
 
 fn rings_touch(a: &[Coord<f64>], b: &[Coord<f64>]) -> bool {
@@ -391,19 +435,38 @@ mod tests {
 
     #[test]
     fn bow_tie_is_self_intersecting() {
-        let e = Region::new(vec![c(0.0, 0.0), c(1.0, 1.0), c(1.0, 0.0), c(0.0, 1.0)], vec![]).unwrap_err();
+        let e = Region::new(
+            vec![c(0.0, 0.0), c(1.0, 1.0), c(1.0, 0.0), c(0.0, 1.0)],
+            vec![],
+        )
+        .unwrap_err();
         assert!(matches!(e, RegionError::SelfIntersecting { .. }), "{e}");
     }
 
     #[test]
     fn collinear_ring_has_zero_area() {
         let e = Region::new(vec![c(0.0, 0.0), c(1.0, 1.0), c(2.0, 2.0)], vec![]).unwrap_err();
-        assert_eq!(e, RegionError::ZeroArea { ring: RingName::Outer });
+        assert_eq!(
+            e,
+            RegionError::ZeroArea {
+                ring: RingName::Outer
+            }
+        );
     }
 
     #[test]
     fn clockwise_ring_with_closing_vertex_is_normalised() {
-        let r = Region::new(vec![c(0.0, 0.0), c(0.0, 2.0), c(3.0, 2.0), c(3.0, 0.0), c(0.0, 0.0)], vec![]).unwrap();
+        let r = Region::new(
+            vec![
+                c(0.0, 0.0),
+                c(0.0, 2.0),
+                c(3.0, 2.0),
+                c(3.0, 0.0),
+                c(0.0, 0.0),
+            ],
+            vec![],
+        )
+        .unwrap();
         assert_eq!(r.area(), 6.0);
         assert_eq!(r.outer().len(), 4);
     }
@@ -418,14 +481,22 @@ mod tests {
         assert_eq!(
             problems,
             vec![
-                RegionError::HoleOutside { ring: RingName::Hole(2) },
-                RegionError::HolesOverlap { first: RingName::Hole(0), second: RingName::Hole(1) },
+                RegionError::HoleOutside {
+                    ring: RingName::Hole(2)
+                },
+                RegionError::HolesOverlap {
+                    first: RingName::Hole(0),
+                    second: RingName::Hole(1)
+                },
             ]
         );
         let r = Region::new(outer, vec![h1]).unwrap();
         assert_eq!(r.area(), 96.0);
         assert!(!r.contains(c(2.0, 2.0)));
-        assert!(r.contains(c(1.0, 2.0)), "the hole's boundary belongs to the region");
+        assert!(
+            r.contains(c(1.0, 2.0)),
+            "the hole's boundary belongs to the region"
+        );
         assert!(r.contains(c(5.0, 5.0)));
         assert!(!r.is_convex());
     }

@@ -36,7 +36,14 @@ impl Ellipse {
     /// An ellipse with centre `center`, semi-axes `a` (along `angle_rad`) and `b`.
     pub fn new(center: Coord<f64>, a: f64, b: f64, angle_rad: f64) -> Self {
         let (sin, cos) = angle_rad.sin_cos();
-        Self { center, a, b, angle_rad, cos, sin }
+        Self {
+            center,
+            a,
+            b,
+            angle_rad,
+            cos,
+            sin,
+        }
     }
 
     /// The disk of radius `r` around `center`.
@@ -46,13 +53,20 @@ impl Ellipse {
 
     /// The area `π a b` (zero for an empty ellipse).
     pub fn area(&self) -> f64 {
-        if self.is_empty() { 0.0 } else { std::f64::consts::PI * self.a * self.b }
+        if self.is_empty() {
+            0.0
+        } else {
+            std::f64::consts::PI * self.a * self.b
+        }
     }
 
     /// Coordinates of `p` in the ellipse's own frame (centre at the origin, first axis along x).
     pub fn to_local(&self, p: Coord<f64>) -> Coord<f64> {
         let d = p - self.center;
-        Coord { x: self.cos * d.x + self.sin * d.y, y: -self.sin * d.x + self.cos * d.y }
+        Coord {
+            x: self.cos * d.x + self.sin * d.y,
+            y: -self.sin * d.x + self.cos * d.y,
+        }
     }
 
     /// The world point of local coordinates `l`.
@@ -68,7 +82,10 @@ impl Ellipse {
         let (s, c) = t.sin_cos();
         let (nx, ny) = (self.b * c, self.a * s);
         let n = nx.hypot(ny);
-        Coord { x: (self.cos * nx - self.sin * ny) / n, y: (self.sin * nx + self.cos * ny) / n }
+        Coord {
+            x: (self.cos * nx - self.sin * ny) / n,
+            y: (self.sin * nx + self.cos * ny) / n,
+        }
     }
 }
 
@@ -84,13 +101,19 @@ impl ConvexRegion for Ellipse {
 
     fn point(&self, t: f64) -> Coord<f64> {
         let (s, c) = t.sin_cos();
-        self.to_world(Coord { x: self.a * c, y: self.b * s })
+        self.to_world(Coord {
+            x: self.a * c,
+            y: self.b * s,
+        })
     }
 
     fn tangent(&self, t: f64) -> Coord<f64> {
         let (s, c) = t.sin_cos();
         let (dx, dy) = (-self.a * s, self.b * c);
-        Coord { x: self.cos * dx - self.sin * dy, y: self.sin * dx + self.cos * dy }
+        Coord {
+            x: self.cos * dx - self.sin * dy,
+            y: self.sin * dx + self.cos * dy,
+        }
     }
 
     fn param(&self, p: Coord<f64>) -> f64 {
@@ -111,11 +134,22 @@ impl ConvexRegion for Ellipse {
             return Crossings::NONE;
         }
         let (pa, pb) = (self.to_local(a), self.to_local(b));
-        let u0 = Coord { x: pa.x / self.a, y: pa.y / self.b };
-        let du = Coord { x: (pb.x - pa.x) / self.a, y: (pb.y - pa.y) / self.b };
+        let u0 = Coord {
+            x: pa.x / self.a,
+            y: pa.y / self.b,
+        };
+        let du = Coord {
+            x: (pb.x - pa.x) / self.a,
+            y: (pb.y - pa.y) / self.b,
+        };
         let qa = du.x * du.x + du.y * du.y;
         let qb = 2.0 * (u0.x * du.x + u0.y * du.y);
         let qc = u0.x * u0.x + u0.y * u0.y - 1.0;
-        crossings_from_candidates(|s| self.level(lerp(a, b, s)), la, lb, quadratic_roots(qa, qb, qc))
+        crossings_from_candidates(
+            |s| self.level(lerp(a, b, s)),
+            la,
+            lb,
+            quadratic_roots(qa, qb, qc),
+        )
     }
 }

@@ -24,12 +24,21 @@ impl HalfPlane {
             return None;
         }
         // The outward normal is the right-hand normal of the direction.
-        let normal = Coord { x: d.y / len, y: -d.x / len };
-        Some(Self { normal, offset: normal.x * a.x + normal.y * a.y })
+        let normal = Coord {
+            x: d.y / len,
+            y: -d.x / len,
+        };
+        Some(Self {
+            normal,
+            offset: normal.x * a.x + normal.y * a.y,
+        })
     }
 
     fn direction(&self) -> Coord<f64> {
-        Coord { x: -self.normal.y, y: self.normal.x }
+        Coord {
+            x: -self.normal.y,
+            y: self.normal.x,
+        }
     }
 }
 
@@ -41,7 +50,10 @@ impl ConvexRegion for HalfPlane {
 
     fn point(&self, t: f64) -> Coord<f64> {
         let d = self.direction();
-        Coord { x: self.offset * self.normal.x + t * d.x, y: self.offset * self.normal.y + t * d.y }
+        Coord {
+            x: self.offset * self.normal.x + t * d.x,
+            y: self.offset * self.normal.y + t * d.y,
+        }
     }
 
     fn tangent(&self, _t: f64) -> Coord<f64> {

@@ -39,15 +39,38 @@ impl HyperbolicHalfPlane {
         let dist = d.x.hypot(d.y);
         let alpha = 0.5 * (ri.max(0.0) + rj.max(0.0));
         let c = 0.5 * dist;
-        let ex = if dist > 0.0 { Coord { x: d.x / dist, y: d.y / dist } } else { Coord { x: 1.0, y: 0.0 } };
-        let beta = if c > alpha { ((c - alpha) * (c + alpha)).sqrt() } else { 0.0 };
-        Self { mid: Coord { x: 0.5 * (qi.x + qj.x), y: 0.5 * (qi.y + qj.y) }, ex, alpha, beta, c }
+        let ex = if dist > 0.0 {
+            Coord {
+                x: d.x / dist,
+                y: d.y / dist,
+            }
+        } else {
+            Coord { x: 1.0, y: 0.0 }
+        };
+        let beta = if c > alpha {
+            ((c - alpha) * (c + alpha)).sqrt()
+        } else {
+            0.0
+        };
+        Self {
+            mid: Coord {
+                x: 0.5 * (qi.x + qj.x),
+                y: 0.5 * (qi.y + qj.y),
+            },
+            ex,
+            alpha,
+            beta,
+            c,
+        }
     }
 
     /// Coordinates of `p` in the pair frame.
     pub fn to_local(&self, p: Coord<f64>) -> Coord<f64> {
         let d = p - self.mid;
-        Coord { x: d.x * self.ex.x + d.y * self.ex.y, y: -d.x * self.ex.y + d.y * self.ex.x }
+        Coord {
+            x: d.x * self.ex.x + d.y * self.ex.y,
+            y: -d.x * self.ex.y + d.y * self.ex.x,
+        }
     }
 
     /// The world point of pair-frame coordinates `l`.
@@ -78,12 +101,18 @@ impl ConvexRegion for HyperbolicHalfPlane {
     }
 
     fn point(&self, t: f64) -> Coord<f64> {
-        self.to_world(Coord { x: -self.alpha * t.cosh(), y: self.beta * t.sinh() })
+        self.to_world(Coord {
+            x: -self.alpha * t.cosh(),
+            y: self.beta * t.sinh(),
+        })
     }
 
     fn tangent(&self, t: f64) -> Coord<f64> {
         let (dx, dy) = (-self.alpha * t.sinh(), self.beta * t.cosh());
-        Coord { x: dx * self.ex.x - dy * self.ex.y, y: dx * self.ex.y + dy * self.ex.x }
+        Coord {
+            x: dx * self.ex.x - dy * self.ex.y,
+            y: dx * self.ex.y + dy * self.ex.x,
+        }
     }
 
     fn param(&self, p: Coord<f64>) -> f64 {

@@ -18,7 +18,9 @@ pub fn segments_intersect(p1: Coord<f64>, p2: Coord<f64>, q1: Coord<f64>, q2: Co
     let d2 = orient2d(q1, q2, p2);
     let d3 = orient2d(p1, p2, q1);
     let d4 = orient2d(p1, p2, q2);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)) {
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
         return true;
     }
     (d1 == 0.0 && on_segment(q1, q2, p1))
@@ -43,7 +45,10 @@ mod tests {
         let b = Coord { x: 12.0, y: 12.0 };
         let c = Coord { x: 24.0, y: 24.0 };
         assert_eq!(orient2d(a, b, c), 0.0);
-        let c2 = Coord { x: 24.0, y: 24.000000000000004 };
+        let c2 = Coord {
+            x: 24.0,
+            y: 24.000000000000004,
+        };
         assert!(orient2d(a, b, c2) > 0.0);
     }
 

@@ -22,16 +22,25 @@ pub struct Crossings {
 
 impl Crossings {
     /// No crossing.
-    pub const NONE: Self = Self { len: 0, s: [0.0; 2] };
+    pub const NONE: Self = Self {
+        len: 0,
+        s: [0.0; 2],
+    };
 
     /// One crossing at `s`.
     pub fn one(s: f64) -> Self {
-        Self { len: 1, s: [s, 0.0] }
+        Self {
+            len: 1,
+            s: [s, 0.0],
+        }
     }
 
     /// Two crossings, stored in increasing order.
     pub fn two(s0: f64, s1: f64) -> Self {
-        Self { len: 2, s: [s0.min(s1), s0.max(s1)] }
+        Self {
+            len: 2,
+            s: [s0.min(s1), s0.max(s1)],
+        }
     }
 
     /// The crossing parameters in increasing order.
@@ -118,7 +127,13 @@ fn flatten_bisect<R: ConvexRegion + ?Sized>(
     }
 }
 
-fn needs_split<R: ConvexRegion + ?Sized>(region: &R, t0: f64, t1: f64, tm: f64, tol: &Tolerance) -> bool {
+fn needs_split<R: ConvexRegion + ?Sized>(
+    region: &R,
+    t0: f64,
+    t1: f64,
+    tm: f64,
+    tol: &Tolerance,
+) -> bool {
     let (p0, p1, pm) = (region.point(t0), region.point(t1), region.point(tm));
     let chord = p1 - p0;
     let len = chord.x.hypot(chord.y);
@@ -135,13 +150,18 @@ fn needs_split<R: ConvexRegion + ?Sized>(region: &R, t0: f64, t1: f64, tm: f64, 
         return true;
     }
     let (d0, d1) = (region.tangent(t0), region.tangent(t1));
-    let turn = (d0.x * d1.y - d0.y * d1.x).atan2(d0.x * d1.x + d0.y * d1.y).abs();
+    let turn = (d0.x * d1.y - d0.y * d1.x)
+        .atan2(d0.x * d1.x + d0.y * d1.y)
+        .abs();
     turn > tol.max_turn_rad
 }
 
 /// `a + s (b − a)`.
 pub fn lerp(a: Coord<f64>, b: Coord<f64>, s: f64) -> Coord<f64> {
-    Coord { x: a.x + s * (b.x - a.x), y: a.y + s * (b.y - a.y) }
+    Coord {
+        x: a.x + s * (b.x - a.x),
+        y: a.y + s * (b.y - a.y),
+    }
 }
 
 /// Roots in `[0, 1]` of a convex function `g` on `[0, 1]` with `g(0) = g0`, `g(1) = g1`.
@@ -261,7 +281,12 @@ pub(crate) fn crossings_from_candidates(
     }
 }
 
-fn polish(g: &impl Fn(f64) -> f64, candidates: Option<(f64, f64)>, inside: f64, outside: f64) -> f64 {
+fn polish(
+    g: &impl Fn(f64) -> f64,
+    candidates: Option<(f64, f64)>,
+    inside: f64,
+    outside: f64,
+) -> f64 {
     // Narrow the bracket with the closed-form candidate when it lies inside it, then bisect the
     // few remaining bits; the result is consistent with `g` whatever the candidate's rounding.
     let (lo, hi) = (inside.min(outside), inside.max(outside));

@@ -36,7 +36,11 @@ impl Tolerance {
     ///
     /// A non-finite or non-positive extent is replaced by `1`, so the value is always usable.
     pub fn for_extent(extent_m: f64) -> Self {
-        let e = if extent_m.is_finite() && extent_m > 0.0 { extent_m } else { 1.0 };
+        let e = if extent_m.is_finite() && extent_m > 0.0 {
+            extent_m
+        } else {
+            1.0
+        };
         Self {
             chord_m: 1e-5 * e,
             max_turn_rad: 0.02,

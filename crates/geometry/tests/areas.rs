@@ -3,7 +3,8 @@
 use std::f64::consts::PI;
 
 use gvcover_geometry::{
-    ConvexRegion, Coord, CurveId, CurvedPolygon, Ellipse, HyperbolicHalfPlane, Tolerance, clip_convex,
+    ConvexRegion, Coord, CurveId, CurvedPolygon, Ellipse, HyperbolicHalfPlane, Tolerance,
+    clip_convex,
 };
 
 fn c(x: f64, y: f64) -> Coord<f64> {
@@ -12,7 +13,14 @@ fn c(x: f64, y: f64) -> Coord<f64> {
 
 #[test]
 fn disk_area_within_1e4_relative_at_every_scale() {
-    for (r, extent) in [(0.01, 1.0), (0.1, 6.0), (1.0, 6.0), (3.0, 6.0), (100.0, 1000.0), (1e4, 1e5)] {
+    for (r, extent) in [
+        (0.01, 1.0),
+        (0.1, 6.0),
+        (1.0, 6.0),
+        (3.0, 6.0),
+        (100.0, 1000.0),
+        (1e4, 1e5),
+    ] {
         let tol = Tolerance::for_extent(extent);
         let disk = CurvedPolygon::from_region(&Ellipse::circle(c(1.0, -2.0), r), CurveId(0), &tol);
         let exact = PI * r * r;
@@ -26,7 +34,12 @@ fn disk_area_within_1e4_relative_at_every_scale() {
 #[test]
 fn ellipse_area_within_1e4_relative() {
     let tol = Tolerance::for_extent(6.0);
-    for (a, b, angle) in [(1.0, 0.2, 0.0), (0.3, 1.5, 0.7), (2.0, 1.9, -2.0), (0.05, 0.02, 1.0)] {
+    for (a, b, angle) in [
+        (1.0, 0.2, 0.0),
+        (0.3, 1.5, 0.7),
+        (2.0, 1.9, -2.0),
+        (0.05, 0.02, 1.0),
+    ] {
         let e = Ellipse::new(c(3.0, 3.0), a, b, angle);
         let poly = CurvedPolygon::from_region(&e, CurveId(0), &tol);
         let rel = (poly.area() - PI * a * b).abs() / (PI * a * b);
@@ -50,8 +63,13 @@ fn flattened_ellipse_stays_within_the_chord_tolerance() {
         let (a, b) = (poly.points[k], poly.points[(k + 1) % n]);
         for s in 1..10 {
             let q = e.point(tag.t0 + (tag.t1 - tag.t0) * s as f64 / 10.0);
-            let d = ((b - a).x * (q - a).y - (b - a).y * (q - a).x).abs() / (b - a).x.hypot((b - a).y);
-            assert!(d <= tol.chord_m * (1.0 + 1e-9), "edge {k}: deviation {d} > {}", tol.chord_m);
+            let d =
+                ((b - a).x * (q - a).y - (b - a).y * (q - a).x).abs() / (b - a).x.hypot((b - a).y);
+            assert!(
+                d <= tol.chord_m * (1.0 + 1e-9),
+                "edge {k}: deviation {d} > {}",
+                tol.chord_m
+            );
         }
     }
 }
@@ -104,5 +122,9 @@ fn zero_radius_pair_cuts_along_the_bisector() {
     let h = HyperbolicHalfPlane::new(c(1.0, 1.0), 0.0, c(3.0, 3.0), 0.0);
     let cell = clip_convex(&square, &h, CurveId(0), &tol);
     assert!((cell.area() - 8.0).abs() < 1e-12);
-    assert_eq!(cell.points.len(), 3, "a straight cut adds no flattening points");
+    assert_eq!(
+        cell.points.len(),
+        3,
+        "a straight cut adds no flattening points"
+    );
 }

@@ -1,6 +1,8 @@
 //! Invariants of exact convex clipping.
 
-use gvcover_geometry::{ConvexRegion, Coord, CurveId, CurvedPolygon, Ellipse, Tolerance, clip_convex, point_in_convex};
+use gvcover_geometry::{
+    ConvexRegion, Coord, CurveId, CurvedPolygon, Ellipse, Tolerance, clip_convex, point_in_convex,
+};
 use proptest::prelude::*;
 
 fn c(x: f64, y: f64) -> Coord<f64> {
@@ -8,7 +10,14 @@ fn c(x: f64, y: f64) -> Coord<f64> {
 }
 
 fn ellipse() -> impl Strategy<Value = Ellipse> {
-    (-2.0..2.0f64, -2.0..2.0f64, 0.05..2.0f64, 0.05..2.0f64, -3.2..3.2f64).prop_map(|(x, y, a, b, t)| Ellipse::new(c(x, y), a, b, t))
+    (
+        -2.0..2.0f64,
+        -2.0..2.0f64,
+        0.05..2.0f64,
+        0.05..2.0f64,
+        -3.2..3.2f64,
+    )
+        .prop_map(|(x, y, a, b, t)| Ellipse::new(c(x, y), a, b, t))
 }
 
 proptest! {
@@ -69,11 +78,43 @@ fn region_inside_the_polygon_is_returned_whole() {
 fn disjoint_and_empty_inputs_give_empty() {
     let tol = Tolerance::default();
     let square = CurvedPolygon::rectangle(c(0.0, 0.0), c(1.0, 1.0));
-    assert!(clip_convex(&square, &Ellipse::circle(c(5.0, 5.0), 1.0), CurveId(0), &tol).is_empty());
-    assert!(clip_convex(&square, &Ellipse::circle(c(0.5, 0.5), 0.0), CurveId(0), &tol).is_empty());
-    assert!(clip_convex(&CurvedPolygon::empty(), &Ellipse::circle(c(0.5, 0.5), 1.0), CurveId(0), &tol).is_empty());
+    assert!(
+        clip_convex(
+            &square,
+            &Ellipse::circle(c(5.0, 5.0), 1.0),
+            CurveId(0),
+            &tol
+        )
+        .is_empty()
+    );
+    assert!(
+        clip_convex(
+            &square,
+            &Ellipse::circle(c(0.5, 0.5), 0.0),
+            CurveId(0),
+            &tol
+        )
+        .is_empty()
+    );
+    assert!(
+        clip_convex(
+            &CurvedPolygon::empty(),
+            &Ellipse::circle(c(0.5, 0.5), 1.0),
+            CurveId(0),
+            &tol
+        )
+        .is_empty()
+    );
     // A NaN region never panics.
-    assert!(clip_convex(&square, &Ellipse::circle(c(f64::NAN, 0.5), 1.0), CurveId(0), &tol).is_empty());
+    assert!(
+        clip_convex(
+            &square,
+            &Ellipse::circle(c(f64::NAN, 0.5), 1.0),
+            CurveId(0),
+            &tol
+        )
+        .is_empty()
+    );
 }
 
 #[test]

@@ -1,13 +1,19 @@
 //! Density integrals.
 
-use gvcover_geometry::{Coord, CurveId, CurvedPolygon, Density, Ellipse, Gaussian, LineString, Polygon, Tolerance, line_integral};
+use gvcover_geometry::{
+    Coord, CurveId, CurvedPolygon, Density, Ellipse, Gaussian, LineString, Polygon, Tolerance,
+    line_integral,
+};
 
 fn c(x: f64, y: f64) -> Coord<f64> {
     Coord { x, y }
 }
 
 fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon<f64> {
-    Polygon::new(LineString::from(vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)]), vec![])
+    Polygon::new(
+        LineString::from(vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)]),
+        vec![],
+    )
 }
 
 /// Standard normal CDF by a high-accuracy series (test reference only).
@@ -50,7 +56,11 @@ fn gaussian_over_a_disk_matches_the_rayleigh_law() {
     let s2 = 0.7;
     let d = Density::Gaussian(Gaussian::new(c(0.0, 0.0), [[s2, 0.0], [0.0, s2]]).unwrap());
     let r = 1.1;
-    let disk = CurvedPolygon::from_region(&Ellipse::circle(c(0.0, 0.0), r), CurveId(0), &Tolerance::for_extent(3.0));
+    let disk = CurvedPolygon::from_region(
+        &Ellipse::circle(c(0.0, 0.0), r),
+        CurveId(0),
+        &Tolerance::for_extent(3.0),
+    );
     let got = d.integrate_polygon(&disk.to_polygon());
     let exact = 1.0 - (-r * r / (2.0 * s2)).exp();
     assert!((got - exact).abs() < 1e-4 * exact, "{got} vs {exact}");
@@ -59,9 +69,18 @@ fn gaussian_over_a_disk_matches_the_rayleigh_law() {
 #[test]
 fn invalid_covariances_are_rejected() {
     use gvcover_geometry::DensityError;
-    assert!(matches!(Gaussian::new(c(0.0, 0.0), [[1.0, 0.2], [0.3, 1.0]]), Err(DensityError::NotSymmetric(..))));
-    assert!(matches!(Gaussian::new(c(0.0, 0.0), [[1.0, 2.0], [2.0, 1.0]]), Err(DensityError::NotPositiveDefinite { .. })));
-    assert!(matches!(Gaussian::new(c(f64::NAN, 0.0), [[1.0, 0.0], [0.0, 1.0]]), Err(DensityError::NonFinite)));
+    assert!(matches!(
+        Gaussian::new(c(0.0, 0.0), [[1.0, 0.2], [0.3, 1.0]]),
+        Err(DensityError::NotSymmetric(..))
+    ));
+    assert!(matches!(
+        Gaussian::new(c(0.0, 0.0), [[1.0, 2.0], [2.0, 1.0]]),
+        Err(DensityError::NotPositiveDefinite { .. })
+    ));
+    assert!(matches!(
+        Gaussian::new(c(f64::NAN, 0.0), [[1.0, 0.0], [0.0, 1.0]]),
+        Err(DensityError::NonFinite)
+    ));
 }
 
 #[test]

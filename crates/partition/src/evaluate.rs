@@ -2,10 +2,12 @@
 
 use gvcover_geometry::boolean::{difference, intersection, union_all};
 use gvcover_geometry::{
-    Coord, CurveId, CurvedPolygon, Density, Ellipse, LineString, MultiPolygon, Polygon, Region, Tolerance, clip_convex,
+    Coord, CurveId, CurvedPolygon, Density, Ellipse, LineString, MultiPolygon, Polygon, Region,
+    Tolerance, clip_convex,
 };
 use gvcover_sensing::{
-    DiskAgent, PtzCamera, PtzPose, SensingError, Uncertainty, footprint, guaranteed_footprint, quality,
+    DiskAgent, PtzCamera, PtzPose, SensingError, Uncertainty, footprint, guaranteed_footprint,
+    quality,
 };
 use thiserror::Error;
 
@@ -96,8 +98,16 @@ pub fn evaluate_ptz(
         guaranteed.push(g.polygon);
         qualities.push(quality(&camera.limits, &agent.pose, &agent.uncertainty));
     }
-    let polygons: Vec<Polygon<f64>> =
-        guaranteed.iter().map(|g| if g.is_empty() { empty_polygon() } else { g.to_polygon() }).collect();
+    let polygons: Vec<Polygon<f64>> = guaranteed
+        .iter()
+        .map(|g| {
+            if g.is_empty() {
+                empty_polygon()
+            } else {
+                g.to_polygon()
+            }
+        })
+        .collect();
     let partition = quality_partition(region, density, &polygons, &qualities, tol);
 
     let region_measure = density.integrate_polygon(region.polygon());
@@ -145,7 +155,9 @@ pub fn evaluate_disk(
     tol: &Tolerance,
 ) -> Result<Evaluation, PartitionError> {
     for (index, agent) in agents.iter().enumerate() {
-        agent.check().map_err(|source| PartitionError::Agent { index, source })?;
+        agent
+            .check()
+            .map_err(|source| PartitionError::Agent { index, source })?;
     }
     let cells = gv_cells(region, agents, kind, tol);
     let region_measure = density.integrate_polygon(region.polygon());
@@ -155,7 +167,8 @@ pub fn evaluate_disk(
     let mut reports = Vec::with_capacity(agents.len());
     for (i, agent) in agents.iter().enumerate() {
         let sensing = if agent.radius_m > 0.0 {
-            CurvedPolygon::from_region(&Ellipse::circle(agent.q, agent.radius_m), CurveId(0), tol).points
+            CurvedPolygon::from_region(&Ellipse::circle(agent.q, agent.radius_m), CurveId(0), tol)
+                .points
         } else {
             Vec::new()
         };

@@ -12,7 +12,8 @@
 //! scan stops at the first `j` with `d_ij ≥ 2R + r_i + r_max`.
 
 use gvcover_geometry::{
-    ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon, Region, Tolerance, clip_convex,
+    ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon, Region,
+    Tolerance, clip_convex,
 };
 use gvcover_sensing::DiskAgent;
 use rstar::RTree;
@@ -54,14 +55,27 @@ pub fn partition_radius(agent: &DiskAgent, kind: DiskPartitionKind) -> f64 {
 /// cells (as the definition says); coincident agents without uncertainty share one Voronoi cell,
 /// which goes to the lower index (the others' cells are empty), so the cells still tile `Ω`.
 /// Agents with a non-finite position get an empty cell and do not affect the others.
-pub fn gv_cells(region: &Region, agents: &[DiskAgent], kind: DiskPartitionKind, tol: &Tolerance) -> GvCells {
+pub fn gv_cells(
+    region: &Region,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+) -> GvCells {
     let convex = convex_cells(region, agents, kind, tol);
-    let cells = convex.iter().map(|c| region.intersect_convex(c, tol)).collect();
+    let cells = convex
+        .iter()
+        .map(|c| region.intersect_convex(c, tol))
+        .collect();
     GvCells { convex, cells }
 }
 
 /// The cells before the intersection with `Ω` (see [`GvCells::convex`]).
-pub fn convex_cells(region: &Region, agents: &[DiskAgent], kind: DiskPartitionKind, tol: &Tolerance) -> Vec<CurvedPolygon> {
+pub fn convex_cells(
+    region: &Region,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+) -> Vec<CurvedPolygon> {
     let radii: Vec<f64> = agents.iter().map(|a| partition_radius(a, kind)).collect();
     let finite = |a: &DiskAgent| a.q.x.is_finite() && a.q.y.is_finite();
     let tree = RTree::bulk_load(
@@ -77,7 +91,13 @@ pub fn convex_cells(region: &Region, agents: &[DiskAgent], kind: DiskPartitionKi
     agents
         .iter()
         .enumerate()
-        .map(|(i, a)| if finite(a) { cell_of(i, agents, &radii, r_max, &tree, &frame, tol) } else { CurvedPolygon::empty() })
+        .map(|(i, a)| {
+            if finite(a) {
+                cell_of(i, agents, &radii, r_max, &tree, &frame, tol)
+            } else {
+                CurvedPolygon::empty()
+            }
+        })
         .collect()
 }
 
@@ -85,7 +105,16 @@ pub fn convex_cells(region: &Region, agents: &[DiskAgent], kind: DiskPartitionKi
 fn window(region: &Region) -> CurvedPolygon {
     let (min, max) = region.bounds();
     let pad = 0.01 * region.extent();
-    CurvedPolygon::rectangle(Coord { x: min.x - pad, y: min.y - pad }, Coord { x: max.x + pad, y: max.y + pad })
+    CurvedPolygon::rectangle(
+        Coord {
+            x: min.x - pad,
+            y: min.y - pad,
+        },
+        Coord {
+            x: max.x + pad,
+            y: max.y + pad,
+        },
+    )
 }
 
 fn cell_of(
@@ -134,5 +163,8 @@ fn cell_of(
 
 /// The largest distance from `p` to the (convex) polygon: attained at a vertex.
 fn max_distance(poly: &CurvedPolygon, p: Coord<f64>) -> f64 {
-    poly.points.iter().map(|v| (*v - p).x.hypot((*v - p).y)).fold(0.0, f64::max)
+    poly.points
+        .iter()
+        .map(|v| (*v - p).x.hypot((*v - p).y))
+        .fold(0.0, f64::max)
 }

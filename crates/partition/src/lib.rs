@@ -18,4 +18,6 @@ pub mod quality;
 pub use quality::{QualityPartition, Tie, quality_partition};
 
 pub mod evaluate;
-pub use evaluate::{AgentReport, Evaluation, PartitionError, PtzAgent, SENSING_CURVE, evaluate_disk, evaluate_ptz};
+pub use evaluate::{
+    AgentReport, Evaluation, PartitionError, PtzAgent, SENSING_CURVE, evaluate_disk, evaluate_ptz,
+};

@@ -57,8 +57,11 @@ pub fn quality_partition(
     );
     let overlapping = |i: usize| -> Vec<usize> {
         let Some(b) = boxes[i] else { return vec![] };
-        let mut v: Vec<usize> =
-            tree.locate_in_envelope_intersecting(b).map(|e| e.data).filter(|&j| j != i).collect();
+        let mut v: Vec<usize> = tree
+            .locate_in_envelope_intersecting(b)
+            .map(|e| e.data)
+            .filter(|&j| j != i)
+            .collect();
         v.sort_unstable();
         v
     };
@@ -66,7 +69,13 @@ pub fn quality_partition(
     let in_region: Vec<MultiPolygon<f64>> = footprints
         .iter()
         .zip(&boxes)
-        .map(|(p, b)| if b.is_some() { region.intersect(p) } else { MultiPolygon::new(vec![]) })
+        .map(|(p, b)| {
+            if b.is_some() {
+                region.intersect(p)
+            } else {
+                MultiPolygon::new(vec![])
+            }
+        })
         .collect();
 
     let cells = (0..n)
@@ -74,7 +83,10 @@ pub fn quality_partition(
             if in_region[i].0.is_empty() {
                 return MultiPolygon::new(vec![]);
             }
-            let blockers = neighbours[i].iter().filter(|&&j| class[j] <= class[i]).map(|&j| &footprints[j]);
+            let blockers = neighbours[i]
+                .iter()
+                .filter(|&&j| class[j] <= class[i])
+                .map(|&j| &footprints[j]);
             difference(&in_region[i], &union_all(blockers))
         })
         .collect();
@@ -85,26 +97,38 @@ pub fn quality_partition(
             let mut pairs = Vec::new();
             for (k, &i) in group.iter().enumerate() {
                 for &j in &group[k + 1..] {
-                    let both = intersection(&in_region[i], &MultiPolygon::new(vec![footprints[j].clone()]));
+                    let both = intersection(
+                        &in_region[i],
+                        &MultiPolygon::new(vec![footprints[j].clone()]),
+                    );
                     pairs.extend(both.0);
                 }
             }
             let c = class[group[0]];
             let higher: Vec<usize> = {
-                let mut h: Vec<usize> =
-                    group.iter().flat_map(|&i| neighbours[i].iter().copied()).filter(|&j| class[j] < c).collect();
+                let mut h: Vec<usize> = group
+                    .iter()
+                    .flat_map(|&i| neighbours[i].iter().copied())
+                    .filter(|&j| class[j] < c)
+                    .collect();
                 h.sort_unstable();
                 h.dedup();
                 h
             };
             let covered = union_all(pairs.iter());
-            let tie_region = difference(&covered, &union_all(higher.iter().map(|&j| &footprints[j])));
+            let tie_region =
+                difference(&covered, &union_all(higher.iter().map(|&j| &footprints[j])));
             if tie_region.0.is_empty() {
                 return None;
             }
             let quality = group.iter().map(|&i| qualities[i]).fold(f64::MIN, f64::max);
             let measure = density.integrate(&tie_region);
-            Some(Tie { agents: group, quality, measure, region: tie_region })
+            Some(Tie {
+                agents: group,
+                quality,
+                measure,
+                region: tie_region,
+            })
         })
         .collect();
 
@@ -115,7 +139,13 @@ pub fn quality_partition(
 /// quality exceeds `tol`. Non-finite qualities go to the last class.
 pub fn quality_classes(qualities: &[f64], tol: f64) -> Vec<usize> {
     let mut order: Vec<usize> = (0..qualities.len()).collect();
-    let key = |i: usize| if qualities[i].is_finite() { qualities[i] } else { f64::NEG_INFINITY };
+    let key = |i: usize| {
+        if qualities[i].is_finite() {
+            qualities[i]
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
     order.sort_by(|&a, &b| key(b).total_cmp(&key(a)).then(a.cmp(&b)));
     let mut class = vec![0; qualities.len()];
     let mut current = 0;
@@ -129,7 +159,11 @@ pub fn quality_classes(qualities: &[f64], tol: f64) -> Vec<usize> {
 }
 
 /// Connected groups (two or more agents) of the same class whose footprints overlap.
-fn tie_groups(class: &[usize], neighbours: &[Vec<usize>], footprints: &[Polygon<f64>]) -> Vec<Vec<usize>> {
+fn tie_groups(
+    class: &[usize],
+    neighbours: &[Vec<usize>],
+    footprints: &[Polygon<f64>],
+) -> Vec<Vec<usize>> {
     let n = class.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], mut i: usize) -> usize {

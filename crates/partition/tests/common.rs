@@ -8,13 +8,26 @@ pub fn c(x: f64, y: f64) -> Coord<f64> {
 }
 
 pub fn square(side: f64) -> Region {
-    Region::new(vec![c(0.0, 0.0), c(side, 0.0), c(side, side), c(0.0, side)], vec![]).unwrap()
+    Region::new(
+        vec![c(0.0, 0.0), c(side, 0.0), c(side, side), c(0.0, side)],
+        vec![],
+    )
+    .unwrap()
 }
 
 /// The concave region of the paper's case 3.
 pub fn concave() -> Region {
     Region::new(
-        vec![c(0.0, 0.0), c(0.0, 5.0), c(5.0, 5.0), c(5.0, 3.5), c(2.5, 3.5), c(2.5, 1.5), c(5.0, 1.5), c(5.0, 0.0)],
+        vec![
+            c(0.0, 0.0),
+            c(0.0, 5.0),
+            c(5.0, 5.0),
+            c(5.0, 3.5),
+            c(2.5, 3.5),
+            c(2.5, 1.5),
+            c(5.0, 1.5),
+            c(5.0, 0.0),
+        ],
         vec![],
     )
     .unwrap()
@@ -54,17 +67,21 @@ use proptest::prelude::*;
 /// Random regions in `[0, 10]²`: convex polygons (points on a circle at sorted angles) and
 /// star-shaped, generally non-convex ones (random radii at sorted angles).
 pub fn random_region() -> impl Strategy<Value = Region> {
-    (proptest::bool::ANY, proptest::collection::vec((0.0..1.0f64, 0.35..1.0f64), 3..10)).prop_map(|(convex, spokes)| {
-        let n = spokes.len();
-        let pts: Vec<Coord<f64>> = spokes
-            .iter()
-            .enumerate()
-            .map(|(k, &(jitter, r))| {
-                let angle = std::f64::consts::TAU * (k as f64 + 0.8 * jitter) / n as f64;
-                let radius = if convex { 5.0 } else { 5.0 * r };
-                c(5.0 + radius * angle.cos(), 5.0 + radius * angle.sin())
-            })
-            .collect();
-        Region::new(pts, vec![]).unwrap()
-    })
+    (
+        proptest::bool::ANY,
+        proptest::collection::vec((0.0..1.0f64, 0.35..1.0f64), 3..10),
+    )
+        .prop_map(|(convex, spokes)| {
+            let n = spokes.len();
+            let pts: Vec<Coord<f64>> = spokes
+                .iter()
+                .enumerate()
+                .map(|(k, &(jitter, r))| {
+                    let angle = std::f64::consts::TAU * (k as f64 + 0.8 * jitter) / n as f64;
+                    let radius = if convex { 5.0 } else { 5.0 * r };
+                    c(5.0 + radius * angle.cos(), 5.0 + radius * angle.sin())
+                })
+                .collect();
+            Region::new(pts, vec![]).unwrap()
+        })
 }

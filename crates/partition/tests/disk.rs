@@ -9,14 +9,25 @@ use proptest::prelude::*;
 use crate::common::{c, random_region, square};
 
 fn agent(x: f64, y: f64, rs: f64, ru: f64) -> DiskAgent {
-    DiskAgent { q: c(x, y), radius_m: rs, uncertainty_m: ru }
+    DiskAgent {
+        q: c(x, y),
+        radius_m: rs,
+        uncertainty_m: ru,
+    }
 }
 
 fn table1() -> Vec<DiskAgent> {
-    [(0.3, 0.3, 0.45, 0.1), (0.4, 0.8, 0.37, 0.12), (0.7, 0.4, 0.49, 0.09), (0.8, 0.7, 0.35, 0.05), (0.6, 1.3, 0.34, 0.06), (1.1, 1.2, 0.7, 0.15)]
-        .iter()
-        .map(|&(x, y, rs, ru)| agent(x, y, rs, ru))
-        .collect()
+    [
+        (0.3, 0.3, 0.45, 0.1),
+        (0.4, 0.8, 0.37, 0.12),
+        (0.7, 0.4, 0.49, 0.09),
+        (0.8, 0.7, 0.35, 0.05),
+        (0.6, 1.3, 0.34, 0.06),
+        (1.1, 1.2, 0.7, 0.15),
+    ]
+    .iter()
+    .map(|&(x, y, rs, ru)| agent(x, y, rs, ru))
+    .collect()
 }
 
 /// `∫_{-L}^{L} (L − α sqrt(1 + y²/β²)) dy`: the area of the GV cell of the left agent of a pair on
@@ -37,18 +48,36 @@ fn gv_cell_of_a_pair_matches_its_closed_form_in_any_frame() {
         let (s, co) = angle.sin_cos();
         let t = c(3.0, -2.0);
         let rot = |p: Coord<f64>| c(t.x + co * p.x - s * p.y, t.y + s * p.x + co * p.y);
-        let region = Region::new(vec![rot(c(-l, -l)), rot(c(l, -l)), rot(c(l, l)), rot(c(-l, l))], vec![]).unwrap();
+        let region = Region::new(
+            vec![rot(c(-l, -l)), rot(c(l, -l)), rot(c(l, l)), rot(c(-l, l))],
+            vec![],
+        )
+        .unwrap();
         let agents = [
-            DiskAgent { q: rot(c(-cc, 0.0)), radius_m: 1.0, uncertainty_m: 0.1 },
-            DiskAgent { q: rot(c(cc, 0.0)), radius_m: 1.0, uncertainty_m: 0.5 },
+            DiskAgent {
+                q: rot(c(-cc, 0.0)),
+                radius_m: 1.0,
+                uncertainty_m: 0.1,
+            },
+            DiskAgent {
+                q: rot(c(cc, 0.0)),
+                radius_m: 1.0,
+                uncertainty_m: 0.5,
+            },
         ];
         let tol = Tolerance::for_extent(region.extent());
         let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
         let area = multi_area(&cells.cells[0]);
-        assert!((area - exact).abs() < 1e-4 * exact, "angle {angle}: {area} vs {exact}");
+        assert!(
+            (area - exact).abs() < 1e-4 * exact,
+            "angle {angle}: {area} vs {exact}"
+        );
         // The other cell is the mirror image.
         let other = multi_area(&cells.cells[1]);
-        assert!((other - exact).abs() < 1e-4 * exact, "angle {angle}: {other} vs {exact}");
+        assert!(
+            (other - exact).abs() < 1e-4 * exact,
+            "angle {angle}: {other} vs {exact}"
+        );
     }
 }
 
@@ -57,10 +86,21 @@ fn overlapping_uncertainty_gives_empty_cells() {
     let region = square(6.0);
     let tol = Tolerance::for_extent(region.extent());
     // 0.1 apart with radii 0.1: the disks overlap (the paper's second start of case 4).
-    let agents = [agent(5.0, 4.0, 0.45, 0.1), agent(5.1, 4.0, 0.37, 0.1), agent(5.2, 4.0, 0.49, 0.1)];
+    let agents = [
+        agent(5.0, 4.0, 0.45, 0.1),
+        agent(5.1, 4.0, 0.37, 0.1),
+        agent(5.2, 4.0, 0.49, 0.1),
+    ];
     let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
     assert!(cells.cells.iter().all(|c| c.0.is_empty()));
-    let e = evaluate_disk(&region, &Density::Uniform, &agents, DiskPartitionKind::Gv, &tol).unwrap();
+    let e = evaluate_disk(
+        &region,
+        &Density::Uniform,
+        &agents,
+        DiskPartitionKind::Gv,
+        &tol,
+    )
+    .unwrap();
     assert_eq!(e.h, 0.0);
     assert!((e.neutral_measure - 36.0).abs() < 1e-12);
     // Tangent disks (exactly r_i + r_j apart) also give empty cells.
@@ -73,7 +113,11 @@ fn overlapping_uncertainty_gives_empty_cells() {
 fn coincident_agents_without_uncertainty_keep_one_cell() {
     let region = square(6.0);
     let tol = Tolerance::for_extent(region.extent());
-    let agents = [agent(2.0, 2.0, 0.5, 0.0), agent(2.0, 2.0, 0.5, 0.0), agent(4.0, 4.0, 0.5, 0.0)];
+    let agents = [
+        agent(2.0, 2.0, 0.5, 0.0),
+        agent(2.0, 2.0, 0.5, 0.0),
+        agent(4.0, 4.0, 0.5, 0.0),
+    ];
     let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
     assert!((multi_area(&cells.cells[0]) - 18.0).abs() < 1e-9);
     assert!(cells.cells[1].0.is_empty());
@@ -84,7 +128,9 @@ fn coincident_agents_without_uncertainty_keep_one_cell() {
 fn collinear_agents_get_strips() {
     let region = square(6.0);
     let tol = Tolerance::for_extent(region.extent());
-    let agents: Vec<DiskAgent> = (0..5).map(|k| agent(0.5 + k as f64, 3.0, 0.3, 0.0)).collect();
+    let agents: Vec<DiskAgent> = (0..5)
+        .map(|k| agent(0.5 + k as f64, 3.0, 0.3, 0.0))
+        .collect();
     let cells = gv_cells(&region, &agents, DiskPartitionKind::Voronoi, &tol);
     let areas: Vec<f64> = cells.cells.iter().map(multi_area).collect();
     let expected = [6.0, 6.0, 6.0, 6.0, 12.0];
@@ -97,11 +143,23 @@ fn collinear_agents_get_strips() {
 fn a_far_agent_with_a_large_radius_bounds_the_cell() {
     // NOTES.md section 3: agents on a line at x = 0 (r 0.1), 2 (r 0.1), 3 (r 1.5). The agent at 3
     // is not a Delaunay neighbour of the one at 0, yet it gives the tighter bound x ≤ 0.7.
-    let region = Region::new(vec![c(-5.0, -5.0), c(5.0, -5.0), c(5.0, 5.0), c(-5.0, 5.0)], vec![]).unwrap();
+    let region = Region::new(
+        vec![c(-5.0, -5.0), c(5.0, -5.0), c(5.0, 5.0), c(-5.0, 5.0)],
+        vec![],
+    )
+    .unwrap();
     let tol = Tolerance::for_extent(region.extent());
-    let agents = [agent(0.0, 0.0, 1.0, 0.1), agent(2.0, 0.0, 1.0, 0.1), agent(3.0, 0.0, 1.0, 1.5)];
+    let agents = [
+        agent(0.0, 0.0, 1.0, 0.1),
+        agent(2.0, 0.0, 1.0, 0.1),
+        agent(3.0, 0.0, 1.0, 1.5),
+    ];
     let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
-    let max_x = cells.convex[0].points.iter().map(|p| p.x).fold(f64::MIN, f64::max);
+    let max_x = cells.convex[0]
+        .points
+        .iter()
+        .map(|p| p.x)
+        .fold(f64::MIN, f64::max);
     assert!((max_x - 0.7).abs() < 1e-9, "{max_x}");
 }
 
@@ -109,17 +167,38 @@ fn a_far_agent_with_a_large_radius_bounds_the_cell() {
 fn table1_cells_cover_less_than_voronoi_and_voronoi_tiles() {
     let region = square(6.0);
     let tol = Tolerance::for_extent(region.extent());
-    let gv = evaluate_disk(&region, &Density::Uniform, &table1(), DiskPartitionKind::Gv, &tol).unwrap();
-    let vor = evaluate_disk(&region, &Density::Uniform, &table1(), DiskPartitionKind::Voronoi, &tol).unwrap();
+    let gv = evaluate_disk(
+        &region,
+        &Density::Uniform,
+        &table1(),
+        DiskPartitionKind::Gv,
+        &tol,
+    )
+    .unwrap();
+    let vor = evaluate_disk(
+        &region,
+        &Density::Uniform,
+        &table1(),
+        DiskPartitionKind::Voronoi,
+        &tol,
+    )
+    .unwrap();
     let tiled: f64 = vor.agents.iter().map(|a| a.cell_measure).sum();
     assert!((tiled - 36.0).abs() < 1e-9, "{tiled}");
     assert!(vor.neutral_measure < 1e-9);
-    assert!(gv.neutral_measure > 1.0, "the GV cells leave a neutral zone");
+    assert!(
+        gv.neutral_measure > 1.0,
+        "the GV cells leave a neutral zone"
+    );
     for (g, v) in gv.agents.iter().zip(&vor.agents) {
         assert!(g.cell_measure < v.cell_measure);
     }
     // Agent 6 (r^s 0.7, r^u 0.15) has a guaranteed disk of radius 0.55 that its cell clips.
-    assert!(gv.quality_ratio > 0.0 && gv.quality_ratio < 1.0, "{}", gv.quality_ratio);
+    assert!(
+        gv.quality_ratio > 0.0 && gv.quality_ratio < 1.0,
+        "{}",
+        gv.quality_ratio
+    );
 }
 
 #[test]
@@ -127,7 +206,14 @@ fn isolated_agent_has_quality_ratio_one() {
     let region = square(6.0);
     let tol = Tolerance::for_extent(region.extent());
     let agents = [agent(1.5, 1.5, 0.5, 0.1), agent(4.5, 4.5, 0.5, 0.1)];
-    let e = evaluate_disk(&region, &Density::Uniform, &agents, DiskPartitionKind::Gv, &tol).unwrap();
+    let e = evaluate_disk(
+        &region,
+        &Density::Uniform,
+        &agents,
+        DiskPartitionKind::Gv,
+        &tol,
+    )
+    .unwrap();
     assert!((e.quality_ratio - 1.0).abs() < 1e-12, "{}", e.quality_ratio);
     let disk = std::f64::consts::PI * 0.4 * 0.4;
     assert!((e.h - 2.0 * disk).abs() < 1e-4 * disk);
@@ -148,12 +234,17 @@ fn contains(mp: &MultiPolygon<f64>, p: Coord<f64>) -> bool {
 }
 
 fn swarm() -> impl Strategy<Value = (Region, Vec<DiskAgent>)> {
-    (random_region(), proptest::collection::vec((0.0..10.0f64, 0.0..10.0f64, 0.0..0.3f64), 2..9)).prop_map(
-        |(region, pts)| {
-            let agents = pts.into_iter().map(|(x, y, r)| agent(x, y, 1.0, r)).collect();
-            (region, agents)
-        },
+    (
+        random_region(),
+        proptest::collection::vec((0.0..10.0f64, 0.0..10.0f64, 0.0..0.3f64), 2..9),
     )
+        .prop_map(|(region, pts)| {
+            let agents = pts
+                .into_iter()
+                .map(|(x, y, r)| agent(x, y, 1.0, r))
+                .collect();
+            (region, agents)
+        })
 }
 
 proptest! {

@@ -1,6 +1,6 @@
 //! Integration tests of the partitions: closed forms, invariants, Monte Carlo checks.
 
-#![allow(missing_docs, unreachable_pub)]
+#![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod common;
 mod disk;

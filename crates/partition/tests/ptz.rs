@@ -1,22 +1,37 @@
 //! The PTZ quality partition.
 
 use gvcover_geometry::boolean::{contains_point, intersection, multi_area};
-use gvcover_geometry::{Coord, Density, Gaussian, Region, Tolerance};
+use gvcover_geometry::{Coord, Density, Gaussian, Tolerance};
 use gvcover_partition::{PtzAgent, evaluate_ptz};
-use gvcover_geometry::ConvexRegion;
 use gvcover_sensing::{PtzCamera, PtzPose, Uncertainty, guaranteed_footprint, quality};
 use proptest::prelude::*;
 
 use crate::common::{SplitMix, c, concave, paper_camera, random_region, square};
 
 fn table2() -> Vec<PtzAgent> {
-    [(0.6, 1.0), (0.5, 1.0), (1.0, 1.0), (1.5, 1.0), (2.0, 1.0), (2.5, 1.0)]
-        .iter()
-        .map(|&(x, y)| PtzAgent {
-            pose: PtzPose { q: c(x, y), z_m: 0.5, pan_rad: 0.0, tilt_rad: 0.0, half_fov_rad: 20f64.to_radians() },
-            uncertainty: Uncertainty { horizontal_m: 0.05, vertical_m: 0.05 },
-        })
-        .collect()
+    [
+        (0.6, 1.0),
+        (0.5, 1.0),
+        (1.0, 1.0),
+        (1.5, 1.0),
+        (2.0, 1.0),
+        (2.5, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y)| PtzAgent {
+        pose: PtzPose {
+            q: c(x, y),
+            z_m: 0.5,
+            pan_rad: 0.0,
+            tilt_rad: 0.0,
+            half_fov_rad: 20f64.to_radians(),
+        },
+        uncertainty: Uncertainty {
+            horizontal_m: 0.05,
+            vertical_m: 0.05,
+        },
+    })
+    .collect()
 }
 
 #[test]
@@ -39,7 +54,12 @@ fn paper_start_has_one_tie_between_the_two_overlapping_agents() {
     let d = 0.1;
     let lens = 2.0 * r * r * (d / (2.0 * r)).acos() - 0.5 * d * (4.0 * r * r - d * d).sqrt();
     let union = 6.0 * disk - lens;
-    assert!((e.coverage * 36.0 - union).abs() < 1e-4 * union, "{} vs {}", e.coverage * 36.0, union);
+    assert!(
+        (e.coverage * 36.0 - union).abs() < 1e-4 * union,
+        "{} vs {}",
+        e.coverage * 36.0,
+        union
+    );
     assert!((e.ties[0].measure - lens).abs() < 1e-3 * lens);
 }
 
@@ -82,8 +102,14 @@ fn concave_region_clips_cells() {
     agents[4].pose.z_m = 2.0;
     let e = evaluate_ptz(&region, &Density::Uniform, &paper_camera(), &agents, &tol).unwrap();
     let g = polygon_area(&e.agents[4].guaranteed_footprint);
-    assert!(e.agents[4].cell_measure < 0.7 * g, "{} of {}", e.agents[4].cell_measure, g);
-    let cells: f64 = e.agents.iter().map(|a| a.cell_measure).sum::<f64>() + e.ties.iter().map(|t| t.measure).sum::<f64>();
+    assert!(
+        e.agents[4].cell_measure < 0.7 * g,
+        "{} of {}",
+        e.agents[4].cell_measure,
+        g
+    );
+    let cells: f64 = e.agents.iter().map(|a| a.cell_measure).sum::<f64>()
+        + e.ties.iter().map(|t| t.measure).sum::<f64>();
     assert!((cells + e.neutral_measure - region.area()).abs() < 1e-7 * region.area());
 }
 
@@ -114,8 +140,17 @@ fn swarm() -> impl Strategy<Value = Vec<PtzAgent>> {
     .prop_map(|v| {
         v.into_iter()
             .map(|(x, y, z, pan, tilt, fov, rq, rz)| PtzAgent {
-                pose: PtzPose { q: c(x, y), z_m: z, pan_rad: pan, tilt_rad: tilt, half_fov_rad: fov },
-                uncertainty: Uncertainty { horizontal_m: rq, vertical_m: rz },
+                pose: PtzPose {
+                    q: c(x, y),
+                    z_m: z,
+                    pan_rad: pan,
+                    tilt_rad: tilt,
+                    half_fov_rad: fov,
+                },
+                uncertainty: Uncertainty {
+                    horizontal_m: rq,
+                    vertical_m: rz,
+                },
             })
             .collect()
     })
@@ -124,10 +159,17 @@ fn swarm() -> impl Strategy<Value = Vec<PtzAgent>> {
 fn density() -> impl Strategy<Value = Density> {
     prop_oneof![
         Just(Density::Uniform),
-        (2.0..8.0f64, 2.0..8.0f64, 0.5..4.0f64, -0.5..0.5f64, 0.5..4.0f64).prop_map(|(mx, my, a, rho, b)| {
-            let off = rho * (a * b).sqrt();
-            Density::Gaussian(Gaussian::new(c(mx, my), [[a, off], [off, b]]).unwrap())
-        }),
+        (
+            2.0..8.0f64,
+            2.0..8.0f64,
+            0.5..4.0f64,
+            -0.5..0.5f64,
+            0.5..4.0f64
+        )
+            .prop_map(|(mx, my, a, rho, b)| {
+                let off = rho * (a * b).sqrt();
+                Density::Gaussian(Gaussian::new(c(mx, my), [[a, off], [off, b]]).unwrap())
+            }),
     ]
 }
 

@@ -1,1 +1,26 @@
-//! Scenario files and evaluation (stub).
+//! The outside world of gvcover: scenario files, evaluation, reports, and the `gvcover` command.
+//!
+//! A scenario is a TOML file (format version 1) naming a region, a density, a sensor model, the
+//! agents and, for simulations, the control settings. [`Scenario::load`] validates it into a typed
+//! [`Scenario`], reporting every problem with its field path, line and column ([`ScenarioError`]);
+//! [`evaluate`] runs the partition of `gvcover-partition` on it; [`Report`] turns the result into
+//! the JSON object or the table that `gvcover eval` prints.
+//!
+//! This is the only library of the workspace that reads files or knows about the terminal; it
+//! holds no geometry or sensing model of its own.
+
+// Scenario files.
+pub mod scenario;
+pub use scenario::{MAX_AGENTS, MAX_LENGTH_M, Scenario, Swarm};
+pub mod control;
+pub use control::{ControlLaw, ControlSpec, Gains, STEP_MULTIPLE_REL_TOL};
+pub mod problem;
+pub use problem::{Problem, ScenarioError};
+mod format;
+mod validate;
+
+// Evaluation and output.
+pub mod evaluate;
+pub use evaluate::{EvaluateError, evaluate};
+pub mod report;
+pub use report::{AgentEntry, Report, ReportError, TieEntry};

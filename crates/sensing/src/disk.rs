@@ -18,12 +18,20 @@ pub struct DiskAgent {
 impl DiskAgent {
     /// Checks for finite, non-negative values.
     pub fn check(&self) -> Result<(), SensingError> {
-        for (field, value) in [("x", self.q.x), ("y", self.q.y), ("sensing radius", self.radius_m), ("uncertainty", self.uncertainty_m)] {
+        for (field, value) in [
+            ("x", self.q.x),
+            ("y", self.q.y),
+            ("sensing radius", self.radius_m),
+            ("uncertainty", self.uncertainty_m),
+        ] {
             if !value.is_finite() {
                 return Err(SensingError::NonFinite { field, value });
             }
         }
-        for (field, value) in [("sensing radius", self.radius_m), ("uncertainty", self.uncertainty_m)] {
+        for (field, value) in [
+            ("sensing radius", self.radius_m),
+            ("uncertainty", self.uncertainty_m),
+        ] {
             if value < 0.0 {
                 return Err(SensingError::NegativeLength { field, value });
             }
@@ -40,7 +48,10 @@ impl DiskAgent {
 }
 
 /// The flattened guaranteed sensing disk (edges tagged `CurveId(0)`), empty when `r^u ≥ r^s`.
-pub fn disk_guaranteed_footprint(agent: &DiskAgent, tol: &Tolerance) -> Result<CurvedPolygon, SensingError> {
+pub fn disk_guaranteed_footprint(
+    agent: &DiskAgent,
+    tol: &Tolerance,
+) -> Result<CurvedPolygon, SensingError> {
     agent.check()?;
     Ok(match agent.guaranteed_disk() {
         Some(e) => CurvedPolygon::from_region(&e, CurveId(0), tol),

@@ -21,7 +21,9 @@ pub enum SensingError {
     },
     /// `|h| + δ ≥ 90°`: the field of view reaches the horizon and the footprint is unbounded.
     /// Remedy: reduce the tilt or the half field of view.
-    #[error("tilt {tilt_deg}° plus half field of view {half_fov_deg}° reaches the horizon (|h| + δ must be below 90°)")]
+    #[error(
+        "tilt {tilt_deg}° plus half field of view {half_fov_deg}° reaches the horizon (|h| + δ must be below 90°)"
+    )]
     BeyondHorizon {
         /// Tilt, degrees.
         tilt_deg: f64,

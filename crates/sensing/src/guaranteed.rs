@@ -5,7 +5,9 @@
 //! extreme footprints. Each is eroded by the horizontal uncertainty disk of radius `r^q`:
 //! `C^gs = (E(z − r^z) ⊖ r^q) ∩ (E(z + r^z) ⊖ r^q)`.
 
-use gvcover_geometry::{ConvexRegion, Coord, CurveId, CurvedPolygon, Ellipse, Tolerance, clip_convex};
+use gvcover_geometry::{
+    ConvexRegion, Coord, CurveId, CurvedPolygon, Ellipse, Tolerance, clip_convex,
+};
 
 use crate::ptz::{PtzCamera, PtzPose, footprint_at};
 use crate::{InnerParallelEllipse, SensingError};
@@ -76,7 +78,10 @@ pub struct GuaranteedFootprint {
 impl GuaranteedFootprint {
     /// The empty guaranteed footprint.
     pub fn empty() -> Self {
-        Self { shapes: None, polygon: CurvedPolygon::empty() }
+        Self {
+            shapes: None,
+            polygon: CurvedPolygon::empty(),
+        }
     }
 
     /// Whether it is empty.
@@ -87,7 +92,9 @@ impl GuaranteedFootprint {
     /// Exact membership (on the curved sets, not the flattened polygon).
     pub fn contains(&self, p: Coord<f64>) -> bool {
         match &self.shapes {
-            Some([lo, hi]) if !self.polygon.is_empty() => lo.region().level(p) <= 0.0 && hi.region().level(p) <= 0.0,
+            Some([lo, hi]) if !self.polygon.is_empty() => {
+                lo.region().level(p) <= 0.0 && hi.region().level(p) <= 0.0
+            }
             _ => false,
         }
     }
@@ -120,7 +127,9 @@ pub fn guaranteed_footprint(
     let lo = footprint_at(pose, z_lo, camera.footprint)?;
     let hi = footprint_at(pose, pose.z_m + rz, camera.footprint)?;
     let erode = |e: Ellipse| match camera.erosion {
-        ErosionMode::Paper => FootprintShape::Ellipse(Ellipse::new(e.center, e.a - rq, e.b - rq, e.angle_rad)),
+        ErosionMode::Paper => {
+            FootprintShape::Ellipse(Ellipse::new(e.center, e.a - rq, e.b - rq, e.angle_rad))
+        }
         ErosionMode::Exact => FootprintShape::Parallel(InnerParallelEllipse::new(e, rq)),
     };
     let shapes = [erode(lo), erode(hi)];
@@ -129,5 +138,8 @@ pub fn guaranteed_footprint(
     }
     let first = CurvedPolygon::from_region(shapes[0].region(), LOW_CURVE, tol);
     let polygon = clip_convex(&first, shapes[1].region(), HIGH_CURVE, tol);
-    Ok(GuaranteedFootprint { shapes: Some(shapes), polygon })
+    Ok(GuaranteedFootprint {
+        shapes: Some(shapes),
+        polygon,
+    })
 }

@@ -15,10 +15,15 @@ pub mod error;
 pub use error::SensingError;
 
 pub mod ptz;
-pub use ptz::{FootprintModel, PtzCamera, PtzLimits, PtzPose, footprint};
+pub use ptz::{FootprintModel, PtzCamera, PtzLimits, PtzPose, check_pose, footprint, footprint_at};
 
 pub mod guaranteed;
-pub use guaranteed::{ErosionMode, FootprintShape, GuaranteedFootprint, Uncertainty, guaranteed_footprint};
+pub use guaranteed::{
+    ErosionMode, FootprintShape, GuaranteedFootprint, Uncertainty, guaranteed_footprint,
+};
+
+pub mod nearest;
+pub use nearest::{NearestPoint, nearest_on_ellipse};
 
 pub mod parallel;
 pub use parallel::InnerParallelEllipse;

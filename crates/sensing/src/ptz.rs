@@ -77,10 +77,17 @@ pub fn footprint(pose: &PtzPose, model: FootprintModel) -> Result<Ellipse, Sensi
 
 /// The footprint of `pose` with its altitude replaced by `z_m` (the footprints over the vertical
 /// uncertainty interval).
-pub fn footprint_at(pose: &PtzPose, z_m: f64, model: FootprintModel) -> Result<Ellipse, SensingError> {
+pub fn footprint_at(
+    pose: &PtzPose,
+    z_m: f64,
+    model: FootprintModel,
+) -> Result<Ellipse, SensingError> {
     check_pose(pose)?;
     if !z_m.is_finite() {
-        return Err(SensingError::NonFinite { field: "altitude", value: z_m });
+        return Err(SensingError::NonFinite {
+            field: "altitude",
+            value: z_m,
+        });
     }
     if z_m <= 0.0 {
         return Err(SensingError::NonPositiveAltitude { z_m });
@@ -94,7 +101,10 @@ pub fn footprint_at(pose: &PtzPose, z_m: f64, model: FootprintModel) -> Result<E
     };
     let offset = 0.5 * z_m * (tp + tm);
     let (s, c) = pose.pan_rad.sin_cos();
-    let center = Coord { x: pose.q.x + offset * c, y: pose.q.y + offset * s };
+    let center = Coord {
+        x: pose.q.x + offset * c,
+        y: pose.q.y + offset * s,
+    };
     Ok(Ellipse::new(center, a, b, pose.pan_rad))
 }
 
@@ -117,7 +127,9 @@ pub fn check_pose(pose: &PtzPose) -> Result<(), SensingError> {
     }
     let d = pose.half_fov_rad;
     if !(d > 0.0 && d < std::f64::consts::FRAC_PI_2) {
-        return Err(SensingError::HalfFovOutOfRange { half_fov_deg: d.to_degrees() });
+        return Err(SensingError::HalfFovOutOfRange {
+            half_fov_deg: d.to_degrees(),
+        });
     }
     if pose.tilt_rad.abs() + d >= std::f64::consts::FRAC_PI_2 {
         return Err(SensingError::BeyondHorizon {

@@ -22,9 +22,17 @@ fn p_and_dp(x: f64, lo: f64, hi: f64) -> (f64, f64) {
 /// assert!((quality(&limits, &best, &Uncertainty::default()) - 1.0).abs() < 1e-12);
 /// ```
 pub fn quality(limits: &PtzLimits, pose: &PtzPose, uncertainty: &Uncertainty) -> f64 {
-    let (pz, _) = p_and_dp(pose.z_m + uncertainty.vertical_m, limits.z_min_m, limits.z_max_m);
+    let (pz, _) = p_and_dp(
+        pose.z_m + uncertainty.vertical_m,
+        limits.z_min_m,
+        limits.z_max_m,
+    );
     let (ph, _) = p_and_dp(pose.tilt_rad.abs(), 0.0, limits.tilt_max_rad);
-    let (pd, _) = p_and_dp(pose.half_fov_rad, limits.half_fov_min_rad, limits.half_fov_max_rad);
+    let (pd, _) = p_and_dp(
+        pose.half_fov_rad,
+        limits.half_fov_min_rad,
+        limits.half_fov_max_rad,
+    );
     (pz + ph + pd) / 3.0
 }
 
@@ -40,9 +48,25 @@ pub struct QualityGradient {
 }
 
 /// The gradient of [`quality`].
-pub fn quality_gradient(limits: &PtzLimits, pose: &PtzPose, uncertainty: &Uncertainty) -> QualityGradient {
-    let (_, dz) = p_and_dp(pose.z_m + uncertainty.vertical_m, limits.z_min_m, limits.z_max_m);
+pub fn quality_gradient(
+    limits: &PtzLimits,
+    pose: &PtzPose,
+    uncertainty: &Uncertainty,
+) -> QualityGradient {
+    let (_, dz) = p_and_dp(
+        pose.z_m + uncertainty.vertical_m,
+        limits.z_min_m,
+        limits.z_max_m,
+    );
     let (_, dh) = p_and_dp(pose.tilt_rad.abs(), 0.0, limits.tilt_max_rad);
-    let (_, dd) = p_and_dp(pose.half_fov_rad, limits.half_fov_min_rad, limits.half_fov_max_rad);
-    QualityGradient { dz: dz / 3.0, dtilt: dh * pose.tilt_rad.signum() / 3.0, dfov: dd / 3.0 }
+    let (_, dd) = p_and_dp(
+        pose.half_fov_rad,
+        limits.half_fov_min_rad,
+        limits.half_fov_max_rad,
+    );
+    QualityGradient {
+        dz: dz / 3.0,
+        dtilt: dh * pose.tilt_rad.signum() / 3.0,
+        dfov: dd / 3.0,
+    }
 }

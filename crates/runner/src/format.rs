@@ -1,0 +1,150 @@
+//! The scenario file format, version 1, exactly as written in the file.
+//!
+//! These types mirror the TOML tables one to one. Every field is optional here, even the required
+//! ones, so that a missing field is reported by validation together with every other problem of
+//! the file instead of stopping the deserializer at the first one; and every value carries its
+//! byte span, so that validation can say where a bad value is. Unknown fields are rejected.
+//! Validation into the typed [`Scenario`](crate::Scenario) lives in `validate.rs`.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A number with its location in the file.
+pub(crate) type Num = Spanned<f64>;
+
+/// A list of numbers (a point, a range) with its location.
+pub(crate) type NumList = Spanned<Vec<Num>>;
+
+/// The whole file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawScenario {
+    pub(crate) name: Option<Spanned<String>>,
+    pub(crate) description: Option<Spanned<String>>,
+    pub(crate) region: Option<Spanned<RawRegion>>,
+    pub(crate) density: Option<Spanned<RawDensity>>,
+    pub(crate) sensor: Option<Spanned<RawSensor>>,
+    pub(crate) uncertainty: Option<Spanned<RawUncertainty>>,
+    pub(crate) partition: Option<Spanned<RawPartition>>,
+    pub(crate) agents: Option<Spanned<Vec<Spanned<RawAgent>>>>,
+    pub(crate) control: Option<Spanned<RawControl>>,
+}
+
+/// `[region]`: rings of `[x, y]` vertices in metres.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRegion {
+    pub(crate) outer: Option<Spanned<Vec<NumList>>>,
+    pub(crate) holes: Option<Spanned<Vec<Spanned<Vec<NumList>>>>>,
+}
+
+/// `density.kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum DensityKind {
+    Uniform,
+    Gaussian,
+}
+
+/// `[density]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawDensity {
+    pub(crate) kind: Option<Spanned<DensityKind>>,
+    pub(crate) mean: Option<NumList>,
+    pub(crate) covariance: Option<Spanned<Vec<NumList>>>,
+}
+
+/// `sensor.kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum SensorKind {
+    Ptz,
+    Disk,
+}
+
+/// `sensor.footprint` and `sensor.erosion`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum ModelChoice {
+    Paper,
+    Exact,
+}
+
+/// `[sensor]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawSensor {
+    pub(crate) kind: Option<Spanned<SensorKind>>,
+    pub(crate) altitude_range: Option<NumList>,
+    pub(crate) tilt_max_deg: Option<Num>,
+    pub(crate) half_fov_range_deg: Option<NumList>,
+    pub(crate) footprint: Option<Spanned<ModelChoice>>,
+    pub(crate) erosion: Option<Spanned<ModelChoice>>,
+}
+
+/// `[uncertainty]`, and an agent's `uncertainty = { … }` override.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawUncertainty {
+    pub(crate) horizontal: Option<Num>,
+    pub(crate) vertical: Option<Num>,
+}
+
+/// `partition.kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum PartitionKind {
+    Quality,
+    Gv,
+    Voronoi,
+}
+
+/// `[partition]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawPartition {
+    pub(crate) kind: Option<Spanned<PartitionKind>>,
+}
+
+/// One `[[agents]]` entry.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawAgent {
+    pub(crate) position: Option<NumList>,
+    pub(crate) pan_deg: Option<Num>,
+    pub(crate) tilt_deg: Option<Num>,
+    pub(crate) half_fov_deg: Option<Num>,
+    pub(crate) radius: Option<Num>,
+    pub(crate) uncertainty: Option<Spanned<RawUncertainty>>,
+}
+
+/// `control.law`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum LawKind {
+    Gradient,
+    Centroid,
+}
+
+/// `[control]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawControl {
+    pub(crate) law: Option<Spanned<LawKind>>,
+    pub(crate) dt: Option<Num>,
+    pub(crate) duration: Option<Num>,
+    pub(crate) monotone: Option<Spanned<bool>>,
+    pub(crate) gains: Option<Spanned<RawGains>>,
+}
+
+/// `[control.gains]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawGains {
+    pub(crate) xy: Option<Num>,
+    pub(crate) z: Option<Num>,
+    pub(crate) pan: Option<Num>,
+    pub(crate) tilt: Option<Num>,
+    pub(crate) zoom: Option<Num>,
+}

@@ -1,0 +1,178 @@
+//! A validated scenario: region, density, sensors and agents, and the optional control settings.
+//!
+//! [`Scenario::load`] reads a TOML file (format version 1, described in the project README) and
+//! checks everything a user can get wrong, reporting every problem at once with the field path
+//! and line and column ([`ScenarioError`]). A [`Scenario`] that exists is valid: its region is a
+//! [`Region`], its density a [`Density`], every agent's state lies within the camera limits and
+//! has a bounded footprint.
+
+use std::path::Path;
+
+use gvcover_geometry::{Density, Region};
+use gvcover_partition::{DiskPartitionKind, PtzAgent};
+use gvcover_sensing::{DiskAgent, PtzCamera};
+use toml::de::DeTable;
+
+use crate::format::RawScenario;
+use crate::problem::Source;
+use crate::{ControlSpec, ScenarioError};
+
+/// The most agents a scenario may have.
+pub const MAX_AGENTS: usize = 100_000;
+
+/// The largest magnitude, in metres, of any coordinate or length in a scenario (vertices,
+/// positions, altitudes, radii, uncertainties). It keeps every derived quantity finite; real
+/// scenarios are many orders of magnitude smaller.
+pub const MAX_LENGTH_M: f64 = 1e6;
+
+/// The agents and their sensor model.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Swarm {
+    /// Pan-tilt-zoom cameras (Section 2.1) with the quality partition (Section 4).
+    Ptz {
+        /// The camera model shared by all agents.
+        camera: PtzCamera,
+        /// The agents, in file order.
+        agents: Vec<PtzAgent>,
+    },
+    /// Disk sensors (Section 3) with GV or Voronoi cells.
+    Disk {
+        /// Which cells the agents get.
+        partition: DiskPartitionKind,
+        /// The agents, in file order.
+        agents: Vec<DiskAgent>,
+    },
+}
+
+impl Swarm {
+    /// The number of agents.
+    pub fn len(&self) -> usize {
+        match self {
+            Swarm::Ptz { agents, .. } => agents.len(),
+            Swarm::Disk { agents, .. } => agents.len(),
+        }
+    }
+
+    /// Whether there are no agents (never, for a swarm from a [`Scenario`]).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The sensor kind as written in scenario files: `ptz` or `disk`.
+    pub fn sensor_name(&self) -> &'static str {
+        match self {
+            Swarm::Ptz { .. } => "ptz",
+            Swarm::Disk { .. } => "disk",
+        }
+    }
+
+    /// The partition kind as written in scenario files: `quality`, `gv` or `voronoi`.
+    pub fn partition_name(&self) -> &'static str {
+        match self {
+            Swarm::Ptz { .. } => "quality",
+            Swarm::Disk {
+                partition: DiskPartitionKind::Gv,
+                ..
+            } => "gv",
+            Swarm::Disk {
+                partition: DiskPartitionKind::Voronoi,
+                ..
+            } => "voronoi",
+        }
+    }
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    pub(crate) name: String,
+    pub(crate) description: Option<String>,
+    pub(crate) region: Region,
+    pub(crate) density: Density,
+    pub(crate) swarm: Swarm,
+    pub(crate) control: Option<ControlSpec>,
+}
+
+impl Scenario {
+    /// Reads and validates the scenario file at `path`.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Validates the scenario in `text`; `file` names it in messages.
+    ///
+    /// ```
+    /// use gvcover_runner::Scenario;
+    /// let text = r#"
+    /// name = "one-disk"
+    /// [region]
+    /// outer = [[0, 0], [2, 0], [2, 2], [0, 2]]
+    /// [sensor]
+    /// kind = "disk"
+    /// [[agents]]
+    /// position = [1, 1]
+    /// radius = 0.5
+    /// "#;
+    /// let s = Scenario::parse(text, "one.toml".as_ref()).unwrap();
+    /// assert_eq!(s.swarm().len(), 1);
+    /// assert_eq!(s.region().area(), 4.0);
+    ///
+    /// let bad = text.replace("radius = 0.5", "radius = -0.5");
+    /// let e = Scenario::parse(&bad, "one.toml".as_ref()).unwrap_err();
+    /// assert_eq!(e.to_string(), "one.toml:9:10: agents[0].radius = -0.5: must not be negative");
+    /// ```
+    pub fn parse(text: &str, file: &Path) -> Result<Self, ScenarioError> {
+        let source = Source::new(text);
+        let invalid = |problems| ScenarioError::Invalid {
+            file: file.to_path_buf(),
+            problems,
+        };
+        let (root, errors) = DeTable::parse_recoverable(text);
+        if !errors.is_empty() {
+            let mut problems: Vec<_> = errors
+                .iter()
+                .map(|e| (e.span(), source.toml_problem(e, None, true)))
+                .collect();
+            problems.sort_by_key(|(span, _)| span.as_ref().map_or(usize::MAX, |s| s.start));
+            return Err(invalid(problems.into_iter().map(|(_, p)| p).collect()));
+        }
+        let raw: RawScenario =
+            serde::Deserialize::deserialize(toml::de::Deserializer::from(root.clone()))
+                .map_err(|e| invalid(vec![source.toml_problem(&e, Some(root.get_ref()), false)]))?;
+        crate::validate::validate(raw, &source).map_err(invalid)
+    }
+
+    /// The scenario's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The optional description.
+    pub fn description(&self) -> Option<&str> {
+        self.description.as_deref()
+    }
+
+    /// The region `Ω`.
+    pub fn region(&self) -> &Region {
+        &self.region
+    }
+
+    /// The importance density `φ`.
+    pub fn density(&self) -> &Density {
+        &self.density
+    }
+
+    /// The agents and their sensors.
+    pub fn swarm(&self) -> &Swarm {
+        &self.swarm
+    }
+
+    /// The control settings, if the file has a `[control]` table.
+    pub fn control(&self) -> Option<&ControlSpec> {
+        self.control.as_ref()
+    }
+}

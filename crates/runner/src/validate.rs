@@ -1,0 +1,1163 @@
+//! From the file's raw tables to a typed [`Scenario`], collecting every problem on the way.
+//!
+//! Each check reports into a [`Checker`] and carries on, so that one run lists all the problems of
+//! a file. A part that has problems yields `None`, and checks that need it are skipped (an agent's
+//! altitude is not compared with an altitude range that is itself invalid).
+
+use std::ops::Range;
+
+use gvcover_geometry::{Coord, Density, Gaussian, Region, RegionError, RingName};
+use gvcover_partition::{DiskPartitionKind, PtzAgent};
+use gvcover_sensing::{
+    DiskAgent, ErosionMode, FootprintModel, PtzCamera, PtzLimits, PtzPose, Uncertainty, check_pose,
+};
+use toml::Spanned;
+
+use crate::control::whole_steps;
+use crate::format::{
+    DensityKind, LawKind, ModelChoice, Num, NumList, PartitionKind, RawAgent, RawControl,
+    RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty, SensorKind,
+};
+use crate::problem::{Problem, Source};
+use crate::scenario::{MAX_AGENTS, MAX_LENGTH_M};
+use crate::{ControlLaw, ControlSpec, Gains, Scenario, Swarm};
+
+/// Validates a parsed file.
+pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario, Vec<Problem>> {
+    let mut c = Checker {
+        source,
+        problems: Vec::new(),
+    };
+
+    let name = match &raw.name {
+        None => {
+            c.report(
+                "name",
+                None,
+                None,
+                "is required: give the scenario a name, e.g. name = \"planning-square\"",
+            );
+            None
+        }
+        Some(n) if n.get_ref().trim().is_empty() => {
+            c.report(
+                "name",
+                Some(n.span()),
+                Some(format!("{:?}", n.get_ref())),
+                "must not be empty",
+            );
+            None
+        }
+        Some(n) => Some(n.get_ref().clone()),
+    };
+    let description = raw.description.as_ref().map(|d| d.get_ref().clone());
+    let region = c.region(raw.region.as_ref());
+    let density = c.density(raw.density.as_ref());
+    let sensor = c.sensor(raw.sensor.as_ref());
+    let kind = sensor.as_ref().map(|s| s.kind());
+    let uncertainty = c.uncertainty(
+        "uncertainty",
+        raw.uncertainty.as_ref(),
+        kind,
+        Uncertainty::default(),
+    );
+    let partition = c.partition(raw.partition.as_ref(), kind);
+    let agents = c.agents(raw.agents.as_ref(), sensor.as_ref(), uncertainty);
+    let control = raw.control.as_ref().and_then(|t| c.control(t, kind));
+
+    let Checker { problems, .. } = c;
+    match (
+        name,
+        region,
+        density,
+        sensor,
+        partition,
+        agents,
+        problems.is_empty(),
+    ) {
+        (
+            Some(name),
+            Some(region),
+            Some(density),
+            Some(sensor),
+            Some(partition),
+            Some(agents),
+            true,
+        ) => {
+            let swarm = match (sensor, agents, partition) {
+                (Sensor::Ptz(camera), Agents::Ptz(agents), _) => Swarm::Ptz { camera, agents },
+                (Sensor::Disk, Agents::Disk(agents), Some(partition)) => {
+                    Swarm::Disk { partition, agents }
+                }
+                _ => return Err(vec![internal(source)]),
+            };
+            Ok(Scenario {
+                name,
+                description,
+                region,
+                density,
+                swarm,
+                control,
+            })
+        }
+        _ if problems.is_empty() => Err(vec![internal(source)]),
+        _ => Err(problems),
+    }
+}
+
+/// Reached only if a check forgot to report why it yields nothing: a bug, but still no panic.
+fn internal(source: &Source<'_>) -> Problem {
+    source.problem(
+        "",
+        None,
+        None,
+        "internal error: the scenario was rejected without a reason (please report this)",
+    )
+}
+
+/// The validated `[sensor]` table.
+enum Sensor {
+    Ptz(PtzCamera),
+    Disk,
+}
+
+impl Sensor {
+    fn kind(&self) -> SensorKind {
+        match self {
+            Sensor::Ptz(_) => SensorKind::Ptz,
+            Sensor::Disk => SensorKind::Disk,
+        }
+    }
+}
+
+enum Agents {
+    Ptz(Vec<PtzAgent>),
+    Disk(Vec<DiskAgent>),
+}
+
+/// Collects problems; every check reports and carries on.
+struct Checker<'s> {
+    source: &'s Source<'s>,
+    problems: Vec<Problem>,
+}
+
+/// A number as TOML writes it (`nan`, `inf`, `-inf`, shortest round-trip form otherwise).
+fn num_text(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A list of numbers, `[1, 2.5]`.
+fn list_text(values: &[Num]) -> String {
+    let parts: Vec<String> = values.iter().map(|v| num_text(*v.get_ref())).collect();
+    format!("[{}]", parts.join(", "))
+}
+
+/// A ring of vertices, shortened after eight vertices.
+fn ring_text(ring: &[NumList]) -> String {
+    const SHOWN: usize = 8;
+    let mut parts: Vec<String> = ring
+        .iter()
+        .take(SHOWN)
+        .map(|v| list_text(v.get_ref()))
+        .collect();
+    if ring.len() > SHOWN {
+        parts.push(format!("… ({} vertices)", ring.len()));
+    }
+    format!("[{}]", parts.join(", "))
+}
+
+/// Formats `[lo, hi]`.
+fn interval(lo: f64, hi: f64) -> String {
+    format!("[{}, {}]", num_text(lo), num_text(hi))
+}
+
+const PTZ_ONLY: &str = "applies only to ptz sensors (sensor.kind = \"ptz\")";
+const DISK_ONLY: &str = "applies only to disk sensors (sensor.kind = \"disk\")";
+
+impl Checker<'_> {
+    fn report(
+        &mut self,
+        path: impl Into<String>,
+        span: Option<Range<usize>>,
+        value: Option<String>,
+        message: impl Into<String>,
+    ) {
+        let p = self.source.problem(path, span, value, message);
+        self.problems.push(p);
+    }
+
+    /// Reports a field that the sensor kind does not use.
+    fn forbid<T>(&mut self, path: &str, field: Option<&Spanned<T>>, why: &str) {
+        if let Some(f) = field {
+            self.report(path, Some(f.span()), None, why);
+        }
+    }
+
+    fn require<'a, T>(
+        &mut self,
+        path: &str,
+        field: Option<&'a Spanned<T>>,
+        at: Option<Range<usize>>,
+        hint: &str,
+    ) -> Option<&'a Spanned<T>> {
+        if field.is_none() {
+            self.report(path, at, None, format!("is required: {hint}"));
+        }
+        field
+    }
+
+    /// A finite number.
+    fn finite(&mut self, path: &str, n: &Num) -> Option<f64> {
+        let v = *n.get_ref();
+        if v.is_finite() {
+            Some(v)
+        } else {
+            self.report(
+                path,
+                Some(n.span()),
+                Some(num_text(v)),
+                "must be a finite number",
+            );
+            None
+        }
+    }
+
+    /// A finite length or coordinate, at most [`MAX_LENGTH_M`] in magnitude.
+    fn length(&mut self, path: &str, n: &Num) -> Option<f64> {
+        let v = self.finite(path, n)?;
+        if v.abs() > MAX_LENGTH_M {
+            self.report(
+                path,
+                Some(n.span()),
+                Some(num_text(v)),
+                format!(
+                    "must be at most {MAX_LENGTH_M:e} m in magnitude (gvcover's limit on lengths)"
+                ),
+            );
+            return None;
+        }
+        Some(v)
+    }
+
+    /// A finite, non-negative length.
+    fn non_negative_length(&mut self, path: &str, n: &Num) -> Option<f64> {
+        let v = self.length(path, n)?;
+        if v < 0.0 {
+            self.report(
+                path,
+                Some(n.span()),
+                Some(num_text(v)),
+                "must not be negative",
+            );
+            return None;
+        }
+        Some(v)
+    }
+
+    /// A list with one of the allowed lengths, each element checked by `element`.
+    fn list(
+        &mut self,
+        path: &str,
+        list: &NumList,
+        lengths: &[usize],
+        shape: &str,
+        mut element: impl FnMut(&mut Self, &str, &Num) -> Option<f64>,
+    ) -> Option<Vec<f64>> {
+        let values = list.get_ref();
+        if !lengths.contains(&values.len()) {
+            self.report(
+                path,
+                Some(list.span()),
+                Some(list_text(values)),
+                format!(
+                    "must have {shape}, got {} value{}",
+                    values.len(),
+                    if values.len() == 1 { "" } else { "s" }
+                ),
+            );
+            return None;
+        }
+        let checked: Vec<Option<f64>> = values
+            .iter()
+            .enumerate()
+            .map(|(k, v)| element(self, &format!("{path}[{k}]"), v))
+            .collect();
+        checked.into_iter().collect()
+    }
+
+    /// `[min, max]` with finite `min < max`.
+    fn range(&mut self, path: &str, list: &NumList) -> Option<(f64, f64)> {
+        let v = self.list(path, list, &[2], "2 values [min, max]", |c, p, n| {
+            c.finite(p, n)
+        })?;
+        let (lo, hi) = (v[0], v[1]);
+        if lo >= hi {
+            self.report(
+                path,
+                Some(list.span()),
+                Some(list_text(list.get_ref())),
+                "the minimum (first value) must be below the maximum (second value)",
+            );
+            return None;
+        }
+        Some((lo, hi))
+    }
+
+    fn region(&mut self, table: Option<&Spanned<RawRegion>>) -> Option<Region> {
+        let Some(table) = table else {
+            self.report(
+                "region",
+                None,
+                None,
+                "is required: a [region] table with outer = [[x, y], …]",
+            );
+            return None;
+        };
+        let raw = table.get_ref();
+        let outer = self.require(
+            "region.outer",
+            raw.outer.as_ref(),
+            Some(table.span()),
+            "the outer ring, [[x, y], …] in metres",
+        )?;
+        let outer_ring = self.ring("region.outer", outer);
+        let mut holes = Vec::new();
+        let mut holes_ok = true;
+        if let Some(hs) = &raw.holes {
+            for (k, h) in hs.get_ref().iter().enumerate() {
+                match self.ring(&format!("region.holes[{k}]"), h) {
+                    Some(r) => holes.push(r),
+                    None => holes_ok = false,
+                }
+            }
+        }
+        let outer_ring = outer_ring?;
+        if !holes_ok {
+            return None;
+        }
+        let ring_at = |name: RingName| -> (String, &Spanned<Vec<NumList>>) {
+            match (name, &raw.holes) {
+                (RingName::Hole(k), Some(hs)) if k < hs.get_ref().len() => {
+                    (format!("region.holes[{k}]"), &hs.get_ref()[k])
+                }
+                _ => ("region.outer".to_string(), outer),
+            }
+        };
+        let problems = Region::problems(&outer_ring, &holes);
+        for e in &problems {
+            let (ring, message) = match e {
+                RegionError::NonFinite { ring, vertex } => {
+                    (*ring, format!("vertex {vertex} is not a finite point"))
+                }
+                RegionError::TooFewVertices { ring, distinct } => (
+                    *ring,
+                    format!("has {distinct} distinct vertices, a ring needs at least 3"),
+                ),
+                RegionError::ZeroArea { ring } => (
+                    *ring,
+                    "encloses zero area (its vertices are collinear)".to_string(),
+                ),
+                RegionError::SelfIntersecting {
+                    ring,
+                    first,
+                    second,
+                } => (
+                    *ring,
+                    format!(
+                        "edges {first} and {second} intersect (edge k runs from vertex k to the next, counting \
+                         distinct consecutive vertices); the ring must not cross or touch itself"
+                    ),
+                ),
+                RegionError::HoleOutside { ring } => (
+                    *ring,
+                    "must lie strictly inside region.outer, without touching it".to_string(),
+                ),
+                RegionError::HolesOverlap { first, second } => {
+                    let (other, _) = ring_at(*second);
+                    (
+                        *first,
+                        format!("overlaps or touches {other}; merge them into one hole"),
+                    )
+                }
+            };
+            let (path, spanned) = ring_at(ring);
+            self.report(
+                path,
+                Some(spanned.span()),
+                Some(ring_text(spanned.get_ref())),
+                message,
+            );
+        }
+        if !problems.is_empty() {
+            return None;
+        }
+        match Region::new(outer_ring, holes) {
+            Ok(r) => Some(r),
+            Err(e) => {
+                self.report("region", Some(table.span()), None, e.to_string());
+                None
+            }
+        }
+    }
+
+    /// A ring of `[x, y]` vertices.
+    fn ring(&mut self, path: &str, ring: &Spanned<Vec<NumList>>) -> Option<Vec<Coord<f64>>> {
+        let vertices: Vec<Option<Coord<f64>>> = ring
+            .get_ref()
+            .iter()
+            .enumerate()
+            .map(|(k, v)| {
+                let xy = self.list(
+                    &format!("{path}[{k}]"),
+                    v,
+                    &[2],
+                    "2 coordinates [x, y]",
+                    |c, p, n| c.length(p, n),
+                )?;
+                Some(Coord { x: xy[0], y: xy[1] })
+            })
+            .collect();
+        vertices.into_iter().collect()
+    }
+
+    fn density(&mut self, table: Option<&Spanned<RawDensity>>) -> Option<Density> {
+        let Some(table) = table else {
+            return Some(Density::Uniform);
+        };
+        let raw = table.get_ref();
+        let kind = raw
+            .kind
+            .as_ref()
+            .map_or(DensityKind::Uniform, |k| *k.get_ref());
+        match kind {
+            DensityKind::Uniform => {
+                let why = "applies only to kind = \"gaussian\"";
+                self.forbid("density.mean", raw.mean.as_ref(), why);
+                self.forbid("density.covariance", raw.covariance.as_ref(), why);
+                (raw.mean.is_none() && raw.covariance.is_none()).then_some(Density::Uniform)
+            }
+            DensityKind::Gaussian => {
+                let hint = "for kind = \"gaussian\"";
+                let mean = self.require(
+                    "density.mean",
+                    raw.mean.as_ref(),
+                    Some(table.span()),
+                    &format!("[x, y] in metres {hint}"),
+                );
+                let mean = mean.and_then(|m| {
+                    self.list("density.mean", m, &[2], "2 values [x, y]", |c, p, n| {
+                        c.length(p, n)
+                    })
+                });
+                let cov = self.require(
+                    "density.covariance",
+                    raw.covariance.as_ref(),
+                    Some(table.span()),
+                    &format!("[[a, b], [b, c]] in square metres {hint}"),
+                );
+                let cov = cov.and_then(|cov| self.covariance(cov));
+                let (mean, cov) = (mean?, cov?);
+                match Gaussian::new(
+                    Coord {
+                        x: mean[0],
+                        y: mean[1],
+                    },
+                    cov,
+                ) {
+                    Ok(g) => Some(Density::Gaussian(g)),
+                    Err(e) => {
+                        let spanned = raw.covariance.as_ref()?;
+                        let text: Vec<String> = spanned
+                            .get_ref()
+                            .iter()
+                            .map(|r| list_text(r.get_ref()))
+                            .collect();
+                        self.report(
+                            "density.covariance",
+                            Some(spanned.span()),
+                            Some(format!("[{}]", text.join(", "))),
+                            e.to_string(),
+                        );
+                        None
+                    }
+                }
+            }
+        }
+    }
+
+    fn covariance(&mut self, cov: &Spanned<Vec<NumList>>) -> Option<[[f64; 2]; 2]> {
+        let rows = cov.get_ref();
+        if rows.len() != 2 {
+            let text: Vec<String> = rows.iter().map(|r| list_text(r.get_ref())).collect();
+            self.report(
+                "density.covariance",
+                Some(cov.span()),
+                Some(format!("[{}]", text.join(", "))),
+                format!(
+                    "must be a 2 × 2 matrix [[a, b], [b, c]], got {} rows",
+                    rows.len()
+                ),
+            );
+            return None;
+        }
+        let r0 = self.list(
+            "density.covariance[0]",
+            &rows[0],
+            &[2],
+            "2 values",
+            |c, p, n| c.finite(p, n),
+        );
+        let r1 = self.list(
+            "density.covariance[1]",
+            &rows[1],
+            &[2],
+            "2 values",
+            |c, p, n| c.finite(p, n),
+        );
+        let (r0, r1) = (r0?, r1?);
+        Some([[r0[0], r0[1]], [r1[0], r1[1]]])
+    }
+
+    fn sensor(&mut self, table: Option<&Spanned<RawSensor>>) -> Option<Sensor> {
+        let Some(table) = table else {
+            self.report(
+                "sensor",
+                None,
+                None,
+                "is required: a [sensor] table with kind = \"ptz\" or \"disk\"",
+            );
+            return None;
+        };
+        let raw = table.get_ref();
+        let kind = self.require(
+            "sensor.kind",
+            raw.kind.as_ref(),
+            Some(table.span()),
+            "\"ptz\" or \"disk\"",
+        )?;
+        match kind.get_ref() {
+            SensorKind::Disk => {
+                self.forbid(
+                    "sensor.altitude_range",
+                    raw.altitude_range.as_ref(),
+                    PTZ_ONLY,
+                );
+                self.forbid("sensor.tilt_max_deg", raw.tilt_max_deg.as_ref(), PTZ_ONLY);
+                self.forbid(
+                    "sensor.half_fov_range_deg",
+                    raw.half_fov_range_deg.as_ref(),
+                    PTZ_ONLY,
+                );
+                self.forbid("sensor.footprint", raw.footprint.as_ref(), PTZ_ONLY);
+                self.forbid("sensor.erosion", raw.erosion.as_ref(), PTZ_ONLY);
+                let clean = raw.altitude_range.is_none()
+                    && raw.tilt_max_deg.is_none()
+                    && raw.half_fov_range_deg.is_none()
+                    && raw.footprint.is_none()
+                    && raw.erosion.is_none();
+                clean.then_some(Sensor::Disk)
+            }
+            SensorKind::Ptz => {
+                let at = Some(table.span());
+                let z = self.require(
+                    "sensor.altitude_range",
+                    raw.altitude_range.as_ref(),
+                    at.clone(),
+                    "[z_min, z_max] in metres",
+                );
+                let z = z.and_then(|z| {
+                    let (lo, hi) = self.range("sensor.altitude_range", z)?;
+                    if lo <= 0.0 || hi > MAX_LENGTH_M {
+                        self.report(
+                            "sensor.altitude_range",
+                            Some(z.span()),
+                            Some(list_text(z.get_ref())),
+                            format!("altitudes must lie in (0, {MAX_LENGTH_M:e}] m"),
+                        );
+                        return None;
+                    }
+                    Some((lo, hi))
+                });
+                let tilt = self.require(
+                    "sensor.tilt_max_deg",
+                    raw.tilt_max_deg.as_ref(),
+                    at.clone(),
+                    "h_max in degrees, in (0, 90)",
+                );
+                let tilt = tilt.and_then(|t| {
+                    let v = self.finite("sensor.tilt_max_deg", t)?;
+                    if !(v > 0.0 && v < 90.0) {
+                        self.report(
+                            "sensor.tilt_max_deg",
+                            Some(t.span()),
+                            Some(num_text(v)),
+                            "must lie strictly between 0 and 90",
+                        );
+                        return None;
+                    }
+                    Some(v)
+                });
+                let fov = self.require(
+                    "sensor.half_fov_range_deg",
+                    raw.half_fov_range_deg.as_ref(),
+                    at,
+                    "[delta_min, delta_max] in degrees",
+                );
+                let fov = fov.and_then(|f| {
+                    let (lo, hi) = self.range("sensor.half_fov_range_deg", f)?;
+                    if !(lo > 0.0 && hi < 90.0) {
+                        self.report(
+                            "sensor.half_fov_range_deg",
+                            Some(f.span()),
+                            Some(list_text(f.get_ref())),
+                            "half fields of view must lie strictly between 0 and 90",
+                        );
+                        return None;
+                    }
+                    Some((lo, hi))
+                });
+                let footprint = match raw.footprint.as_ref().map(|f| *f.get_ref()) {
+                    None | Some(ModelChoice::Paper) => FootprintModel::Paper,
+                    Some(ModelChoice::Exact) => FootprintModel::Exact,
+                };
+                let erosion = match raw.erosion.as_ref().map(|f| *f.get_ref()) {
+                    None | Some(ModelChoice::Paper) => ErosionMode::Paper,
+                    Some(ModelChoice::Exact) => ErosionMode::Exact,
+                };
+                let ((z_min, z_max), tilt_max, (d_min, d_max)) = (z?, tilt?, fov?);
+                let limits = PtzLimits {
+                    z_min_m: z_min,
+                    z_max_m: z_max,
+                    tilt_max_rad: tilt_max.to_radians(),
+                    half_fov_min_rad: d_min.to_radians(),
+                    half_fov_max_rad: d_max.to_radians(),
+                };
+                Some(Sensor::Ptz(PtzCamera {
+                    limits,
+                    footprint,
+                    erosion,
+                }))
+            }
+        }
+    }
+
+    /// `[uncertainty]` or an agent's override of it, on top of `base`.
+    fn uncertainty(
+        &mut self,
+        path: &str,
+        table: Option<&Spanned<RawUncertainty>>,
+        kind: Option<SensorKind>,
+        base: Uncertainty,
+    ) -> Uncertainty {
+        let Some(table) = table else { return base };
+        let raw = table.get_ref();
+        let mut u = base;
+        if let Some(h) = &raw.horizontal
+            && let Some(v) = self.non_negative_length(&format!("{path}.horizontal"), h)
+        {
+            u.horizontal_m = v;
+        }
+        if let Some(v) = &raw.vertical {
+            if kind == Some(SensorKind::Disk) {
+                self.report(
+                    format!("{path}.vertical"),
+                    Some(v.span()),
+                    Some(num_text(*v.get_ref())),
+                    PTZ_ONLY,
+                );
+            } else if let Some(v) = self.non_negative_length(&format!("{path}.vertical"), v) {
+                u.vertical_m = v;
+            }
+        }
+        u
+    }
+
+    /// `Some(None)` for PTZ sensors, `Some(Some(kind))` for disk sensors.
+    fn partition(
+        &mut self,
+        table: Option<&Spanned<RawPartition>>,
+        kind: Option<SensorKind>,
+    ) -> Option<Option<DiskPartitionKind>> {
+        let chosen = table.and_then(|t| t.get_ref().kind.as_ref());
+        let name = |k: PartitionKind| match k {
+            PartitionKind::Quality => "quality",
+            PartitionKind::Gv => "gv",
+            PartitionKind::Voronoi => "voronoi",
+        };
+        match (kind?, chosen) {
+            (SensorKind::Ptz, None) => Some(None),
+            (SensorKind::Ptz, Some(k)) => match k.get_ref() {
+                PartitionKind::Quality => Some(None),
+                other => {
+                    let value = format!("{:?}", name(*other));
+                    self.report(
+                        "partition.kind",
+                        Some(k.span()),
+                        Some(value),
+                        "ptz sensors use kind = \"quality\"",
+                    );
+                    None
+                }
+            },
+            (SensorKind::Disk, None) => Some(Some(DiskPartitionKind::Gv)),
+            (SensorKind::Disk, Some(k)) => match k.get_ref() {
+                PartitionKind::Gv => Some(Some(DiskPartitionKind::Gv)),
+                PartitionKind::Voronoi => Some(Some(DiskPartitionKind::Voronoi)),
+                PartitionKind::Quality => {
+                    self.report(
+                        "partition.kind",
+                        Some(k.span()),
+                        Some("\"quality\"".into()),
+                        "disk sensors use kind = \"gv\" (the default) or \"voronoi\"",
+                    );
+                    None
+                }
+            },
+        }
+    }
+
+    fn agents(
+        &mut self,
+        list: Option<&Spanned<Vec<Spanned<RawAgent>>>>,
+        sensor: Option<&Sensor>,
+        uncertainty: Uncertainty,
+    ) -> Option<Agents> {
+        let Some(list) = list else {
+            self.report(
+                "agents",
+                None,
+                None,
+                "is required: at least one [[agents]] entry",
+            );
+            return None;
+        };
+        let entries = list.get_ref();
+        if entries.is_empty() {
+            self.report(
+                "agents",
+                Some(list.span()),
+                Some("[]".into()),
+                "needs at least one agent",
+            );
+            return None;
+        }
+        if entries.len() > MAX_AGENTS {
+            self.report(
+                "agents",
+                Some(list.span()),
+                None,
+                format!(
+                    "has {} entries; at most {MAX_AGENTS} agents are allowed",
+                    entries.len()
+                ),
+            );
+            return None;
+        }
+        match sensor {
+            None => {
+                // The sensor is missing or invalid: still check what does not depend on it.
+                for (i, a) in entries.iter().enumerate() {
+                    self.agent_common(i, a, None, uncertainty);
+                }
+                None
+            }
+            Some(Sensor::Ptz(camera)) => {
+                let agents: Vec<Option<PtzAgent>> = entries
+                    .iter()
+                    .enumerate()
+                    .map(|(i, a)| self.ptz_agent(i, a, camera, uncertainty))
+                    .collect();
+                agents
+                    .into_iter()
+                    .collect::<Option<Vec<_>>>()
+                    .map(Agents::Ptz)
+            }
+            Some(Sensor::Disk) => {
+                let agents: Vec<Option<DiskAgent>> = entries
+                    .iter()
+                    .enumerate()
+                    .map(|(i, a)| self.disk_agent(i, a, uncertainty))
+                    .collect();
+                agents
+                    .into_iter()
+                    .collect::<Option<Vec<_>>>()
+                    .map(Agents::Disk)
+            }
+        }
+    }
+
+    /// The checks that hold whatever the sensor: position, finite numbers, uncertainty.
+    fn agent_common(
+        &mut self,
+        i: usize,
+        agent: &Spanned<RawAgent>,
+        kind: Option<SensorKind>,
+        base: Uncertainty,
+    ) -> (Option<Vec<f64>>, Uncertainty) {
+        let raw = agent.get_ref();
+        let path = format!("agents[{i}].position");
+        let (lengths, shape, hint): (&[usize], _, _) = match kind {
+            Some(SensorKind::Ptz) => (
+                &[3],
+                "3 values [x, y, z] for ptz sensors",
+                "[x, y, z] in metres",
+            ),
+            Some(SensorKind::Disk) => (
+                &[2, 3],
+                "2 values [x, y] (or 3, z is ignored) for disk sensors",
+                "[x, y] in metres",
+            ),
+            None => (&[2, 3], "2 or 3 values [x, y, z]", "[x, y, z] in metres"),
+        };
+        let position = self
+            .require(&path, raw.position.as_ref(), Some(agent.span()), hint)
+            .and_then(|p| self.list(&path, p, lengths, shape, |c, p, n| c.length(p, n)));
+        if kind.is_none() {
+            for (field, value) in [
+                ("pan_deg", &raw.pan_deg),
+                ("tilt_deg", &raw.tilt_deg),
+                ("half_fov_deg", &raw.half_fov_deg),
+            ] {
+                if let Some(v) = value {
+                    self.finite(&format!("agents[{i}].{field}"), v);
+                }
+            }
+            if let Some(r) = &raw.radius {
+                self.non_negative_length(&format!("agents[{i}].radius"), r);
+            }
+        }
+        let u = self.uncertainty(
+            &format!("agents[{i}].uncertainty"),
+            raw.uncertainty.as_ref(),
+            kind,
+            base,
+        );
+        (position, u)
+    }
+
+    fn ptz_agent(
+        &mut self,
+        i: usize,
+        agent: &Spanned<RawAgent>,
+        camera: &PtzCamera,
+        base: Uncertainty,
+    ) -> Option<PtzAgent> {
+        let raw = agent.get_ref();
+        let (position, uncertainty) = self.agent_common(i, agent, Some(SensorKind::Ptz), base);
+        self.forbid(
+            &format!("agents[{i}].radius"),
+            raw.radius.as_ref(),
+            DISK_ONLY,
+        );
+        let l = camera.limits;
+        let (z_min, z_max) = (l.z_min_m, l.z_max_m);
+        let tilt_max = l.tilt_max_rad.to_degrees();
+        let (d_min, d_max) = (
+            l.half_fov_min_rad.to_degrees(),
+            l.half_fov_max_rad.to_degrees(),
+        );
+        let mut ok = position.is_some() && raw.radius.is_none();
+
+        if let (Some(p), Some(spanned)) = (&position, &raw.position) {
+            let z = p[2];
+            if !(z_min..=z_max).contains(&z) {
+                let span = spanned.get_ref()[2].span();
+                self.report(
+                    format!("agents[{i}].position[2]"),
+                    Some(span),
+                    Some(num_text(z)),
+                    format!(
+                        "the altitude must lie in {} (sensor.altitude_range)",
+                        interval(z_min, z_max)
+                    ),
+                );
+                ok = false;
+            }
+        }
+        let pan = match &raw.pan_deg {
+            None => Some(0.0),
+            Some(p) => self.finite(&format!("agents[{i}].pan_deg"), p),
+        };
+        let tilt = match &raw.tilt_deg {
+            None => Some(0.0),
+            Some(t) => {
+                let path = format!("agents[{i}].tilt_deg");
+                self.finite(&path, t).inspect(|&v| {
+                    if v.abs() > tilt_max {
+                        let allowed = interval(-tilt_max, tilt_max);
+                        self.report(
+                            &path,
+                            Some(t.span()),
+                            Some(num_text(v)),
+                            format!("must lie in {allowed} (sensor.tilt_max_deg)"),
+                        );
+                    }
+                })
+            }
+        };
+        let fov_path = format!("agents[{i}].half_fov_deg");
+        let fov = self
+            .require(
+                &fov_path,
+                raw.half_fov_deg.as_ref(),
+                Some(agent.span()),
+                "the half field of view delta in degrees",
+            )
+            .and_then(|f| {
+                let v = self.finite(&fov_path, f)?;
+                if !(d_min..=d_max).contains(&v) {
+                    let allowed = interval(d_min, d_max);
+                    self.report(
+                        &fov_path,
+                        Some(f.span()),
+                        Some(num_text(v)),
+                        format!("must lie in {allowed} (sensor.half_fov_range_deg)"),
+                    );
+                    ok = false;
+                }
+                Some(v)
+            });
+        if let (Some(t), Some(d)) = (tilt, fov) {
+            if t.abs() > tilt_max {
+                ok = false;
+            }
+            if t.abs() + d >= 90.0 {
+                let (path, span) = match &raw.tilt_deg {
+                    Some(s) => (format!("agents[{i}].tilt_deg"), s.span()),
+                    None => (
+                        fov_path.clone(),
+                        raw.half_fov_deg.as_ref().map_or(agent.span(), |f| f.span()),
+                    ),
+                };
+                let value = if path.ends_with("tilt_deg") {
+                    num_text(t)
+                } else {
+                    num_text(d)
+                };
+                self.report(
+                    path,
+                    Some(span),
+                    Some(value),
+                    format!(
+                        "|tilt_deg| + half_fov_deg = {} + {} = {} reaches the horizon; it must be below 90 for the \
+                         footprint to be bounded",
+                        num_text(t.abs()),
+                        num_text(d),
+                        num_text(t.abs() + d)
+                    ),
+                );
+                ok = false;
+            }
+        }
+        let (p, pan, tilt, fov) = (position?, pan?, tilt?, fov?);
+        if !ok {
+            return None;
+        }
+        let pose = PtzPose {
+            q: Coord { x: p[0], y: p[1] },
+            z_m: p[2],
+            pan_rad: pan.to_radians(),
+            tilt_rad: tilt.to_radians(),
+            half_fov_rad: fov.to_radians(),
+        };
+        // The checks above imply the sensing crate's own; this catches a rounding edge in the
+        // conversion to radians (|h| + δ a hair below 90° becoming π/2).
+        if let Err(e) = check_pose(&pose) {
+            self.report(
+                format!("agents[{i}]"),
+                Some(agent.span()),
+                None,
+                e.to_string(),
+            );
+            return None;
+        }
+        Some(PtzAgent { pose, uncertainty })
+    }
+
+    fn disk_agent(
+        &mut self,
+        i: usize,
+        agent: &Spanned<RawAgent>,
+        base: Uncertainty,
+    ) -> Option<DiskAgent> {
+        let raw = agent.get_ref();
+        let (position, uncertainty) = self.agent_common(i, agent, Some(SensorKind::Disk), base);
+        self.forbid(
+            &format!("agents[{i}].pan_deg"),
+            raw.pan_deg.as_ref(),
+            PTZ_ONLY,
+        );
+        self.forbid(
+            &format!("agents[{i}].tilt_deg"),
+            raw.tilt_deg.as_ref(),
+            PTZ_ONLY,
+        );
+        self.forbid(
+            &format!("agents[{i}].half_fov_deg"),
+            raw.half_fov_deg.as_ref(),
+            PTZ_ONLY,
+        );
+        let path = format!("agents[{i}].radius");
+        let radius = self
+            .require(
+                &path,
+                raw.radius.as_ref(),
+                Some(agent.span()),
+                "the sensing radius r^s in metres for disk sensors",
+            )
+            .and_then(|r| self.non_negative_length(&path, r));
+        let (p, radius) = (position?, radius?);
+        if raw.pan_deg.is_some() || raw.tilt_deg.is_some() || raw.half_fov_deg.is_some() {
+            return None;
+        }
+        let agent_ = DiskAgent {
+            q: Coord { x: p[0], y: p[1] },
+            radius_m: radius,
+            uncertainty_m: uncertainty.horizontal_m,
+        };
+        if let Err(e) = agent_.check() {
+            self.report(
+                format!("agents[{i}]"),
+                Some(agent.span()),
+                None,
+                e.to_string(),
+            );
+            return None;
+        }
+        Some(agent_)
+    }
+
+    fn control(
+        &mut self,
+        table: &Spanned<RawControl>,
+        kind: Option<SensorKind>,
+    ) -> Option<ControlSpec> {
+        let raw = table.get_ref();
+        let at = Some(table.span());
+        let law = self.require(
+            "control.law",
+            raw.law.as_ref(),
+            at.clone(),
+            "\"gradient\" or \"centroid\"",
+        );
+        let law = law.and_then(|l| match (l.get_ref(), kind) {
+            (LawKind::Gradient, _) => Some(ControlLaw::Gradient),
+            (LawKind::Centroid, Some(SensorKind::Ptz)) => {
+                self.report(
+                    "control.law",
+                    Some(l.span()),
+                    Some("\"centroid\"".into()),
+                    "the centroid law moves disk sensors to the centroids of their cells (Section 5.1); ptz \
+                     sensors use law = \"gradient\"",
+                );
+                None
+            }
+            (LawKind::Centroid, _) => Some(ControlLaw::Centroid),
+        });
+        let positive = |c: &mut Self, path: &str, n: &Num| {
+            let v = c.finite(path, n)?;
+            if v <= 0.0 {
+                c.report(
+                    path,
+                    Some(n.span()),
+                    Some(num_text(v)),
+                    "must be positive (seconds)",
+                );
+                return None;
+            }
+            Some(v)
+        };
+        let dt = self.require(
+            "control.dt",
+            raw.dt.as_ref(),
+            at.clone(),
+            "the time step in seconds",
+        );
+        let dt = dt.and_then(|d| positive(self, "control.dt", d));
+        let duration = self.require(
+            "control.duration",
+            raw.duration.as_ref(),
+            at,
+            "the simulated time in seconds",
+        );
+        let duration = duration.and_then(|d| positive(self, "control.duration", d));
+        let steps = match (dt, duration, &raw.duration) {
+            (Some(dt), Some(duration), Some(spanned)) => {
+                let steps = whole_steps(dt, duration);
+                if steps.is_none() {
+                    self.report(
+                        "control.duration",
+                        Some(spanned.span()),
+                        Some(num_text(duration)),
+                        format!(
+                            "must be a whole multiple of control.dt = {} (duration / dt = {}), within a relative {:e}",
+                            num_text(dt),
+                            num_text(duration / dt),
+                            crate::control::STEP_MULTIPLE_REL_TOL
+                        ),
+                    );
+                }
+                steps
+            }
+            _ => None,
+        };
+        let monotone = raw.monotone.as_ref().is_some_and(|m| *m.get_ref());
+        let gains = self.gains(raw, kind);
+        Some(ControlSpec::new(
+            law?, dt?, duration?, steps?, monotone, gains?,
+        ))
+    }
+
+    fn gains(&mut self, raw: &RawControl, kind: Option<SensorKind>) -> Option<Gains> {
+        let Some(table) = &raw.gains else {
+            return Some(Gains::default());
+        };
+        let g = table.get_ref();
+        let mut ok = true;
+        let mut gain = |c: &mut Self, name: &str, n: &Option<Num>, ptz_only: bool| -> f64 {
+            let Some(n) = n else { return 0.0 };
+            let path = format!("control.gains.{name}");
+            if ptz_only && kind == Some(SensorKind::Disk) {
+                c.report(
+                    &path,
+                    Some(n.span()),
+                    Some(num_text(*n.get_ref())),
+                    PTZ_ONLY,
+                );
+                ok = false;
+                return 0.0;
+            }
+            match c.finite(&path, n) {
+                Some(v) if v >= 0.0 => v,
+                Some(v) => {
+                    c.report(
+                        &path,
+                        Some(n.span()),
+                        Some(num_text(v)),
+                        "must not be negative",
+                    );
+                    ok = false;
+                    0.0
+                }
+                None => {
+                    ok = false;
+                    0.0
+                }
+            }
+        };
+        let gains = Gains {
+            xy: gain(self, "xy", &g.xy, false),
+            z: gain(self, "z", &g.z, true),
+            pan: gain(self, "pan", &g.pan, true),
+            tilt: gain(self, "tilt", &g.tilt, true),
+            zoom: gain(self, "zoom", &g.zoom, true),
+        };
+        ok.then_some(gains)
+    }
+}
