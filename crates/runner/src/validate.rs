@@ -85,7 +85,7 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
             true,
         ) => {
             let swarm = match (sensor, agents, partition) {
-                (Sensor::Ptz(camera), Agents::Ptz(agents), _) => Swarm::Ptz { camera, agents },
+                (Sensor::Ptz(camera, _), Agents::Ptz(agents), _) => Swarm::Ptz { camera, agents },
                 (Sensor::Disk, Agents::Disk(agents), Some(partition)) => {
                     Swarm::Disk { partition, agents }
                 }
@@ -117,14 +117,24 @@ fn internal(source: &Source<'_>) -> Problem {
 
 /// The validated `[sensor]` table.
 enum Sensor {
-    Ptz(PtzCamera),
+    /// The camera, and its angle limits in degrees exactly as the file gives them (agents are
+    /// checked against these, so that `half_fov_deg = 35` passes `half_fov_range_deg = [15, 35]`
+    /// whatever the rounding of a conversion to radians and back).
+    Ptz(PtzCamera, DegreeLimits),
     Disk,
+}
+
+/// `sensor.tilt_max_deg` and `sensor.half_fov_range_deg` as written.
+#[derive(Clone, Copy)]
+struct DegreeLimits {
+    tilt_max: f64,
+    half_fov: (f64, f64),
 }
 
 impl Sensor {
     fn kind(&self) -> SensorKind {
         match self {
-            Sensor::Ptz(_) => SensorKind::Ptz,
+            Sensor::Ptz(..) => SensorKind::Ptz,
             Sensor::Disk => SensorKind::Disk,
         }
     }
@@ -638,11 +648,17 @@ impl Checker<'_> {
                     half_fov_min_rad: d_min.to_radians(),
                     half_fov_max_rad: d_max.to_radians(),
                 };
-                Some(Sensor::Ptz(PtzCamera {
-                    limits,
-                    footprint,
-                    erosion,
-                }))
+                Some(Sensor::Ptz(
+                    PtzCamera {
+                        limits,
+                        footprint,
+                        erosion,
+                    },
+                    DegreeLimits {
+                        tilt_max,
+                        half_fov: (d_min, d_max),
+                    },
+                ))
             }
         }
     }
@@ -767,11 +783,11 @@ impl Checker<'_> {
                 }
                 None
             }
-            Some(Sensor::Ptz(camera)) => {
+            Some(Sensor::Ptz(camera, degrees)) => {
                 let agents: Vec<Option<PtzAgent>> = entries
                     .iter()
                     .enumerate()
-                    .map(|(i, a)| self.ptz_agent(i, a, camera, uncertainty))
+                    .map(|(i, a)| self.ptz_agent(i, a, camera, *degrees, uncertainty))
                     .collect();
                 agents
                     .into_iter()
@@ -846,6 +862,7 @@ impl Checker<'_> {
         i: usize,
         agent: &Spanned<RawAgent>,
         camera: &PtzCamera,
+        degrees: DegreeLimits,
         base: Uncertainty,
     ) -> Option<PtzAgent> {
         let raw = agent.get_ref();
@@ -857,11 +874,8 @@ impl Checker<'_> {
         );
         let l = camera.limits;
         let (z_min, z_max) = (l.z_min_m, l.z_max_m);
-        let tilt_max = l.tilt_max_rad.to_degrees();
-        let (d_min, d_max) = (
-            l.half_fov_min_rad.to_degrees(),
-            l.half_fov_max_rad.to_degrees(),
-        );
+        let tilt_max = degrees.tilt_max;
+        let (d_min, d_max) = degrees.half_fov;
         let mut ok = position.is_some() && raw.radius.is_none();
 
         if let (Some(p), Some(spanned)) = (&position, &raw.position) {

@@ -1,0 +1,7 @@
+//! Integration tests of the runner: the `gvcover` command on the shipped scenarios and on broken
+//! files, and the scenario validation rules.
+
+#![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
+
+mod cli;
+mod validation;
