@@ -3,7 +3,7 @@
 //! A scenario is a TOML file (format version 1) naming a region, a density, a sensor model, the
 //! agents and, for simulations, the control settings. [`Scenario::load`] validates it into a typed
 //! [`Scenario`], reporting every problem with its field path, line and column ([`ScenarioError`]);
-//! [`evaluate`] runs the partition of `gvcover-partition` on it; [`Report`] turns the result into
+//! [`evaluate()`] runs the partition of `gvcover-partition` on it; [`Report`] turns the result into
 //! the JSON object or the table that `gvcover eval` prints.
 //!
 //! This is the only library of the workspace that reads files or knows about the terminal; it

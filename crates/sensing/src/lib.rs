@@ -6,7 +6,7 @@
 //! - [`guaranteed`]: the footprint guaranteed under horizontal and vertical position uncertainty
 //!   (Eqs. 8-13), with the paper's semi-axis shrinking or the exact erosion;
 //! - [`disk`]: the disk sensor of Section 3 (Eq. 10);
-//! - [`quality`]: the coverage quality `f` (Eq. 25).
+//! - [`quality`](mod@quality): the coverage quality `f` (Eq. 25).
 //!
 //! It depends only on `gvcover-geometry`, and it knows no neighbours: partitions live in
 //! `gvcover-partition`.
