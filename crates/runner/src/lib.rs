@@ -18,6 +18,7 @@ pub mod problem;
 pub use problem::{Problem, ScenarioError};
 mod format;
 mod validate;
+mod write;
 
 // Evaluation and output.
 pub mod evaluate;

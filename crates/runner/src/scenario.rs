@@ -82,6 +82,16 @@ impl Swarm {
     }
 }
 
+/// `sensor.tilt_max_deg` and `sensor.half_fov_range_deg` exactly as the file gives them, so that
+/// agents are checked in the file's own degrees (`half_fov_deg = 35` passes
+/// `half_fov_range_deg = [15, 35]` whatever the rounding of a conversion to radians and back) and
+/// written back in them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct DegreeLimits {
+    pub(crate) tilt_max: f64,
+    pub(crate) half_fov: (f64, f64),
+}
+
 /// A validated scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -90,6 +100,8 @@ pub struct Scenario {
     pub(crate) region: Region,
     pub(crate) density: Density,
     pub(crate) swarm: Swarm,
+    /// For PTZ swarms, the angle limits as written in the file.
+    pub(crate) degree_limits: Option<DegreeLimits>,
     pub(crate) control: Option<ControlSpec>,
 }
 

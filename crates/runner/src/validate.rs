@@ -19,7 +19,7 @@ use crate::format::{
     RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty, SensorKind,
 };
 use crate::problem::{Problem, Source};
-use crate::scenario::{MAX_AGENTS, MAX_LENGTH_M};
+use crate::scenario::{DegreeLimits, MAX_AGENTS, MAX_LENGTH_M};
 use crate::{ControlLaw, ControlSpec, Gains, Scenario, Swarm};
 
 /// Validates a parsed file.
@@ -84,10 +84,12 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
             Some(agents),
             true,
         ) => {
-            let swarm = match (sensor, agents, partition) {
-                (Sensor::Ptz(camera, _), Agents::Ptz(agents), _) => Swarm::Ptz { camera, agents },
+            let (swarm, degree_limits) = match (sensor, agents, partition) {
+                (Sensor::Ptz(camera, degrees), Agents::Ptz(agents), _) => {
+                    (Swarm::Ptz { camera, agents }, Some(degrees))
+                }
                 (Sensor::Disk, Agents::Disk(agents), Some(partition)) => {
-                    Swarm::Disk { partition, agents }
+                    (Swarm::Disk { partition, agents }, None)
                 }
                 _ => return Err(vec![internal(source)]),
             };
@@ -97,6 +99,7 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
                 region,
                 density,
                 swarm,
+                degree_limits,
                 control,
             })
         }
@@ -122,13 +125,6 @@ enum Sensor {
     /// whatever the rounding of a conversion to radians and back).
     Ptz(PtzCamera, DegreeLimits),
     Disk,
-}
-
-/// `sensor.tilt_max_deg` and `sensor.half_fov_range_deg` as written.
-#[derive(Clone, Copy)]
-struct DegreeLimits {
-    tilt_max: f64,
-    half_fov: (f64, f64),
 }
 
 impl Sensor {

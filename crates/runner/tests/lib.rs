@@ -5,3 +5,4 @@
 
 mod cli;
 mod validation;
+mod write;

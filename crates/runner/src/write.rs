@@ -1,0 +1,225 @@
+//! Writing a [`Scenario`] back as a scenario file (format version 1), for `final.toml`.
+//!
+//! The written file is valid and reads back to the same scenario up to the rounding of angles
+//! between radians and degrees. Every agent gets its own `uncertainty` table, so no default has to
+//! be reconstructed. Angles at a limit are written as the file's own limit value (a clamped angle
+//! equals its limit in radians exactly, but `to_degrees` of it can differ from the file's degrees
+//! in the last bit, which would make the written file invalid).
+
+use gvcover_geometry::{Coord, Density};
+use gvcover_sensing::{ErosionMode, FootprintModel};
+use toml::{Table, Value};
+
+use crate::scenario::DegreeLimits;
+use crate::{Scenario, Swarm};
+use gvcover_partition::DiskPartitionKind;
+
+fn float(v: f64) -> Value {
+    Value::Float(v)
+}
+
+fn point(p: Coord<f64>) -> Value {
+    Value::Array(vec![float(p.x), float(p.y)])
+}
+
+fn ring(points: &[Coord<f64>]) -> Value {
+    Value::Array(points.iter().copied().map(point).collect())
+}
+
+fn table(entries: impl IntoIterator<Item = (&'static str, Value)>) -> Value {
+    Value::Table(
+        entries
+            .into_iter()
+            .map(|(k, v)| (k.to_owned(), v))
+            .collect(),
+    )
+}
+
+/// `rad` in degrees, for an angle limited to `[lo_rad, hi_rad]`, which the file wrote as
+/// `[lo_deg, hi_deg]`: an angle at a limit is written as the file's limit, and no angle is written
+/// outside the file's limits.
+fn degrees(rad: f64, (lo_rad, hi_rad): (f64, f64), (lo_deg, hi_deg): (f64, f64)) -> f64 {
+    if rad <= lo_rad {
+        lo_deg
+    } else if rad >= hi_rad {
+        hi_deg
+    } else {
+        rad.to_degrees().clamp(lo_deg, hi_deg)
+    }
+}
+
+impl Scenario {
+    /// The scenario as the text of a scenario file.
+    ///
+    /// ```
+    /// use gvcover_runner::Scenario;
+    /// let text = "name = \"one\"\n[region]\nouter = [[0, 0], [2, 0], [2, 2], [0, 2]]\n\
+    ///             [sensor]\nkind = \"disk\"\n[[agents]]\nposition = [1, 1]\nradius = 0.5\n";
+    /// let s = Scenario::parse(text, "one.toml".as_ref()).unwrap();
+    /// let back = Scenario::parse(&s.to_toml(), "again.toml".as_ref()).unwrap();
+    /// assert_eq!(back, s);
+    /// ```
+    pub fn to_toml(&self) -> String {
+        let mut root = Table::new();
+        root.insert("name".into(), Value::String(self.name.clone()));
+        if let Some(d) = &self.description {
+            root.insert("description".into(), Value::String(d.clone()));
+        }
+        let polygon = self.region.polygon();
+        let holes: Vec<Value> = polygon
+            .interiors()
+            .iter()
+            .map(|h| ring(&h.0[..h.0.len().saturating_sub(1)]))
+            .collect();
+        root.insert(
+            "region".into(),
+            table([
+                ("outer", ring(self.region.outer())),
+                ("holes", Value::Array(holes)),
+            ]),
+        );
+        let density = match &self.density {
+            Density::Uniform => table([("kind", Value::String("uniform".into()))]),
+            Density::Gaussian(g) => table([
+                ("kind", Value::String("gaussian".into())),
+                ("mean", point(g.mean)),
+                (
+                    "covariance",
+                    Value::Array(
+                        g.covariance
+                            .iter()
+                            .map(|row| Value::Array(row.iter().copied().map(float).collect()))
+                            .collect(),
+                    ),
+                ),
+            ]),
+        };
+        root.insert("density".into(), density);
+
+        let limits = self.degree_limits.unwrap_or(DegreeLimits {
+            tilt_max: 90.0,
+            half_fov: (0.0, 90.0),
+        });
+        let agents: Vec<Value> = match &self.swarm {
+            Swarm::Ptz { camera, agents } => {
+                let l = camera.limits;
+                let model =
+                    |exact: bool| Value::String(if exact { "exact" } else { "paper" }.into());
+                root.insert(
+                    "sensor".into(),
+                    table([
+                        ("kind", Value::String("ptz".into())),
+                        (
+                            "altitude_range",
+                            Value::Array(vec![float(l.z_min_m), float(l.z_max_m)]),
+                        ),
+                        ("tilt_max_deg", float(limits.tilt_max)),
+                        (
+                            "half_fov_range_deg",
+                            Value::Array(vec![float(limits.half_fov.0), float(limits.half_fov.1)]),
+                        ),
+                        (
+                            "footprint",
+                            model(camera.footprint == FootprintModel::Exact),
+                        ),
+                        ("erosion", model(camera.erosion == ErosionMode::Exact)),
+                    ]),
+                );
+                root.insert(
+                    "partition".into(),
+                    table([("kind", Value::String("quality".into()))]),
+                );
+                agents
+                    .iter()
+                    .map(|a| {
+                        let p = &a.pose;
+                        table([
+                            (
+                                "position",
+                                Value::Array(vec![float(p.q.x), float(p.q.y), float(p.z_m)]),
+                            ),
+                            ("pan_deg", float(p.pan_rad.to_degrees())),
+                            (
+                                "tilt_deg",
+                                float(degrees(
+                                    p.tilt_rad,
+                                    (-l.tilt_max_rad, l.tilt_max_rad),
+                                    (-limits.tilt_max, limits.tilt_max),
+                                )),
+                            ),
+                            (
+                                "half_fov_deg",
+                                float(degrees(
+                                    p.half_fov_rad,
+                                    (l.half_fov_min_rad, l.half_fov_max_rad),
+                                    limits.half_fov,
+                                )),
+                            ),
+                            (
+                                "uncertainty",
+                                table([
+                                    ("horizontal", float(a.uncertainty.horizontal_m)),
+                                    ("vertical", float(a.uncertainty.vertical_m)),
+                                ]),
+                            ),
+                        ])
+                    })
+                    .collect()
+            }
+            Swarm::Disk { partition, agents } => {
+                root.insert(
+                    "sensor".into(),
+                    table([("kind", Value::String("disk".into()))]),
+                );
+                let kind = match partition {
+                    DiskPartitionKind::Gv => "gv",
+                    DiskPartitionKind::Voronoi => "voronoi",
+                };
+                root.insert(
+                    "partition".into(),
+                    table([("kind", Value::String(kind.into()))]),
+                );
+                agents
+                    .iter()
+                    .map(|a| {
+                        table([
+                            ("position", point(a.q)),
+                            ("radius", float(a.radius_m)),
+                            (
+                                "uncertainty",
+                                table([("horizontal", float(a.uncertainty_m))]),
+                            ),
+                        ])
+                    })
+                    .collect()
+            }
+        };
+        if let Some(c) = &self.control {
+            let g = c.gains();
+            let mut gains = vec![("xy", float(g.xy))];
+            if matches!(self.swarm, Swarm::Ptz { .. }) {
+                gains.extend([
+                    ("z", float(g.z)),
+                    ("pan", float(g.pan)),
+                    ("tilt", float(g.tilt)),
+                    ("zoom", float(g.zoom)),
+                ]);
+            }
+            let law = c.law().name();
+            root.insert(
+                "control".into(),
+                table([
+                    ("law", Value::String(law.into())),
+                    ("dt", float(c.dt_s())),
+                    ("duration", float(c.duration_s())),
+                    ("monotone", Value::Boolean(c.monotone())),
+                    ("gains", table(gains)),
+                ]),
+            );
+        }
+        root.insert("agents".into(), Value::Array(agents));
+        // Serialising a table of plain values cannot fail; an empty string would still be an
+        // invalid scenario rather than a panic.
+        toml::to_string(&root).unwrap_or_default()
+    }
+}
