@@ -73,6 +73,106 @@ impl Gaussian {
     pub fn peak(&self) -> f64 {
         self.norm
     }
+
+    /// `p ↦ L⁻¹ (p − μ)` with `Σ = L Lᵀ` (Cholesky): the density becomes the standard normal,
+    /// and integrals over a region keep their value (the Jacobian cancels the normalisation).
+    fn whiten(&self, p: Coord<f64>) -> Coord<f64> {
+        let [[a, b], [_, c]] = self.covariance;
+        let l11 = a.sqrt();
+        let l21 = b / l11;
+        let l22 = (c - l21 * l21).sqrt();
+        let x = (p.x - self.mean.x) / l11;
+        Coord {
+            x,
+            y: (p.y - self.mean.y - l21 * x) / l22,
+        }
+    }
+
+    /// `∫_P φ` over a polygon with holes, by Green's theorem.
+    ///
+    /// In whitened coordinates ([`Gaussian::whiten`], `φ` the standard normal `ψ(x) ψ(y)`),
+    /// `∫∫_P ψ(x) ψ(y) dx dy = ∮_{∂P} M(x, y) dy` with `∂M/∂x = ψ(x) ψ(y)`: `M = Φ(x) ψ(y)`, or
+    /// `M = −Φ(−x) ψ(y)` (they differ by a function of `y` alone, whose integral around a closed
+    /// ring vanishes), whichever is smaller on the ring, so that rings far out in a tail keep
+    /// their relative accuracy. `Φ` is the normal CDF through `erfc` ([`libm`], correctly rounded
+    /// to about an ulp). Each edge is cut into pieces of at most [`GREEN_PIECE`] whitened units and
+    /// integrated by five-point Gauss–Legendre; on such pieces the integrand is analytic and
+    /// varies slowly, and the rule's error is below `1e-13` of the total mass (tests compare with
+    /// the adaptive triangle quadrature). Each ring counts with the sign of its orientation, so
+    /// the result does not depend on how the rings are oriented: outer rings add, holes subtract.
+    ///
+    /// Written by hand because no well-kept crate integrates a bivariate normal over a polygon.
+    pub fn integrate_polygon(&self, poly: &Polygon<f64>) -> f64 {
+        let ring = |r: &geo::LineString<f64>| {
+            let pts: Vec<Coord<f64>> = r.0.iter().map(|&p| self.whiten(p)).collect();
+            green_ring(&pts).abs()
+        };
+        let outer = ring(poly.exterior());
+        let holes: f64 = poly.interiors().iter().map(ring).sum();
+        (outer - holes).max(0.0)
+    }
+}
+
+/// Largest whitened length of one Gauss–Legendre piece in [`Gaussian::integrate_polygon`].
+pub const GREEN_PIECE: f64 = 0.25;
+
+/// The standard normal density.
+fn std_normal_pdf(x: f64) -> f64 {
+    const INV_SQRT_TAU: f64 = 0.398_942_280_401_432_7;
+    INV_SQRT_TAU * (-0.5 * x * x).exp()
+}
+
+/// The standard normal CDF `Φ(x) = erfc(−x/√2)/2`.
+fn std_normal_cdf(x: f64) -> f64 {
+    0.5 * libm::erfc(-x * std::f64::consts::FRAC_1_SQRT_2)
+}
+
+/// `∮ M dy` around the closed ring `pts` (whitened; the closing vertex may repeat the first),
+/// with `M = Φ(x) ψ(y)` or `−Φ(−x) ψ(y)` chosen by the side of the ring's vertex mean.
+fn green_ring(pts: &[Coord<f64>]) -> f64 {
+    if pts.len() < 3 || pts.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return 0.0;
+    }
+    let mean_x = pts.iter().map(|p| p.x).sum::<f64>() / pts.len() as f64;
+    let right = mean_x > 0.0;
+    let m = |p: Coord<f64>| {
+        let cdf = if right {
+            -std_normal_cdf(-p.x)
+        } else {
+            std_normal_cdf(p.x)
+        };
+        cdf * std_normal_pdf(p.y)
+    };
+    let n = pts.len();
+    let mut total = 0.0;
+    for k in 0..n {
+        let (a, b) = (pts[k], pts[(k + 1) % n]);
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        if dy == 0.0 {
+            continue;
+        }
+        let len = dx.hypot(dy);
+        // Whole pieces, at least one; the cast is of a small positive whole number.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let pieces = ((len / GREEN_PIECE).ceil().max(1.0)).min(1e6) as usize;
+        let step = 1.0 / pieces as f64;
+        let mut edge = 0.0;
+        for j in 0..pieces {
+            let s0 = j as f64 * step;
+            edge += GAUSS5
+                .iter()
+                .map(|&(u, w)| {
+                    let s = s0 + u * step;
+                    w * m(Coord {
+                        x: a.x + s * dx,
+                        y: a.y + s * dy,
+                    })
+                })
+                .sum::<f64>();
+        }
+        total += edge * step * dy;
+    }
+    total
 }
 
 /// The importance density over the region.
@@ -85,8 +185,8 @@ pub enum Density {
     Gaussian(Gaussian),
 }
 
-/// Relative accuracy of the adaptive triangle quadrature for non-uniform densities, measured
-/// against `peak · area` of the polygon integrated.
+/// Relative accuracy of the adaptive triangle quadrature
+/// ([`Density::integrate_polygon_by_triangles`]), measured against `peak · area` of the polygon.
 pub const QUADRATURE_REL_ACCURACY: f64 = 1e-10;
 
 impl Density {
@@ -105,17 +205,33 @@ impl Density {
 
     /// `∫_P φ` over a polygon with holes.
     ///
-    /// Exact for a uniform density. For a Gaussian: the polygon is triangulated (earcut) and each
-    /// triangle integrated with Radon's 7-point rule (degree 5), bisected adaptively (four
-    /// sub-triangles) until the rule and its refinement agree to [`QUADRATURE_REL_ACCURACY`].
+    /// Exact for a uniform density. For a Gaussian, by Green's theorem in whitened coordinates
+    /// ([`Gaussian::integrate_polygon`]): a line integral along the rings with the normal CDF in
+    /// closed form, accurate to about `1e-13` of `∫ φ` over the plane.
     ///
     /// ```
     /// use gvcover_geometry::{Coord, Density, Gaussian, Polygon, LineString};
     /// let g = Density::Gaussian(Gaussian::new(Coord { x: 0.0, y: 0.0 }, [[1.0, 0.0], [0.0, 1.0]]).unwrap());
     /// let big = Polygon::new(LineString::from(vec![(-9.0, -9.0), (9.0, -9.0), (9.0, 9.0), (-9.0, 9.0), (-9.0, -9.0)]), vec![]);
-    /// assert!((g.integrate_polygon(&big) - 1.0).abs() < 1e-9);
+    /// assert!((g.integrate_polygon(&big) - 1.0).abs() < 1e-12);
+    /// // The quarter plane x, y > 0 holds a quarter of the mass.
+    /// let quarter = Polygon::new(LineString::from(vec![(0.0, 0.0), (9.0, 0.0), (9.0, 9.0), (0.0, 9.0), (0.0, 0.0)]), vec![]);
+    /// assert!((g.integrate_polygon(&quarter) - 0.25).abs() < 1e-12);
     /// ```
     pub fn integrate_polygon(&self, poly: &Polygon<f64>) -> f64 {
+        match self {
+            Density::Uniform => multi_area(&MultiPolygon::new(vec![poly.clone()])),
+            Density::Gaussian(g) => g.integrate_polygon(poly),
+        }
+    }
+
+    /// `∫_P φ` by triangle quadrature: the polygon is triangulated (earcut) and each triangle
+    /// integrated with Radon's 7-point rule (degree 5), bisected adaptively (four sub-triangles)
+    /// until the rule and its refinement agree to [`QUADRATURE_REL_ACCURACY`] of `peak · area`.
+    ///
+    /// Slower than [`Density::integrate_polygon`] and independent of it: the tests use it as the
+    /// reference for the line-integral form.
+    pub fn integrate_polygon_by_triangles(&self, poly: &Polygon<f64>) -> f64 {
         match self {
             Density::Uniform => multi_area(&MultiPolygon::new(vec![poly.clone()])),
             Density::Gaussian(g) => {
