@@ -154,7 +154,7 @@ fn green_ring(pts: &[Coord<f64>]) -> f64 {
         let len = dx.hypot(dy);
         // Whole pieces, at least one; the cast is of a small positive whole number.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let pieces = ((len / GREEN_PIECE).ceil().max(1.0)).min(1e6) as usize;
+        let pieces = (len / GREEN_PIECE).ceil().clamp(1.0, 1e6) as usize;
         let step = 1.0 / pieces as f64;
         let mut edge = 0.0;
         for j in 0..pieces {

@@ -1,9 +1,10 @@
 //! Ellipses (and circles, their special case) as convex regions.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 use geo::Coord;
 
+use crate::Tolerance;
 use crate::region::{ConvexRegion, Crossings, crossings_from_candidates, lerp, quadratic_roots};
 
 /// The closed ellipse `{c + R(θ) [a u, b v] : u² + v² ≤ 1}`.
@@ -96,7 +97,7 @@ impl ConvexRegion for Ellipse {
             return f64::INFINITY;
         }
         let l = self.to_local(p);
-        (l.x / self.a).hypot(l.y / self.b) - 1.0
+        crate::region::fast_hypot(l.x / self.a, l.y / self.b) - 1.0
     }
 
     fn point(&self, t: f64) -> Coord<f64> {
@@ -123,6 +124,40 @@ impl ConvexRegion for Ellipse {
 
     fn period(&self) -> Option<f64> {
         Some(TAU)
+    }
+
+    /// Uniform steps in the parameter, as few as the tolerance allows, with a rigorous bound:
+    /// the ellipse is the image of the unit circle under a linear map of norm `max(a, b)`, so a
+    /// step `Δt` keeps every chord within `max(a, b) (1 − cos(Δt/2))` of its arc; and the tangent
+    /// direction turns at the rate `ab / (a² sin² t + b² cos² t) ≤ max(a, b) / min(a, b)`, so
+    /// `Δt ≤ max_turn_rad · min(a, b) / max(a, b)` bounds the turn of every chord. (Bisection
+    /// would round the number of chords up to a power of two and evaluate every knot twice.)
+    fn flatten_arc(&self, t0: f64, t1: f64, tol: &Tolerance, out: &mut Vec<(Coord<f64>, f64)>) {
+        let span = t1 - t0;
+        if !(span > 0.0 && span.is_finite()) || self.is_empty() {
+            return;
+        }
+        let (big, small) = (self.a.max(self.b), self.a.min(self.b));
+        let by_chord = if tol.chord_m < big {
+            2.0 * (1.0 - tol.chord_m / big).acos()
+        } else {
+            PI
+        };
+        let by_turn = tol.max_turn_rad * small / big;
+        let step = by_chord.min(by_turn);
+        if !(step > 0.0) {
+            return;
+        }
+        // At most 2^24 chords per arc, as for the bisection default.
+        let n = (span / step).ceil().min(16_777_216.0);
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = n as usize;
+        let dt = span / n as f64;
+        out.reserve(n.saturating_sub(1));
+        for k in 1..n {
+            let t = t0 + dt * k as f64;
+            out.push((self.point(t), t));
+        }
     }
 
     fn is_empty(&self) -> bool {

@@ -97,7 +97,7 @@ impl ConvexRegion for HyperbolicHalfPlane {
         if self.alpha == 0.0 {
             return l.x;
         }
-        l.x + self.alpha * (l.y / self.beta).hypot(1.0)
+        l.x + self.alpha * crate::region::fast_hypot(l.y / self.beta, 1.0)
     }
 
     fn point(&self, t: f64) -> Coord<f64> {

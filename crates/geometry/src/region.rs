@@ -103,7 +103,7 @@ pub trait ConvexRegion {
         if self.is_straight() || t1 <= t0 {
             return;
         }
-        flatten_bisect(self, t0, t1, tol, 0, out);
+        flatten_bisect(self, t0, t1, tol, out);
     }
 }
 
@@ -111,49 +111,101 @@ pub trait ConvexRegion {
 /// bound keeps a non-finite curve from recursing forever.
 const MAX_FLATTEN_DEPTH: u32 = 24;
 
+/// A parameter with its boundary point and tangent, computed once and shared by the two pieces
+/// that meet there.
+#[derive(Clone, Copy)]
+struct Knot {
+    t: f64,
+    p: Coord<f64>,
+    d: Coord<f64>,
+}
+
+impl Knot {
+    fn at<R: ConvexRegion + ?Sized>(region: &R, t: f64) -> Self {
+        Self {
+            t,
+            p: region.point(t),
+            d: region.tangent(t),
+        }
+    }
+}
+
+/// The default [`ConvexRegion::flatten_arc`]: bisection with each knot's point and tangent
+/// evaluated once.
 fn flatten_bisect<R: ConvexRegion + ?Sized>(
     region: &R,
     t0: f64,
     t1: f64,
     tol: &Tolerance,
+    out: &mut Vec<(Coord<f64>, f64)>,
+) {
+    let tan_turn = tol.max_turn_rad.min(1.5).tan();
+    let (a, b) = (Knot::at(region, t0), Knot::at(region, t1));
+    bisect(region, a, b, tol.chord_m, tan_turn, 0, out);
+}
+
+fn bisect<R: ConvexRegion + ?Sized>(
+    region: &R,
+    a: Knot,
+    b: Knot,
+    chord_m: f64,
+    tan_turn: f64,
     depth: u32,
     out: &mut Vec<(Coord<f64>, f64)>,
 ) {
-    let tm = 0.5 * (t0 + t1);
-    if depth < MAX_FLATTEN_DEPTH && needs_split(region, t0, t1, tm, tol) {
-        flatten_bisect(region, t0, tm, tol, depth + 1, out);
-        out.push((region.point(tm), tm));
-        flatten_bisect(region, tm, t1, tol, depth + 1, out);
+    if depth >= MAX_FLATTEN_DEPTH {
+        return;
+    }
+    let tm = 0.5 * (a.t + b.t);
+    let pm = region.point(tm);
+    if needs_split(a, b, pm, chord_m, tan_turn) {
+        let m = Knot {
+            t: tm,
+            p: pm,
+            d: region.tangent(tm),
+        };
+        bisect(region, a, m, chord_m, tan_turn, depth + 1, out);
+        out.push((pm, tm));
+        bisect(region, m, b, chord_m, tan_turn, depth + 1, out);
     }
 }
 
-fn needs_split<R: ConvexRegion + ?Sized>(
-    region: &R,
-    t0: f64,
-    t1: f64,
-    tm: f64,
-    tol: &Tolerance,
-) -> bool {
-    let (p0, p1, pm) = (region.point(t0), region.point(t1), region.point(tm));
-    let chord = p1 - p0;
-    let len = chord.x.hypot(chord.y);
-    let rel = pm - p0;
-    let sagitta = if len > 0.0 {
-        (chord.x * rel.y - chord.y * rel.x).abs() / len
+/// Whether the piece from `a` to `b`, whose middle-parameter point is `pm`, is too far from its
+/// chord (sagitta above `chord_m`) or turns too much (tangent turning above `atan(tan_turn)`).
+/// Squared and cross-product forms: no square root, no arctangent.
+fn needs_split(a: Knot, b: Knot, pm: Coord<f64>, chord_m: f64, tan_turn: f64) -> bool {
+    let chord = b.p - a.p;
+    let len2 = chord.x * chord.x + chord.y * chord.y;
+    let rel = pm - a.p;
+    let cross = chord.x * rel.y - chord.y * rel.x;
+    // sagitta = |cross| / len, or |rel| for a closed piece.
+    let too_far = if len2 > 0.0 {
+        cross * cross > chord_m * chord_m * len2
     } else {
-        rel.x.hypot(rel.y)
+        rel.x * rel.x + rel.y * rel.y > chord_m * chord_m
     };
-    if !sagitta.is_finite() {
+    if !(cross.is_finite() && len2.is_finite()) {
         return false;
     }
-    if sagitta > tol.chord_m {
+    if too_far {
         return true;
     }
-    let (d0, d1) = (region.tangent(t0), region.tangent(t1));
-    let turn = (d0.x * d1.y - d0.y * d1.x)
-        .atan2(d0.x * d1.x + d0.y * d1.y)
-        .abs();
-    turn > tol.max_turn_rad
+    // The turn exceeds θ when the tangents point apart by more than θ: dot < 0, or
+    // |cross| > tan θ · dot.
+    let (d0, d1) = (a.d, b.d);
+    let dot = d0.x * d1.x + d0.y * d1.y;
+    let turn_cross = d0.x * d1.y - d0.y * d1.x;
+    dot < 0.0 || turn_cross.abs() > tan_turn * dot
+}
+
+/// `sqrt(x² + y²)` without `hypot`'s care for overflow, which costs several times as much and is
+/// not needed here: the lengths it sees are bounded by the scenario's coordinates (at most `1e6`
+/// m, see the runner's validation) over lengths of the same order, far from `f64`'s range. Falls
+/// back to `hypot` when the squares would overflow.
+#[inline]
+pub fn fast_hypot(x: f64, y: f64) -> f64 {
+    let s = x * x + y * y;
+    if s.is_finite() { s.sqrt() } else { x.hypot(y) }
 }
 
 /// `a + s (b − a)`.

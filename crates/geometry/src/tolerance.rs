@@ -18,7 +18,10 @@ pub struct Tolerance {
     pub chord_m: f64,
     /// Largest turning angle of the tangent along one flattening chord, in radians. It bounds the
     /// relative area error of small curves, whose sagitta would otherwise be limited only by
-    /// `chord_m`: a chord turning by `θ` loses at most `θ²/6` of the area relative. Default `0.02`.
+    /// `chord_m`: a chord turning by `θ` loses at most `θ²/6` of the area relative. Default
+    /// `0.015`: the chords of an arc of radius `r` spanning `φ` cut off about `r² φ θ² / 12`, which
+    /// for the lens of two unit disks 1.2 apart is `7.8e-5` of its area (at `0.02` it would be
+    /// `1.4e-4`, above the `1e-4` the static model promises for such shapes).
     pub max_turn_rad: f64,
     /// Two points closer than this, in metres, are the same point (duplicate vertices are merged,
     /// crossing points that close are not separated by an arc). Default: `1e-12` times the extent.
@@ -43,7 +46,7 @@ impl Tolerance {
         };
         Self {
             chord_m: 1e-5 * e,
-            max_turn_rad: 0.02,
+            max_turn_rad: 0.015,
             merge_m: 1e-12 * e,
             sliver_m2: (1e-9 * e) * (1e-9 * e),
             quality: 1e-9,

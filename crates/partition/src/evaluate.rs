@@ -1,6 +1,6 @@
 //! The objective `H` and the reported coverage figures.
 
-use gvcover_geometry::boolean::{difference, intersection, union_all};
+use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
     Coord, CurveId, CurvedPolygon, Density, Ellipse, LineString, MultiPolygon, Polygon, Region,
     Tolerance, clip_convex,
@@ -176,7 +176,7 @@ pub fn evaluate_disk(
             Some(disk) => {
                 let g = CurvedPolygon::from_region(&disk, SENSING_CURVE, tol);
                 footprint_measure += density.integrate_polygon(&g.to_polygon());
-                discs.push(g.to_polygon());
+                discs.push((agent.q, disk.a));
                 let seen = clip_convex(&cells.convex[i], &disk, SENSING_CURVE, tol);
                 (g.points, region.intersect_convex(&seen, tol))
             }
@@ -194,13 +194,13 @@ pub fn evaluate_disk(
             covered_measure,
         });
     }
-    let seen = intersection(region.multi_polygon(), &union_all(discs.iter()));
+    let seen = crate::disk_union_measure(region, density, &discs, tol);
     let in_cells: f64 = reports.iter().map(|r| r.cell_measure).sum();
     Ok(Evaluation {
         region_area: region.area(),
         region_measure,
         h,
-        coverage: ratio(density.integrate(&seen), region_measure),
+        coverage: ratio(seen, region_measure),
         quality_ratio: ratio(h, footprint_measure),
         neutral_measure: (region_measure - in_cells).max(0.0),
         ties: Vec::new(),

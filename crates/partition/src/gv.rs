@@ -117,6 +117,20 @@ fn window(region: &Region) -> CurvedPolygon {
     )
 }
 
+/// The neighbour whose distance sets the first window of a cell ([`cell_of`]).
+const WINDOW_NEIGHBOUR: usize = 8;
+
+/// How much the window grows when the cell reaches its edge.
+const WINDOW_GROWTH: f64 = 4.0;
+
+/// Agent `i`'s convex cell within `frame`.
+///
+/// The cell is first built in a window around `q_i` (a box of half-width the distance to the
+/// [`WINDOW_NEIGHBOUR`]-th nearest agent, cut to the frame), so that hyperbolic arcs are flattened
+/// only where the cell can be, not across the whole region. The result within the window is exact
+/// (the pruning bound holds for any convex starting set); if the cell reaches a side of the window
+/// that is not a side of the frame, the true cell may extend beyond it, and the cell is rebuilt in
+/// a window [`WINDOW_GROWTH`] times wider, up to the frame itself.
 fn cell_of(
     i: usize,
     agents: &[DiskAgent],
@@ -127,8 +141,60 @@ fn cell_of(
     tol: &Tolerance,
 ) -> CurvedPolygon {
     let qi = agents[i].q;
+    let (Some((fmin, fmax)), Some(first)) = (
+        frame.bounds(),
+        tree.nearest_neighbor_iter([qi.x, qi.y])
+            .nth(WINDOW_NEIGHBOUR),
+    ) else {
+        return clipped_cell(i, agents, radii, r_max, tree, frame.clone(), tol);
+    };
+    let d = (first.geom()[0] - qi.x).hypot(first.geom()[1] - qi.y);
+    let mut half = d.max(tol.merge_m);
+    loop {
+        let wmin = Coord {
+            x: (qi.x - half).max(fmin.x),
+            y: (qi.y - half).max(fmin.y),
+        };
+        let wmax = Coord {
+            x: (qi.x + half).min(fmax.x),
+            y: (qi.y + half).min(fmax.y),
+        };
+        let whole = wmin == fmin && wmax == fmax;
+        let window = if whole {
+            frame.clone()
+        } else {
+            CurvedPolygon::rectangle(wmin, wmax)
+        };
+        let cell = clipped_cell(i, agents, radii, r_max, tree, window, tol);
+        // Sides of the window inside the frame; a vertex exactly on one means the cell was cut
+        // by the window (clipping keeps points on straight edges exactly on them).
+        let artificial = |p: &Coord<f64>| {
+            (p.x == wmin.x && wmin.x > fmin.x)
+                || (p.x == wmax.x && wmax.x < fmax.x)
+                || (p.y == wmin.y && wmin.y > fmin.y)
+                || (p.y == wmax.y && wmax.y < fmax.y)
+        };
+        if whole || cell.is_empty() || !cell.points.iter().any(artificial) {
+            return cell;
+        }
+        half *= WINDOW_GROWTH;
+    }
+}
+
+/// Clips `start` by the GV half-planes of agent `i`'s neighbours, nearest first, with the safe
+/// pruning bound of the module docs.
+fn clipped_cell(
+    i: usize,
+    agents: &[DiskAgent],
+    radii: &[f64],
+    r_max: f64,
+    tree: &RTree<GeomWithData<[f64; 2], usize>>,
+    start: CurvedPolygon,
+    tol: &Tolerance,
+) -> CurvedPolygon {
+    let qi = agents[i].q;
     let ri = radii[i];
-    let mut cell = frame.clone();
+    let mut cell = start;
     let mut reach = max_distance(&cell, qi);
     for entry in tree.nearest_neighbor_iter([qi.x, qi.y]) {
         let j = entry.data;
@@ -136,7 +202,7 @@ fn cell_of(
             continue;
         }
         let qj = agents[j].q;
-        let d = (qj - qi).x.hypot((qj - qi).y);
+        let d = gvcover_geometry::region::fast_hypot((qj - qi).x, (qj - qi).y);
         if d >= 2.0 * reach + ri + r_max {
             break;
         }
@@ -165,6 +231,10 @@ fn cell_of(
 fn max_distance(poly: &CurvedPolygon, p: Coord<f64>) -> f64 {
     poly.points
         .iter()
-        .map(|v| (*v - p).x.hypot((*v - p).y))
+        .map(|v| {
+            let d = *v - p;
+            d.x * d.x + d.y * d.y
+        })
         .fold(0.0, f64::max)
+        .sqrt()
 }

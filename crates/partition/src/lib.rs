@@ -4,6 +4,7 @@
 //!   cells as the zero-radius case;
 //! - [`quality`]: the PTZ quality partition `W_i` (Eq. 22 with its missing condition restored), the
 //!   tie regions `W_c^l` (Eqs. 23-24) and the neutral zone;
+//! - [`union`]: the measure of a union of disks within the region, by the power diagram;
 //! - [`evaluate`]: the objective `H` (Eqs. 21, 27, 29) and the coverage figures.
 //!
 //! Everything here is a pure function of (region, density, agents, tolerance). Degenerate input —
@@ -16,6 +17,9 @@ pub use gv::{DiskPartitionKind, GvCells, gv_cells};
 
 pub mod quality;
 pub use quality::{QualityPartition, Tie, quality_partition};
+
+pub mod union;
+pub use union::disk_union_measure;
 
 pub mod evaluate;
 pub use evaluate::{

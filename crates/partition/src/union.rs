@@ -1,0 +1,137 @@
+//! The measure of a union of disks within the region, without a boolean union.
+//!
+//! The power (Laguerre) diagram of disks `(q_i, r_i)` splits the plane into convex cells
+//! `P_i = {p : ‖p − q_i‖² − r_i² ≤ ‖p − q_j‖² − r_j²  ∀ j}`, and the union of the disks is the
+//! disjoint union of `D_i ∩ P_i`: a point covered by some disk is covered by the disk of the cell
+//! it lies in (its power distance there is the smallest, hence negative). The boundary between
+//! `P_i` and `P_j` is the radical axis, a line, and it cuts `D_i` only if the two disks overlap, so
+//! each piece is the disk clipped by the half-planes of its overlapping neighbours: local work,
+//! exact clipping ([`clip_convex`]), and one convex (or, for non-convex regions, boolean)
+//! intersection with `Ω` per disk. The union of all disks in one boolean operation grows faster
+//! than linearly and dominated the evaluation of large swarms.
+
+use gvcover_geometry::{
+    Coord, CurveId, CurvedPolygon, Density, Ellipse, HalfPlane, Region, Tolerance, clip_convex,
+};
+use rstar::RTree;
+use rstar::primitives::GeomWithData;
+
+/// Curve id of the radical-axis edges.
+const RADICAL_AXIS: CurveId = CurveId(u32::MAX - 3);
+
+/// `∫ φ` over `Ω ∩ ∪_i D_i` for the disks `(centre, radius)` (radii `≤ 0` and non-finite entries are
+/// no disk). Identical disks count once (the lower index keeps the piece).
+pub fn disk_union_measure(
+    region: &Region,
+    density: &Density,
+    disks: &[(Coord<f64>, f64)],
+    tol: &Tolerance,
+) -> f64 {
+    let valid = |&(c, r): &(Coord<f64>, f64)| {
+        r > 0.0 && r.is_finite() && c.x.is_finite() && c.y.is_finite()
+    };
+    let tree = RTree::bulk_load(
+        disks
+            .iter()
+            .enumerate()
+            .filter(|(_, d)| valid(d))
+            .map(|(i, (c, _))| GeomWithData::new([c.x, c.y], i))
+            .collect(),
+    );
+    let r_max = disks
+        .iter()
+        .filter(|d| valid(d))
+        .map(|d| d.1)
+        .fold(0.0, f64::max);
+    let mut total = 0.0;
+    for (i, &(qi, ri)) in disks.iter().enumerate() {
+        if !valid(&(qi, ri)) {
+            continue;
+        }
+        let mut piece = CurvedPolygon::from_region(&Ellipse::circle(qi, ri), CurveId(0), tol);
+        let reach = ri + r_max;
+        for entry in tree.locate_within_distance([qi.x, qi.y], reach * reach) {
+            let j = entry.data;
+            if j == i || piece.is_empty() {
+                continue;
+            }
+            let (qj, rj) = disks[j];
+            let n = qj - qi;
+            let d2 = n.x * n.x + n.y * n.y;
+            if d2 >= (ri + rj) * (ri + rj) {
+                continue; // disjoint or tangent: the radical axis misses the disk
+            }
+            if d2 == 0.0 {
+                // Concentric: the larger disk holds the smaller; equal disks go to the lower index.
+                if rj > ri || (rj == ri && j < i) {
+                    piece = CurvedPolygon::empty();
+                }
+                continue;
+            }
+            // 2 p·(q_j − q_i) ≤ ‖q_j‖² − ‖q_i‖² − r_j² + r_i².
+            let len = d2.sqrt();
+            let c = 0.5
+                * ((qj.x * qj.x + qj.y * qj.y) - (qi.x * qi.x + qi.y * qi.y) - rj * rj + ri * ri);
+            let h = HalfPlane {
+                normal: Coord {
+                    x: n.x / len,
+                    y: n.y / len,
+                },
+                offset: c / len,
+            };
+            piece = clip_convex(&piece, &h, RADICAL_AXIS, tol);
+        }
+        if !piece.is_empty() {
+            total += density.integrate(&region.intersect_convex(&piece, tol));
+        }
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gvcover_geometry::boolean::{intersection, union_all};
+
+    fn square(side: f64) -> Region {
+        let c = |x, y| Coord { x, y };
+        Region::new(
+            vec![c(0.0, 0.0), c(side, 0.0), c(side, side), c(0.0, side)],
+            vec![],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn agrees_with_the_boolean_union() {
+        let region = square(4.0);
+        let tol = Tolerance::for_extent(region.extent());
+        let c = |x, y| Coord { x, y };
+        let disks = [
+            (c(1.0, 1.0), 0.8),
+            (c(1.5, 1.2), 0.5),
+            (c(1.0, 1.0), 0.8), // identical to the first
+            (c(3.9, 3.9), 0.6), // partly outside
+            (c(2.2, 1.0), 0.3),
+            (c(1.0, 1.0), 0.2), // inside the first, concentric
+            (c(9.0, 9.0), 0.5), // outside the region
+            (c(2.0, 3.0), 0.0), // no disk
+        ];
+        let got = disk_union_measure(&region, &Density::Uniform, &disks, &tol);
+        let polys: Vec<_> = disks
+            .iter()
+            .filter(|d| d.1 > 0.0)
+            .map(|&(q, r)| {
+                CurvedPolygon::from_region(&Ellipse::circle(q, r), CurveId(0), &tol).to_polygon()
+            })
+            .collect();
+        let reference = Density::Uniform.integrate(&intersection(
+            region.multi_polygon(),
+            &union_all(polys.iter()),
+        ));
+        assert!(
+            (got - reference).abs() < 1e-7 * reference,
+            "{got} vs {reference}"
+        );
+    }
+}
