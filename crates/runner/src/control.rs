@@ -26,21 +26,9 @@ impl ControlLaw {
     }
 }
 
-/// Gains `K_ξ` of the control law, each finite and non-negative. A gain the file does not give is
-/// `0`: that degree of freedom does not move.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Gains {
-    /// `K_x = K_y`, for the ground position.
-    pub xy: f64,
-    /// `K_z`, for the altitude (PTZ only).
-    pub z: f64,
-    /// `K_θ`, for the pan (PTZ only).
-    pub pan: f64,
-    /// `K_h`, for the tilt (PTZ only).
-    pub tilt: f64,
-    /// `K_δ`, for the half field of view, the zoom (PTZ only).
-    pub zoom: f64,
-}
+/// Gains `K_ξ` of the control law, each finite and non-negative; a gain the file does not give
+/// is `0` (that degree of freedom does not move).
+pub use gvcover_control::Gains;
 
 /// Validated simulation settings: `dt > 0`, `duration > 0` and a whole number of steps of `dt`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,10 +1,11 @@
 //! Evaluating a scenario's configuration: the partition, the objective `H` and the coverage figures.
 
+use gvcover_control::{ControlError, disk_gradient, ptz_gradient};
 use gvcover_geometry::Tolerance;
 use gvcover_partition::{Evaluation, PartitionError, evaluate_disk, evaluate_ptz};
 use thiserror::Error;
 
-use crate::{Scenario, Swarm};
+use crate::{GradientEntry, Scenario, Swarm};
 
 /// Why a valid scenario could not be evaluated. A valid scenario should always evaluate, so this
 /// is an internal error (a bug), not a problem with the input.
@@ -14,6 +15,10 @@ pub enum EvaluateError {
     /// the scenario file.
     #[error("evaluating the partition failed")]
     Partition(#[source] PartitionError),
+    /// The gradient failed on a state validation accepted: a bug. Remedy: report it, with the
+    /// scenario file.
+    #[error("computing the gradient failed")]
+    Gradient(#[source] ControlError),
 }
 
 /// Evaluates the scenario's agents where they stand: PTZ cameras with the quality partition, disk
@@ -31,4 +36,33 @@ pub fn evaluate(scenario: &Scenario) -> Result<Evaluation, EvaluateError> {
         }
     };
     result.map_err(EvaluateError::Partition)
+}
+
+/// `∂H/∂ξ` of every agent where it stands (the law-independent gradient of Eq. 30: six components
+/// for PTZ cameras, the ground position for disk sensors).
+pub fn gradients(scenario: &Scenario) -> Result<Vec<GradientEntry>, EvaluateError> {
+    let region = scenario.region();
+    let tol = Tolerance::for_extent(region.extent());
+    let density = scenario.density();
+    match scenario.swarm() {
+        Swarm::Ptz { camera, agents } => Ok(ptz_gradient(region, density, camera, agents, &tol)
+            .map_err(EvaluateError::Gradient)?
+            .into_iter()
+            .map(|g| GradientEntry::Ptz {
+                x: g.x,
+                y: g.y,
+                z: g.z,
+                pan: g.pan,
+                tilt: g.tilt,
+                zoom: g.zoom,
+            })
+            .collect()),
+        Swarm::Disk { partition, agents } => {
+            Ok(disk_gradient(region, density, agents, *partition, &tol)
+                .map_err(EvaluateError::Gradient)?
+                .into_iter()
+                .map(|g| GradientEntry::Disk { x: g.x, y: g.y })
+                .collect())
+        }
+    }
 }

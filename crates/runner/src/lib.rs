@@ -11,7 +11,7 @@
 
 // Scenario files.
 pub mod scenario;
-pub use scenario::{MAX_AGENTS, MAX_LENGTH_M, Scenario, Swarm};
+pub use scenario::{MAX_AGENTS, MAX_LENGTH_M, Scenario, Swarm, partition_name, sensor_name};
 pub mod control;
 pub use control::{ControlLaw, ControlSpec, Gains, STEP_MULTIPLE_REL_TOL};
 pub mod problem;
@@ -22,6 +22,11 @@ mod write;
 
 // Evaluation and output.
 pub mod evaluate;
-pub use evaluate::{EvaluateError, evaluate};
+pub use evaluate::{EvaluateError, evaluate, gradients};
 pub mod report;
-pub use report::{AgentEntry, Report, ReportError, TieEntry};
+pub use report::{AgentEntry, GradientEntry, Report, ReportError, TieEntry};
+
+// Simulation.
+pub mod output;
+pub mod simulate;
+pub use simulate::{RunError, RunOptions, RunSummary, run};

@@ -1,14 +1,19 @@
-//! The `gvcover` command: evaluate a scenario file (`gvcover eval`).
+//! The `gvcover` command: evaluate a scenario file (`gvcover eval`) or simulate it (`gvcover run`).
 //!
 //! Exit codes: 0 on success, 2 for invalid input (a message naming the file, the field, its line
-//! and column and what is allowed), 1 for anything else (a bug or an I/O failure on output).
+//! and column and what is allowed; an output directory that already holds results), 1 for anything
+//! else (a bug, or an I/O failure on output), 130 for a run stopped by Ctrl-C (its outputs are
+//! complete up to the last step and marked interrupted).
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
-use gvcover_runner::{Report, Scenario, evaluate};
+use gvcover_runner::{Report, RunError, RunOptions, Scenario, evaluate, gradients, run};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Cooperative visual area coverage by UAV swarms under position uncertainty (Liu et al., 2022).
 #[derive(Debug, Parser)]
@@ -28,6 +33,21 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
+    },
+    /// Simulate a scenario with its `[control]` settings and write the results to a directory:
+    /// summary.json, final.toml, final.json, timeseries.csv, trajectory.csv.
+    Run {
+        /// The scenario file (TOML, format version 1), with a `[control]` table.
+        scenario: PathBuf,
+        /// The output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Replace results already in the output directory.
+        #[arg(long)]
+        force: bool,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
 }
 
@@ -69,7 +89,10 @@ fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {
     let scenario = Scenario::load(path).map_err(Failure::input)?;
     let evaluation = evaluate(&scenario)
         .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
+    let gradient = gradients(&scenario)
+        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
     let report = Report::new(&scenario, &evaluation)
+        .and_then(|r| r.with_gradients(gradient))
         .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
     let text = if json {
         let mut s = report.to_json().map_err(|e| Failure::internal(chain(&e)))?;
@@ -89,6 +112,75 @@ fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {
     }
 }
 
+fn simulate(path: &std::path::Path, options: &RunOptions, quiet: bool) -> Result<(), Failure> {
+    let scenario = Scenario::load(path).map_err(Failure::input)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        // First Ctrl-C: finish the current step and write everything; a second one: leave now.
+        let stop = Arc::clone(&stop);
+        let handler = ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
+        if let Err(e) = handler {
+            return Err(Failure::internal(format!(
+                "cannot install the Ctrl-C handler: {e}"
+            )));
+        }
+    }
+    let steps = scenario.control().map_or(0, |c| c.steps());
+    let target = if quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(steps), target);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {pos}/{len} steps, {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_prefix(scenario.name().to_owned());
+    let result = run(&scenario, options, &stop, &mut |done, _| {
+        bar.set_position(done)
+    });
+    bar.finish_and_clear();
+    let summary = result.map_err(|e| match e {
+        RunError::NoControl | RunError::OutputExists { .. } => {
+            Failure::input(format!("{}: {}", path.display(), chain(&e)))
+        }
+        other => Failure::internal(format!("{}: {}", path.display(), chain(&other))),
+    })?;
+    if !quiet {
+        let mut err = std::io::stderr().lock();
+        let _ = writeln!(
+            err,
+            "{}: {} of {} steps, t = {} s: H = {:.6}, coverage {:.2} %, quality ratio {:.2} %; H fell in {} steps (at most {:.3e}); {:.2} s; results in {}",
+            summary.scenario,
+            summary.steps,
+            summary.steps_planned,
+            summary.t_s,
+            summary.h,
+            100.0 * summary.coverage,
+            100.0 * summary.quality_ratio,
+            summary.steps_h_fell,
+            summary.largest_h_fall,
+            summary.wall_time_s,
+            options.out_dir.display()
+        );
+    }
+    if summary.interrupted {
+        return Err(Failure {
+            code: 130,
+            message: "interrupted: the results are complete up to the last step".into(),
+        });
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -101,6 +193,19 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Eval { scenario, json } => eval(scenario, *json),
+        Command::Run {
+            scenario,
+            out,
+            force,
+            quiet,
+        } => simulate(
+            scenario,
+            &RunOptions {
+                out_dir: out.clone(),
+                force: *force,
+            },
+            *quiet,
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

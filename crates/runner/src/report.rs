@@ -43,6 +43,59 @@ pub struct TieEntry {
     pub measure: f64,
 }
 
+/// `∂H/∂ξ` of one agent, in SI units per metre and per radian.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum GradientEntry {
+    /// A PTZ camera: all six state components.
+    Ptz {
+        /// `∂H/∂x`.
+        x: f64,
+        /// `∂H/∂y`.
+        y: f64,
+        /// `∂H/∂z`.
+        z: f64,
+        /// `∂H/∂θ` (pan).
+        pan: f64,
+        /// `∂H/∂h` (tilt).
+        tilt: f64,
+        /// `∂H/∂δ` (half field of view).
+        zoom: f64,
+    },
+    /// A disk sensor: the ground position.
+    Disk {
+        /// `∂H/∂x`.
+        x: f64,
+        /// `∂H/∂y`.
+        y: f64,
+    },
+}
+
+impl GradientEntry {
+    fn components(&self) -> Vec<(&'static str, f64)> {
+        match *self {
+            GradientEntry::Ptz {
+                x,
+                y,
+                z,
+                pan,
+                tilt,
+                zoom,
+            } => {
+                vec![
+                    ("x", x),
+                    ("y", y),
+                    ("z", z),
+                    ("pan", pan),
+                    ("tilt", tilt),
+                    ("zoom", zoom),
+                ]
+            }
+            GradientEntry::Disk { x, y } => vec![("x", x), ("y", y)],
+        }
+    }
+}
+
 /// One agent of the report.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AgentEntry {
@@ -61,6 +114,9 @@ pub struct AgentEntry {
     pub cell_measure: f64,
     /// `∫ φ` over the covered part of the cell.
     pub covered_measure: f64,
+    /// `∂H/∂ξ` of the agent, when computed ([`Report::with_gradients`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gradient: Option<GradientEntry>,
 }
 
 /// The evaluation of a scenario, ready to print. Serialises to the JSON object of `gvcover eval
@@ -207,14 +263,15 @@ impl Report {
                         || format!("agents[{i}].covered_measure"),
                         a.covered_measure,
                     )?,
+                    gradient: None,
                 })
             })
             .collect::<Result<_, ReportError>>()?;
         let swarm = scenario.swarm();
         Ok(Self {
             scenario: scenario.name().to_owned(),
-            sensor: swarm.sensor_name(),
-            partition: swarm.partition_name(),
+            sensor: crate::scenario::sensor_name(swarm),
+            partition: crate::scenario::partition_name(swarm),
             region_area: finite(|| "region_area".into(), e.region_area)?,
             region_measure: finite(|| "region_measure".into(), e.region_measure)?,
             h: finite(|| "H".into(), e.h)?,
@@ -224,6 +281,17 @@ impl Report {
             ties,
             agents,
         })
+    }
+
+    /// The report with each agent's gradient (one entry per agent, in order).
+    pub fn with_gradients(mut self, gradients: Vec<GradientEntry>) -> Result<Self, ReportError> {
+        for (i, (agent, g)) in self.agents.iter_mut().zip(gradients).enumerate() {
+            for (name, value) in g.components() {
+                finite(|| format!("agents[{i}].gradient.{name}"), value)?;
+            }
+            agent.gradient = Some(g);
+        }
+        Ok(self)
     }
 
     /// The report as one JSON object on one line.

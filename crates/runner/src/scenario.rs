@@ -9,8 +9,7 @@
 use std::path::Path;
 
 use gvcover_geometry::{Density, Region};
-use gvcover_partition::{DiskPartitionKind, PtzAgent};
-use gvcover_sensing::{DiskAgent, PtzCamera};
+use gvcover_partition::DiskPartitionKind;
 use toml::de::DeTable;
 
 use crate::format::RawScenario;
@@ -25,60 +24,30 @@ pub const MAX_AGENTS: usize = 100_000;
 /// scenarios are many orders of magnitude smaller.
 pub const MAX_LENGTH_M: f64 = 1e6;
 
-/// The agents and their sensor model.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Swarm {
-    /// Pan-tilt-zoom cameras (Section 2.1) with the quality partition (Section 4).
-    Ptz {
-        /// The camera model shared by all agents.
-        camera: PtzCamera,
-        /// The agents, in file order.
-        agents: Vec<PtzAgent>,
-    },
-    /// Disk sensors (Section 3) with GV or Voronoi cells.
-    Disk {
-        /// Which cells the agents get.
-        partition: DiskPartitionKind,
-        /// The agents, in file order.
-        agents: Vec<DiskAgent>,
-    },
+/// The agents and their sensor model: the swarm type of `gvcover-control`, so a scenario's swarm
+/// is handed to the stepper as it is.
+pub use gvcover_control::Swarm;
+
+/// The sensor kind as written in scenario files: `ptz` or `disk`.
+pub fn sensor_name(swarm: &Swarm) -> &'static str {
+    match swarm {
+        Swarm::Ptz { .. } => "ptz",
+        Swarm::Disk { .. } => "disk",
+    }
 }
 
-impl Swarm {
-    /// The number of agents.
-    pub fn len(&self) -> usize {
-        match self {
-            Swarm::Ptz { agents, .. } => agents.len(),
-            Swarm::Disk { agents, .. } => agents.len(),
-        }
-    }
-
-    /// Whether there are no agents (never, for a swarm from a [`Scenario`]).
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The sensor kind as written in scenario files: `ptz` or `disk`.
-    pub fn sensor_name(&self) -> &'static str {
-        match self {
-            Swarm::Ptz { .. } => "ptz",
-            Swarm::Disk { .. } => "disk",
-        }
-    }
-
-    /// The partition kind as written in scenario files: `quality`, `gv` or `voronoi`.
-    pub fn partition_name(&self) -> &'static str {
-        match self {
-            Swarm::Ptz { .. } => "quality",
-            Swarm::Disk {
-                partition: DiskPartitionKind::Gv,
-                ..
-            } => "gv",
-            Swarm::Disk {
-                partition: DiskPartitionKind::Voronoi,
-                ..
-            } => "voronoi",
-        }
+/// The partition kind as written in scenario files: `quality`, `gv` or `voronoi`.
+pub fn partition_name(swarm: &Swarm) -> &'static str {
+    match swarm {
+        Swarm::Ptz { .. } => "quality",
+        Swarm::Disk {
+            partition: DiskPartitionKind::Gv,
+            ..
+        } => "gv",
+        Swarm::Disk {
+            partition: DiskPartitionKind::Voronoi,
+            ..
+        } => "voronoi",
     }
 }
 
@@ -181,6 +150,17 @@ impl Scenario {
     /// The agents and their sensors.
     pub fn swarm(&self) -> &Swarm {
         &self.swarm
+    }
+
+    /// The same scenario with another swarm of the same sensor kind (a simulation's final state).
+    ///
+    /// The caller keeps the states valid; the stepper of `gvcover-control` applies the scenario's
+    /// limits after every step.
+    pub fn with_swarm(&self, swarm: Swarm) -> Scenario {
+        Scenario {
+            swarm,
+            ..self.clone()
+        }
     }
 
     /// The control settings, if the file has a `[control]` table.

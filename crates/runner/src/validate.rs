@@ -64,6 +64,11 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
     let partition = c.partition(raw.partition.as_ref(), kind);
     let agents = c.agents(raw.agents.as_ref(), sensor.as_ref(), uncertainty);
     let control = raw.control.as_ref().and_then(|t| c.control(t, kind));
+    if let (Some(_), Some(Sensor::Ptz(camera, _)), Some(Agents::Ptz(agents)), Some(list)) =
+        (&control, &sensor, &agents, &raw.agents)
+    {
+        c.altitude_room(camera, agents, list);
+    }
 
     let Checker { problems, .. } = c;
     match (
@@ -851,6 +856,34 @@ impl Checker<'_> {
             base,
         );
         (position, u)
+    }
+
+    /// A simulation keeps each agent's altitude in `[z_min + r^z, z_max − r^z]` (NOTES.md
+    /// section 7), which must not be empty.
+    fn altitude_room(
+        &mut self,
+        camera: &PtzCamera,
+        agents: &[PtzAgent],
+        list: &Spanned<Vec<Spanned<RawAgent>>>,
+    ) {
+        let (lo, hi) = (camera.limits.z_min_m, camera.limits.z_max_m);
+        for (i, (a, raw)) in agents.iter().zip(list.get_ref()).enumerate() {
+            let rz = a.uncertainty.vertical_m;
+            if lo + rz >= hi - rz {
+                self.report(
+                    format!("agents[{i}]"),
+                    Some(raw.span()),
+                    Some(format!("vertical uncertainty {}", num_text(rz))),
+                    format!(
+                        "a simulation keeps the altitude in [z_min + r^z, z_max - r^z] = [{}, {}], which is empty: \
+                         the vertical uncertainty must be below half of sensor.altitude_range, {}",
+                        num_text(lo + rz),
+                        num_text(hi - rz),
+                        num_text(0.5 * (hi - lo))
+                    ),
+                );
+            }
+        }
     }
 
     fn ptz_agent(

@@ -4,5 +4,6 @@
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod cli;
+mod run;
 mod validation;
 mod write;

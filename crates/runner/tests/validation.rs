@@ -225,3 +225,22 @@ fn unknown_law_is_reported() {
     let text = format!("{DISK}[control]\nlaw = \"lloyd\"\ndt = 0.1\nduration = 1.0\n");
     assert_names(&text, &["control.law", "gradient"]);
 }
+
+#[test]
+fn vertical_uncertainty_that_leaves_no_altitude_room_is_reported_for_simulations() {
+    let text = PTZ.replace("[[agents]]", "[uncertainty]\nvertical = 1.0\n[[agents]]");
+    // Evaluation alone is fine; a simulation has no altitude to keep the agents in.
+    assert!(Scenario::parse(&text, "s.toml".as_ref()).is_ok());
+    let with_control = text.replace(
+        "[[agents]]",
+        "[control]\nlaw = \"gradient\"\ndt = 0.2\nduration = 1.0\n[control.gains]\nz = 0.25\n[[agents]]",
+    );
+    assert_names(
+        &with_control,
+        &[
+            "agents[0]",
+            "vertical uncertainty 1",
+            "below half of sensor.altitude_range",
+        ],
+    );
+}

@@ -1,0 +1,295 @@
+//! The gradient of the disk-sensor objective with GV (or Voronoi) cells (NOTES.md sections 3, 5
+//! and 6).
+//!
+//! `H = Σ_i ∫_{A_i} φ` with `A_i = V_i ∩ C_i ∩ Ω`, `C_i` the guaranteed disk of radius
+//! `ρ_i = r^s_i − r^u_i` about `q_i` and `V_i = ⋂_{j≠i} H_ij` the GV cell,
+//! `H_ij = {q : ‖q − q_i‖ + r_i ≤ ‖q − q_j‖ − r_j}` (`r = r^u` for GV cells, `r = 0` for Voronoi
+//! cells; the disk keeps `ρ_i` in both cases). Moving `q_i` moves three kinds of boundary, and by the
+//! Leibniz rule
+//!
+//! `∂H/∂q_i = ∫_{∂C_i ∩ V_i ∩ Ω} φ n ds + Σ_j ∫_{∂H_ij ∩ C_i ∩ V_i ∩ Ω} φ u_i/‖u_i − u_j‖ ds
+//!            − Σ_j ∫_{∂H_ji ∩ C_j ∩ V_j ∩ Ω} φ u_i/‖u_i − u_j‖ ds`
+//!
+//! with `u_k = (γ − q_k)/‖γ − q_k‖`. Derivation: `∂H_ij` is the zero set of
+//! `F = ‖q − q_i‖ − ‖q − q_j‖ + r_i + r_j` (negative inside), whose gradient in `q` is `u_i − u_j`
+//! (so `n = (u_i − u_j)/‖u_i − u_j‖`) and whose derivative in `q_i` is `−u_i`; the boundary's normal
+//! velocity is `−(∂F/∂q_i)/‖∇_q F‖ = u_i/‖u_i − u_j‖`. For `H_ji` the level is `−F` up to the
+//! constant, the outward normal is reversed, and the cell `A_j` loses what `A_i` would gain at the
+//! same speed: hence the minus sign. The disk's boundary moves rigidly with `q_i`. `∂Ω` does not
+//! move. With equal disks both covering a Voronoi bisector, the two hyperbolic terms cancel.
+//!
+//! The arcs are found from the tags of the cells before the intersection with `Ω`
+//! ([`gvcover_partition::GvCells::convex`]): edges tagged `CurveId(j)` lie on `∂H_ij`. Each run of
+//! such edges is integrated over its hyperbola parameter, slightly extended, with the weight
+//! `[γ ∈ C_i][γ ∈ Ω][γ ∈ H_ik for the other tagged k]` evaluated exactly, so the corners are where
+//! the curves cross, not where the flattened polygons do ([`crate::arcs`]).
+
+use gvcover_geometry::{
+    ConvexRegion, Coord, CurveId, CurvedPolygon, Density, HyperbolicHalfPlane, Region, Tolerance,
+};
+use gvcover_partition::gv::partition_radius;
+use gvcover_partition::{DiskPartitionKind, PartitionError, gv_cells};
+use gvcover_sensing::DiskAgent;
+use rayon::prelude::*;
+
+use crate::ControlError;
+use crate::arcs::{
+    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, integrate_weighted, refine_knots, region_cutters,
+    subdivide_long,
+};
+
+/// Longest quadrature piece along a GV or Voronoi boundary, as a fraction of the region's extent
+/// (straight boundaries have no flattening points, nearly straight ones long pieces).
+const STRAIGHT_PIECE_FRACTION: f64 = 1.0 / 256.0;
+
+/// `∂H/∂q_i` for every agent (module docs), in input order.
+///
+/// Agents with an empty guaranteed disk or an empty cell get zero from their own terms (they may
+/// still be pushed by a neighbour's cell). Errors only for invalid agent states (non-finite or
+/// negative values).
+pub fn disk_gradient(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+) -> Result<Vec<Coord<f64>>, ControlError> {
+    check_agents(agents)?;
+    let cells = gv_cells(region, agents, kind, tol);
+    Ok(disk_gradient_with_cells(
+        region,
+        density,
+        agents,
+        kind,
+        &cells.convex,
+        tol,
+    ))
+}
+
+pub(crate) fn check_agents(agents: &[DiskAgent]) -> Result<(), ControlError> {
+    for (index, agent) in agents.iter().enumerate() {
+        agent
+            .check()
+            .map_err(|source| ControlError::Partition(PartitionError::Agent { index, source }))?;
+    }
+    Ok(())
+}
+
+/// [`disk_gradient`] for cells already computed (`convex` as in
+/// [`gvcover_partition::GvCells::convex`], for the same agents and kind).
+pub fn disk_gradient_with_cells(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    convex: &[CurvedPolygon],
+    tol: &Tolerance,
+) -> Vec<Coord<f64>> {
+    let radii: Vec<f64> = agents.iter().map(|a| partition_radius(a, kind)).collect();
+    let parts: Vec<Terms> = (0..agents.len())
+        .into_par_iter()
+        .map(|j| agent_terms(region, density, agents, &radii, convex, j, tol))
+        .collect();
+    let mut grad = vec![Coord { x: 0.0, y: 0.0 }; agents.len()];
+    for (j, t) in parts.into_iter().enumerate() {
+        grad[j] = grad[j] + t.own;
+        for (i, v) in t.pushes {
+            grad[i] = grad[i] + v;
+        }
+    }
+    grad
+}
+
+/// What the boundary of agent `j`'s covered set `A_j` contributes: to `∂H/∂q_j`, and to the
+/// neighbours whose hyperbolas bound it.
+struct Terms {
+    own: Coord<f64>,
+    pushes: Vec<(usize, Coord<f64>)>,
+}
+
+fn agent_terms(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    radii: &[f64],
+    convex: &[CurvedPolygon],
+    j: usize,
+    tol: &Tolerance,
+) -> Terms {
+    let mut terms = Terms {
+        own: Coord { x: 0.0, y: 0.0 },
+        pushes: Vec::new(),
+    };
+    let (Some(disk), Some(cell)) = (agents[j].guaranteed_disk(), convex.get(j)) else {
+        return terms;
+    };
+    if cell.is_empty() {
+        return terms;
+    }
+    let n = agents.len();
+    let qj = agents[j].q;
+    let mut tags: Vec<usize> = cell
+        .edges
+        .iter()
+        .filter(|e| e.curve != CurveId::NONE)
+        .map(|e| e.curve.0 as usize)
+        .filter(|&i| i < n && i != j)
+        .collect();
+    tags.sort_unstable();
+    tags.dedup();
+    let halves: Vec<(usize, HyperbolicHalfPlane)> = tags
+        .iter()
+        .map(|&i| {
+            (
+                i,
+                HyperbolicHalfPlane::new(qj, radii[j], agents[i].q, radii[i]),
+            )
+        })
+        .collect();
+    let in_cell = |p: Coord<f64>, except: usize| {
+        halves
+            .iter()
+            .all(|(i, h)| *i == except || h.level(p) <= 0.0)
+    };
+    let pad = 2.0 * tol.chord_m + tol.merge_m;
+    let disk_box = Aabb::of_ellipse(&disk, pad);
+    let disk_in = |p: Coord<f64>| disk.level(p) <= 0.0;
+
+    // The guaranteed disk's own boundary.
+    {
+        let knots = ellipse_knots(&disk, tol);
+        let mut cutters = region_cutters(region, &disk_box);
+        cutters.extend(halves.iter().map(|(_, h)| Cutter::Hyperbola(*h)));
+        let knots = refine_knots(|t| disk.point(t), &knots, &cutters, pad);
+        let weight = |t: f64| {
+            let p = disk.point(t);
+            f64::from(u8::from(in_cell(p, usize::MAX) && region.contains(p)))
+        };
+        let [gx, gy] = integrate_weighted(&knots, &GAUSS3, weight, |t| {
+            let p = disk.point(t);
+            let d = disk.tangent(t);
+            let phi = density.value(p);
+            [phi * d.y, -phi * d.x]
+        });
+        terms.own = Coord { x: gx, y: gy };
+    }
+
+    // Runs of cell edges on the hyperbola against each neighbour.
+    let max_len = STRAIGHT_PIECE_FRACTION * region.extent();
+    // All runs against one neighbour are integrated as one range (a constraint can cut one
+    // hyperbola's part of the boundary in two; integrating the runs separately would count the
+    // widened ends twice where they overlap, and the gap between them has weight zero).
+    let all_runs = runs(cell);
+    for &(i, h) in &halves {
+        let run: Vec<Coord<f64>> = all_runs
+            .iter()
+            .filter(|(k, _)| *k == i)
+            .flat_map(|(_, pts)| pts.iter().copied())
+            .collect();
+        if run.is_empty() {
+            continue;
+        }
+        let near = run_box(&run, pad);
+        if !near.overlaps(&disk_box) {
+            continue;
+        }
+        let mut params: Vec<f64> = run.iter().map(|&p| h.param(p)).collect();
+        params.retain(|t| t.is_finite());
+        params.sort_by(f64::total_cmp);
+        params.dedup();
+        if params.len() < 2 {
+            continue;
+        }
+        let (first, second) = (params[0], params[1]);
+        let (last, before) = (params[params.len() - 1], params[params.len() - 2]);
+        params.insert(0, first - (second - first));
+        params.push(last + (last - before));
+        // Nearly straight parts of a hyperbola have long flattening pieces, and straight
+        // (Voronoi) boundaries none at all; the integrand varies on the scale of the distance to
+        // the foci, so pieces are kept short.
+        params = subdivide_long(|t| h.point(t), &params, max_len);
+        let mut cutters = region_cutters(region, &near);
+        cutters.push(Cutter::Ellipse(disk, disk_box));
+        cutters.extend(
+            halves
+                .iter()
+                .filter(|(k, _)| *k != i)
+                .map(|(_, g)| Cutter::Hyperbola(*g)),
+        );
+        let knots = refine_knots(|t| h.point(t), &params, &cutters, pad);
+        let qi = agents[i].q;
+        let weight = |t: f64| {
+            let p = h.point(t);
+            f64::from(u8::from(disk_in(p) && in_cell(p, i) && region.contains(p)))
+        };
+        let v = integrate_weighted(&knots, &GAUSS5, weight, |t| {
+            let p = h.point(t);
+            let d = h.tangent(t);
+            let speed = d.x.hypot(d.y);
+            let (uj, ui) = (unit(p - qj), unit(p - qi));
+            let den = (uj - ui).x.hypot((uj - ui).y);
+            if !(den > 0.0) || !den.is_finite() {
+                return [0.0; 4];
+            }
+            let s = density.value(p) * speed / den;
+            [s * uj.x, s * uj.y, s * ui.x, s * ui.y]
+        });
+        terms.own = terms.own + Coord { x: v[0], y: v[1] };
+        terms.pushes.push((i, Coord { x: -v[2], y: -v[3] }));
+    }
+    terms
+}
+
+fn unit(v: Coord<f64>) -> Coord<f64> {
+    let n = v.x.hypot(v.y);
+    if n > 0.0 {
+        Coord {
+            x: v.x / n,
+            y: v.y / n,
+        }
+    } else {
+        Coord { x: 0.0, y: 0.0 }
+    }
+}
+
+fn run_box(points: &[Coord<f64>], pad: f64) -> Aabb {
+    let mut b = Aabb::of_segment(points[0], points[0], pad);
+    for p in points {
+        b.min.x = b.min.x.min(p.x - pad);
+        b.min.y = b.min.y.min(p.y - pad);
+        b.max.x = b.max.x.max(p.x + pad);
+        b.max.y = b.max.y.max(p.y + pad);
+    }
+    b
+}
+
+/// Maximal cyclic runs of consecutive edges on the same tagged curve: `(neighbour, vertices)`,
+/// the vertices from the run's first start to its last end.
+fn runs(cell: &CurvedPolygon) -> Vec<(usize, Vec<Coord<f64>>)> {
+    let m = cell.edges.len();
+    if m == 0 || cell.points.len() != m {
+        return Vec::new();
+    }
+    // Start after a change of curve, so that no run wraps around the start.
+    let start = (0..m)
+        .find(|&k| cell.edges[k].curve != cell.edges[(k + m - 1) % m].curve)
+        .unwrap_or(0);
+    let mut out: Vec<(usize, Vec<Coord<f64>>)> = Vec::new();
+    let mut k = 0;
+    while k < m {
+        let e = (start + k) % m;
+        let curve = cell.edges[e].curve;
+        let mut len = 1;
+        while k + len < m && cell.edges[(start + k + len) % m].curve == curve {
+            len += 1;
+        }
+        if curve != CurveId::NONE {
+            let pts = (0..=len)
+                .map(|s| cell.points[(start + k + s) % m])
+                .collect();
+            out.push((curve.0 as usize, pts));
+        }
+        k += len;
+    }
+    out
+}

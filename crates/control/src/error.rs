@@ -1,0 +1,66 @@
+//! Errors of the control layer.
+
+use gvcover_partition::PartitionError;
+use thiserror::Error;
+
+/// Why a gradient, a command or a step cannot be computed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ControlError {
+    /// An agent's state is outside the domain where its footprint is defined (non-finite values,
+    /// non-positive altitude, `|h| + δ ≥ 90°`, negative radii). Remedy: fix the agent named in the
+    /// source error.
+    #[error("cannot evaluate the swarm")]
+    Partition(#[source] PartitionError),
+    /// The law does not apply to this kind of sensor (the centroidal law is defined for disk
+    /// sensors only). Remedy: choose a law the sensor supports (`gradient` for PTZ cameras).
+    #[error("the {law} law is not defined for {sensor} sensors")]
+    UnsupportedLaw {
+        /// The law's name.
+        law: &'static str,
+        /// The kind of sensor it was asked for.
+        sensor: &'static str,
+    },
+    /// The time step is not a finite positive number. Remedy: give `dt > 0`.
+    #[error("the time step must be finite and positive, got {dt_s} s")]
+    InvalidStep {
+        /// The step, seconds.
+        dt_s: f64,
+    },
+    /// A gain is negative or not finite. Remedy: give finite non-negative gains (`0` freezes that
+    /// degree of freedom).
+    #[error("the {field} gain must be finite and non-negative, got {value}")]
+    InvalidGain {
+        /// Which gain.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An agent's altitude range `[z_min + r^z, z_max − r^z]` is empty: its vertical uncertainty
+    /// exceeds half the camera's altitude range. Remedy: lower `r^z` or widen `[z_min, z_max]`.
+    #[error(
+        "agent {index}: the altitude range [z_min + r^z, z_max − r^z] = [{min_m}, {max_m}] m is empty"
+    )]
+    EmptyAltitudeRange {
+        /// Index of the agent, from 0.
+        index: usize,
+        /// `z_min + r^z`, metres.
+        min_m: f64,
+        /// `z_max − r^z`, metres.
+        max_m: f64,
+    },
+    /// An evaluation handed in does not belong to the swarm (different number of agents). Remedy:
+    /// evaluate the same swarm that the gradient is asked for.
+    #[error("the evaluation has {got} agents, the swarm {expected}")]
+    EvaluationMismatch {
+        /// Number of agents in the swarm.
+        expected: usize,
+        /// Number of agents in the evaluation.
+        got: usize,
+    },
+}
+
+impl From<PartitionError> for ControlError {
+    fn from(e: PartitionError) -> Self {
+        ControlError::Partition(e)
+    }
+}

@@ -1,0 +1,622 @@
+//! The gradient of the PTZ coverage objective (NOTES.md sections 5 and 6).
+//!
+//! `H = ∫_Ω max_{i : q ∈ C_i^gs} f_i φ`. For agent `i` and `ξ ∈ {x, y, z, θ, h, δ}`, by the Leibniz
+//! rule,
+//!
+//! `∂H/∂ξ_i = ∂f_i/∂ξ · M_i + ∮_{∂C_i^gs ∩ Ω} max(0, f_i − g_i(γ)) φ(γ) (∂γ/∂ξ · n) ds`
+//!
+//! - `f_i` is the quality at the worst-case altitude `z + r^z` ([`quality_gradient`]); it does not
+//!   depend on the position or the pan, so those components have no area term, and because it is
+//!   constant in space the area term is `∂f_i/∂ξ` times a measure `M_i`;
+//! - `g_i(γ)` is the best quality of the other agents whose guaranteed footprint holds `γ` (0 if
+//!   none): the boundary moves from (or into) what those agents cover;
+//! - `C_i^gs = (E(z − r^z) ⊖ r^q) ∩ (E(z + r^z) ⊖ r^q)`; each arc moves with its own ellipse, at
+//!   altitude `z ∓ r^z` (`∂z'/∂z = 1`), and `∂γ/∂ξ` comes from [`FootprintJacobian`]. For the
+//!   paper's erosion the arc is the ellipse with shrunk semi-axes. For the exact erosion the arc is
+//!   the inner offset curve `γ(t) − r n(t)` of the base ellipse; since `n · ∂n/∂ξ = 0` its normal
+//!   velocity is the base ellipse's `∂γ/∂ξ · n` at the same ellipse parameter
+//!   `t = ellipse_param(s)`, and its normal is the base ellipse's.
+//!
+//! **Ties.** Where the best quality is shared (`|f_i − f_j| ≤` [`Tolerance::quality`]), `H` is not
+//! differentiable: raising `f_i` gives agent `i` the whole tie region, lowering it gives it away.
+//! The gradient takes the mean of the two one-sided derivatives, which is what a central finite
+//! difference measures: the tie regions holding `i` count half in the area term,
+//! `M_i = ∫_{W_i} φ + ½ Σ_{ties ∋ i} ∫_{tie ∩ C_i^gs} φ`, and the boundary weight
+//! `max(0, f_i − g_i)` is taken as `0` where `g_i ≥ f_i − tol.quality` (moving the boundary within
+//! a tied agent's footprint changes nothing to first order).
+//!
+//! **Boundary integral.** The weight is piecewise constant along each arc; it jumps where the arc
+//! crosses `∂Ω` or another agent's guaranteed footprint. Each arc is integrated over its own
+//! parameter with the weight evaluated exactly (curved level functions, not the flattened
+//! polygons), crossings solved by bisection, and Gauss–Legendre on pieces that meet the flattening
+//! tolerance ([`crate::arcs`]). The arc's part outside the other ellipse of `C_i^gs` has weight
+//! zero, so the corners of `C_i^gs` are found the same way; each curve is integrated over its whole
+//! period rather than over the runs of polygon edges tagged with it, because where the two
+//! ellipses nearly coincide (small `r^z`) the flattened polygon's tags are unreliable.
+//!
+//! **Cost.** With an evaluation at hand ([`ptz_gradient_with`]), the gradient needs no boolean
+//! operation and no flattening: the eroded footprints are rebuilt in closed form
+//! ([`eroded_footprints`]) and each curve costs a few `sin_cos` per piece.
+
+use gvcover_geometry::boolean::intersection;
+use gvcover_geometry::{
+    ConvexRegion, Coord, Density, Ellipse, LineString, MultiPolygon, Polygon, Region, Tolerance,
+};
+use gvcover_partition::{Evaluation, PartitionError, PtzAgent, Tie, quality_partition};
+use gvcover_sensing::{
+    ErosionMode, FootprintShape, InnerParallelEllipse, PtzCamera, SensingError, check_pose,
+    footprint_at, guaranteed_footprint, quality, quality_gradient,
+};
+use rayon::prelude::*;
+
+use crate::ControlError;
+use crate::arcs::{
+    Aabb, Cutter, GAUSS3, ellipse_knots, integrate_weighted, refine_knots, region_cutters,
+};
+use crate::jacobian::{FootprintJacobian, STATE_DIM};
+
+/// `∂H/∂ξ_i` for one PTZ agent: per metre for `x, y, z`, per radian for the angles.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PtzGradient {
+    /// `∂H/∂x`.
+    pub x: f64,
+    /// `∂H/∂y`.
+    pub y: f64,
+    /// `∂H/∂z` (altitude).
+    pub z: f64,
+    /// `∂H/∂θ` (pan).
+    pub pan: f64,
+    /// `∂H/∂h` (tilt).
+    pub tilt: f64,
+    /// `∂H/∂δ` (half field of view, the zoom).
+    pub zoom: f64,
+}
+
+impl PtzGradient {
+    /// The components in the order `(x, y, z, θ, h, δ)`.
+    pub fn to_array(&self) -> [f64; STATE_DIM] {
+        [self.x, self.y, self.z, self.pan, self.tilt, self.zoom]
+    }
+
+    /// From components in the order `(x, y, z, θ, h, δ)`.
+    pub fn from_array(v: [f64; STATE_DIM]) -> Self {
+        let [x, y, z, pan, tilt, zoom] = v;
+        Self {
+            x,
+            y,
+            z,
+            pan,
+            tilt,
+            zoom,
+        }
+    }
+
+    /// Whether every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.to_array().iter().all(|v| v.is_finite())
+    }
+}
+
+/// The gradient `∂H/∂ξ_i` of every agent (module docs), in input order.
+///
+/// Computes the quality partition itself; [`ptz_gradient_with`] reuses an evaluation.
+///
+/// Agents with an empty guaranteed footprint get the area term only (zero measure: a zero
+/// gradient). Errors only for agent states whose footprint is not defined.
+pub fn ptz_gradient(
+    region: &Region,
+    density: &Density,
+    camera: &PtzCamera,
+    agents: &[PtzAgent],
+    tol: &Tolerance,
+) -> Result<Vec<PtzGradient>, ControlError> {
+    let geo = prepare(camera, agents, None, tol)?;
+    let polygons: Vec<Polygon<f64>> = geo.iter().map(|g| g.polygon.clone()).collect();
+    let qualities: Vec<f64> = geo.iter().map(|g| g.quality).collect();
+    let partition = quality_partition(region, density, &polygons, &qualities, tol);
+    let cells: Vec<f64> = partition
+        .cells
+        .iter()
+        .map(|c| density.integrate(c))
+        .collect();
+    let measures = area_measures(density, &geo, &cells, &partition.ties);
+    Ok(assemble(
+        region, density, camera, agents, &geo, &measures, tol,
+    ))
+}
+
+/// [`ptz_gradient`] with the cells and ties taken from `evaluation`, which must be
+/// [`gvcover_partition::evaluate_ptz`] of the same swarm with the same tolerance.
+pub fn ptz_gradient_with(
+    region: &Region,
+    density: &Density,
+    camera: &PtzCamera,
+    agents: &[PtzAgent],
+    evaluation: &Evaluation,
+    tol: &Tolerance,
+) -> Result<Vec<PtzGradient>, ControlError> {
+    if evaluation.agents.len() != agents.len() {
+        return Err(ControlError::EvaluationMismatch {
+            expected: agents.len(),
+            got: evaluation.agents.len(),
+        });
+    }
+    let geo = prepare(camera, agents, Some(evaluation), tol)?;
+    let cells: Vec<f64> = evaluation.agents.iter().map(|a| a.cell_measure).collect();
+    let measures = area_measures(density, &geo, &cells, &evaluation.ties);
+    Ok(assemble(
+        region, density, camera, agents, &geo, &measures, tol,
+    ))
+}
+
+/// One agent's guaranteed footprint and the data its boundary integral needs.
+struct AgentGeometry {
+    /// The two eroded extreme footprints, `None` when the guaranteed footprint is empty.
+    shapes: Option<[Shape; 2]>,
+    /// The flattened guaranteed footprint (an empty polygon when empty).
+    polygon: Polygon<f64>,
+    /// Its bounding box, grown to hold the curved set.
+    bbox: Option<Aabb>,
+    /// `f_i`.
+    quality: f64,
+}
+
+/// One eroded extreme footprint with its Jacobian and a cheap outer test.
+struct Shape {
+    shape: FootprintShape,
+    jacobian: FootprintJacobian,
+    /// The ellipse with shrunk semi-axes `(a − r^q, b − r^q)`: the shape itself for the paper's
+    /// erosion, a superset of the exact erosion (used to reject points quickly and to find chord
+    /// crossings in closed form).
+    outer: Ellipse,
+    outer_box: Aabb,
+    /// For the exact erosion, the base ellipse scaled by `1 − r/min(a, b)` about its centre: a
+    /// subset of the erosion (its sum with the disk of radius `r` lies in the base ellipse, since
+    /// every support value of the base is at least `min(a, b)`), to accept points quickly.
+    inner: Option<Ellipse>,
+    /// The ellipse whose parameter drives the boundary: the shape itself (paper erosion) or the
+    /// base ellipse (exact erosion, boundary `γ(t) − r n(t)`).
+    drawn: Ellipse,
+    /// The inner offset `r` of the boundary from `drawn`: `0` (paper) or `r^q` (exact).
+    offset_m: f64,
+    /// The shrink of the semi-axes in the Jacobian: `r^q` (paper) or `0` (exact, base ellipse).
+    shrink_m: f64,
+}
+
+/// A boundary point with what the integrand needs, from one `sin_cos`.
+struct BoundaryPoint {
+    p: Coord<f64>,
+    /// `n |dγ/ds|`: the outward normal times the speed of the boundary parameter.
+    normal_speed: Coord<f64>,
+    sin: f64,
+    cos: f64,
+}
+
+impl Shape {
+    fn contains(&self, p: Coord<f64>) -> bool {
+        if !self.outer_box.contains(p) {
+            return false;
+        }
+        let inside = |e: &Ellipse| {
+            let l = e.to_local(p);
+            let (u, v) = (l.x / e.a, l.y / e.b);
+            u * u + v * v <= 1.0
+        };
+        if !inside(&self.outer) {
+            return false;
+        }
+        match &self.shape {
+            FootprintShape::Ellipse(_) => true,
+            FootprintShape::Parallel(s) => {
+                self.inner.as_ref().is_some_and(inside) || s.level(p) <= 0.0
+            }
+        }
+    }
+
+    /// The boundary point at parameter `s`: for the paper's erosion the ellipse point
+    /// `c + R [A cos t, B sin t]` (`t = s`); for the exact erosion the offset point
+    /// `γ(t) − r n(t)` with `t = ellipse_param(s)`, whose outward normal is `n(t)` and whose speed
+    /// is `k (1 − r/ρ(t)) |γ′(t)|` (`k = dt/ds`, `ρ = |γ′|³/(ab)` the radius of curvature).
+    fn at(&self, s: f64) -> BoundaryPoint {
+        let (t, k) = match &self.shape {
+            FootprintShape::Ellipse(_) => (s, 1.0),
+            FootprintShape::Parallel(pe) => (
+                pe.ellipse_param(s),
+                1.0 - pe.trim_rad() / std::f64::consts::FRAC_PI_2,
+            ),
+        };
+        let (sin, cos) = t.sin_cos();
+        let e = &self.drawn;
+        let (a, b) = (e.a, e.b);
+        let (es, ec) = e.angle_rad.sin_cos();
+        let rot = |u: f64, v: f64| Coord {
+            x: ec * u - es * v,
+            y: es * u + ec * v,
+        };
+        // J γ′ = R [b cos t, a sin t], the unnormalised outward normal; |J γ′| = |γ′|.
+        let jn = rot(b * cos, a * sin);
+        let base = rot(a * cos, b * sin);
+        let mut p = Coord {
+            x: e.center.x + base.x,
+            y: e.center.y + base.y,
+        };
+        let mut factor = k;
+        if self.offset_m != 0.0 {
+            let speed = jn.x.hypot(jn.y);
+            if speed > 0.0 {
+                p.x -= self.offset_m * jn.x / speed;
+                p.y -= self.offset_m * jn.y / speed;
+                factor *= 1.0 - self.offset_m * a * b / (speed * speed * speed);
+            }
+        }
+        BoundaryPoint {
+            p,
+            normal_speed: Coord {
+                x: factor * jn.x,
+                y: factor * jn.y,
+            },
+            sin,
+            cos,
+        }
+    }
+
+    /// The boundary point at parameter `s` (see [`Shape::at`]).
+    fn point(&self, s: f64) -> Coord<f64> {
+        self.at(s).p
+    }
+}
+
+/// The agents' geometry. Without an evaluation the guaranteed footprints are computed with
+/// [`guaranteed_footprint`]; with one, their flattened rings are taken from it and the two eroded
+/// footprints are built directly ([`eroded_footprints`]), which skips the flattening and clipping.
+fn prepare(
+    camera: &PtzCamera,
+    agents: &[PtzAgent],
+    evaluation: Option<&Evaluation>,
+    tol: &Tolerance,
+) -> Result<Vec<AgentGeometry>, ControlError> {
+    agents
+        .iter()
+        .enumerate()
+        .map(|(index, agent)| {
+            let wrap = |source| ControlError::Partition(PartitionError::Agent { index, source });
+            let (shapes, ring): (Option<[FootprintShape; 2]>, Vec<Coord<f64>>) =
+                match evaluation.and_then(|e| e.agents.get(index)) {
+                    Some(report) => {
+                        let ring = &report.guaranteed_footprint;
+                        let shapes = if ring.len() >= 3 {
+                            eroded_footprints(camera, agent).map_err(wrap)?
+                        } else {
+                            None
+                        };
+                        (shapes, ring.clone())
+                    }
+                    None => {
+                        let g = guaranteed_footprint(camera, &agent.pose, &agent.uncertainty, tol)
+                            .map_err(wrap)?;
+                        let ring = if g.polygon.is_empty() {
+                            Vec::new()
+                        } else {
+                            g.polygon.points
+                        };
+                        (g.shapes, ring)
+                    }
+                };
+            let f = quality(&camera.limits, &agent.pose, &agent.uncertainty);
+            let (rq, rz) = (agent.uncertainty.horizontal_m, agent.uncertainty.vertical_m);
+            let pad = 4.0 * tol.chord_m + tol.merge_m;
+            let bbox = ring_box(&ring, pad);
+            let shapes = match (&shapes, bbox) {
+                (Some([lo, hi]), Some(_)) => {
+                    let make = |shape: &FootprintShape, z: f64| {
+                        let jacobian = FootprintJacobian::new(&agent.pose, z, camera.footprint);
+                        let base = shape.base();
+                        let (outer, shrink_m, offset_m) = match shape {
+                            FootprintShape::Ellipse(e) => (*e, rq, 0.0),
+                            FootprintShape::Parallel(p) => (
+                                Ellipse::new(base.center, base.a - rq, base.b - rq, base.angle_rad),
+                                0.0,
+                                p.r,
+                            ),
+                        };
+                        let drawn = match shape {
+                            FootprintShape::Ellipse(e) => *e,
+                            FootprintShape::Parallel(_) => base,
+                        };
+                        let scale = 1.0 - offset_m / base.a.min(base.b);
+                        let inner = (offset_m > 0.0 && scale > 0.0).then(|| {
+                            Ellipse::new(
+                                base.center,
+                                scale * base.a,
+                                scale * base.b,
+                                base.angle_rad,
+                            )
+                        });
+                        Shape {
+                            shape: *shape,
+                            jacobian,
+                            outer,
+                            outer_box: Aabb::of_ellipse(&outer, pad),
+                            inner,
+                            drawn,
+                            offset_m,
+                            shrink_m,
+                        }
+                    };
+                    Some([make(lo, agent.pose.z_m - rz), make(hi, agent.pose.z_m + rz)])
+                }
+                _ => None,
+            };
+            let polygon = if ring.len() >= 3 {
+                let mut closed = ring;
+                closed.push(closed[0]);
+                Polygon::new(LineString::new(closed), vec![])
+            } else {
+                Polygon::new(LineString::new(vec![]), vec![])
+            };
+            Ok(AgentGeometry {
+                shapes,
+                polygon,
+                bbox,
+                quality: f,
+            })
+        })
+        .collect()
+}
+
+/// The bounding box of a ring grown by `pad`, `None` for fewer than three points.
+fn ring_box(ring: &[Coord<f64>], pad: f64) -> Option<Aabb> {
+    let first = *ring.first()?;
+    if ring.len() < 3 {
+        return None;
+    }
+    let mut b = Aabb::of_segment(first, first, pad);
+    for p in ring {
+        b.min.x = b.min.x.min(p.x - pad);
+        b.min.y = b.min.y.min(p.y - pad);
+        b.max.x = b.max.x.max(p.x + pad);
+        b.max.y = b.max.y.max(p.y + pad);
+    }
+    Some(b)
+}
+
+/// The two eroded extreme footprints of a PTZ agent, as [`guaranteed_footprint`] builds them
+/// (`None` when `z − r^z ≤ 0` or an erosion is empty), without flattening their intersection.
+pub fn eroded_footprints(
+    camera: &PtzCamera,
+    agent: &PtzAgent,
+) -> Result<Option<[FootprintShape; 2]>, SensingError> {
+    let (rq, rz) = (agent.uncertainty.horizontal_m, agent.uncertainty.vertical_m);
+    let z_lo = agent.pose.z_m - rz;
+    check_pose(&agent.pose)?;
+    if !(z_lo > 0.0) {
+        return Ok(None);
+    }
+    let erode = |e: Ellipse| match camera.erosion {
+        ErosionMode::Paper => {
+            FootprintShape::Ellipse(Ellipse::new(e.center, e.a - rq, e.b - rq, e.angle_rad))
+        }
+        ErosionMode::Exact => FootprintShape::Parallel(InnerParallelEllipse::new(e, rq)),
+    };
+    let lo = erode(footprint_at(&agent.pose, z_lo, camera.footprint)?);
+    let hi = erode(footprint_at(
+        &agent.pose,
+        agent.pose.z_m + rz,
+        camera.footprint,
+    )?);
+    if lo.region().is_empty() || hi.region().is_empty() {
+        return Ok(None);
+    }
+    Ok(Some([lo, hi]))
+}
+
+/// `M_i = ∫_{W_i} φ + ½ Σ_{ties ∋ i} ∫_{tie ∩ C_i} φ` (module docs).
+fn area_measures(
+    density: &Density,
+    geo: &[AgentGeometry],
+    cells: &[f64],
+    ties: &[Tie],
+) -> Vec<f64> {
+    let mut m = cells.to_vec();
+    for tie in ties {
+        for &i in &tie.agents {
+            let Some(g) = geo.get(i) else { continue };
+            let part = if tie.agents.len() == 2 {
+                tie.measure
+            } else {
+                let own = MultiPolygon::new(vec![g.polygon.clone()]);
+                density.integrate(&intersection(&tie.region, &own))
+            };
+            if let Some(mi) = m.get_mut(i) {
+                *mi += 0.5 * part;
+            }
+        }
+    }
+    m
+}
+
+fn assemble(
+    region: &Region,
+    density: &Density,
+    camera: &PtzCamera,
+    agents: &[PtzAgent],
+    geo: &[AgentGeometry],
+    measures: &[f64],
+    tol: &Tolerance,
+) -> Vec<PtzGradient> {
+    (0..agents.len())
+        .into_par_iter()
+        .map(|i| {
+            let mut v = boundary_term(region, density, geo, i, tol);
+            let df = quality_gradient(&camera.limits, &agents[i].pose, &agents[i].uncertainty);
+            let m = measures.get(i).copied().unwrap_or(0.0);
+            v[2] += df.dz * m;
+            v[4] += df.dtilt * m;
+            v[5] += df.dfov * m;
+            PtzGradient::from_array(v)
+        })
+        .collect()
+}
+
+/// `∮_{∂C_i ∩ Ω} max(0, f_i − g_i) φ (∂γ/∂ξ · n) ds` for the six components.
+fn boundary_term(
+    region: &Region,
+    density: &Density,
+    geo: &[AgentGeometry],
+    i: usize,
+    tol: &Tolerance,
+) -> [f64; STATE_DIM] {
+    let mut total = [0.0; STATE_DIM];
+    let (Some(shapes), Some(bbox)) = (&geo[i].shapes, geo[i].bbox) else {
+        return total;
+    };
+    let fi = geo[i].quality;
+    let others: Vec<&AgentGeometry> = geo
+        .iter()
+        .enumerate()
+        .filter(|&(j, g)| j != i && g.shapes.is_some() && g.bbox.is_some_and(|b| b.overlaps(&bbox)))
+        .map(|(_, g)| g)
+        .collect();
+    let mut cutters = region_cutters(region, &bbox);
+    for g in &others {
+        if let Some(s) = &g.shapes {
+            for sh in s {
+                cutters.push(Cutter::Ellipse(sh.outer, sh.outer_box));
+            }
+        }
+    }
+    let covered_by_better = |p: Coord<f64>| -> f64 {
+        let mut best = 0.0_f64;
+        for g in &others {
+            if g.quality > best
+                && g.bbox.is_some_and(|b| b.contains(p))
+                && g.shapes
+                    .as_ref()
+                    .is_some_and(|s| s[0].contains(p) && s[1].contains(p))
+            {
+                best = g.quality;
+            }
+        }
+        best
+    };
+    // Without vertical uncertainty the two extreme footprints coincide, and every boundary point
+    // would be on both curves: integrate the first over its whole period, once.
+    let coincident = shapes[0].shape == shapes[1].shape;
+    for k in 0..if coincident { 1 } else { 2 } {
+        let (curve, other) = (&shapes[k], &shapes[1 - k]);
+        let mut own_cutters = cutters.clone();
+        own_cutters.push(Cutter::Ellipse(other.outer, other.outer_box));
+        let weight = |t: f64| {
+            let p = curve.point(t);
+            if !(coincident || other.contains(p)) || !region.contains(p) {
+                return 0.0;
+            }
+            let g = covered_by_better(p);
+            if g >= fi - tol.quality { 0.0 } else { fi - g }
+        };
+        let integrand = |t: f64| {
+            let b = curve.at(t);
+            let v = curve
+                .jacobian
+                .point_velocity_at(b.sin, b.cos, curve.shrink_m);
+            let phi = density.value(b.p);
+            let n = b.normal_speed;
+            let mut out = [0.0; STATE_DIM];
+            for (o, vk) in out.iter_mut().zip(v.iter()) {
+                *o = phi * (vk.x * n.x + vk.y * n.y);
+            }
+            out
+        };
+        // The whole curve, not only the runs of polygon edges tagged with it: where the two
+        // ellipses nearly coincide (small `r^z`) the flattened polygon's tags are unreliable, while
+        // the exact weight decides membership at every point.
+        let knots = ellipse_knots(&curve.drawn, tol);
+        let knots = refine_knots(|t| curve.point(t), &knots, &own_cutters, 2.0 * tol.chord_m);
+        let part = integrate_weighted(&knots, &GAUSS3, weight, integrand);
+        for (t, p) in total.iter_mut().zip(part) {
+            *t += p;
+        }
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::TAU;
+
+    use gvcover_sensing::InnerParallelEllipse;
+
+    use super::*;
+
+    /// The shrunk-axes ellipse holds the exact erosion, and the scaled one lies in it, so they can
+    /// reject and accept points for it.
+    #[test]
+    fn proxies_bracket_the_exact_erosion() {
+        for (a, b, r) in [
+            (1.0, 0.3, 0.2),
+            (0.5, 0.45, 0.05),
+            (0.3, 1.0, 0.25),
+            (0.6, 0.6, 0.1),
+        ] {
+            let e = Ellipse::new(Coord { x: 0.2, y: 0.1 }, a, b, 0.4);
+            let exact = InnerParallelEllipse::new(e, r);
+            let outer = Ellipse::new(e.center, a - r, b - r, e.angle_rad);
+            let s = 1.0 - r / f64::min(a, b);
+            let inner = Ellipse::new(e.center, s * a, s * b, e.angle_rad);
+            for k in 0..720 {
+                let t = TAU * k as f64 / 720.0;
+                let p = exact.point(t);
+                assert!(outer.level(p) <= 1e-12, "outer ({a}, {b}, {r}) at {k}");
+                let q = inner.point(t);
+                assert!(exact.level(q) <= 1e-12, "inner ({a}, {b}, {r}) at {k}");
+            }
+        }
+    }
+
+    /// The shapes built directly are the ones the sensing crate builds.
+    #[test]
+    fn eroded_footprints_match_the_guaranteed_footprint() {
+        use gvcover_sensing::{FootprintModel, PtzLimits, PtzPose, Uncertainty};
+        let limits = PtzLimits {
+            z_min_m: 0.3,
+            z_max_m: 2.3,
+            tilt_max_rad: 0.5,
+            half_fov_min_rad: 0.26,
+            half_fov_max_rad: 0.61,
+        };
+        let tol = Tolerance::default();
+        for footprint in [FootprintModel::Paper, FootprintModel::Exact] {
+            for erosion in [ErosionMode::Paper, ErosionMode::Exact] {
+                let camera = PtzCamera {
+                    limits,
+                    footprint,
+                    erosion,
+                };
+                for (z, h, rq, rz) in [
+                    (1.0, 0.3, 0.05, 0.05),
+                    (0.4, -0.2, 0.3, 0.1),
+                    (0.2, 0.0, 0.0, 0.25),
+                ] {
+                    let agent = PtzAgent {
+                        pose: PtzPose {
+                            q: Coord { x: 0.5, y: 0.2 },
+                            z_m: z,
+                            pan_rad: 0.7,
+                            tilt_rad: h,
+                            half_fov_rad: 0.35,
+                        },
+                        uncertainty: Uncertainty {
+                            horizontal_m: rq,
+                            vertical_m: rz,
+                        },
+                    };
+                    let g = guaranteed_footprint(&camera, &agent.pose, &agent.uncertainty, &tol)
+                        .unwrap_or_else(|_| unreachable!());
+                    let mine =
+                        eroded_footprints(&camera, &agent).unwrap_or_else(|_| unreachable!());
+                    assert_eq!(mine, g.shapes, "{footprint:?} {erosion:?} z {z} h {h}");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,340 @@
+//! The explicit stepper: single integrators (Eq. 7), one Euler step of `dt` per call, then the
+//! state limits of NOTES.md section 7.
+//!
+//! A step moves every agent by `dt · K ⊙ v`, `v` the law's direction at the current state
+//! ([`Velocities`]) and `K` the [`Gains`] (`K_xy` for both ground coordinates). Then, for PTZ
+//! cameras:
+//!
+//! - `z` is clamped to `[z_min + r^z, z_max − r^z]` (per agent's `r^z`), so that the whole
+//!   uncertainty interval stays within the altitude limits;
+//! - `δ` is clamped to `[δ_min, δ_max]`, and below `90° − 2 ·` [`HORIZON_MARGIN_RAD`];
+//! - `|h|` is clamped to `h_max`, and further to `90° − δ −` [`HORIZON_MARGIN_RAD`], so that
+//!   `|h| + δ` stays strictly below `90°` and the footprint stays bounded (NOTES.md section 1 makes
+//!   a state beyond the horizon invalid input; the stepper never produces one);
+//! - the pan is not wrapped, and ground positions are not confined to `Ω` (the paper's case 2
+//!   leaves some outside).
+//!
+//! Disk sensors move in `x, y` only. The limits apply after every step whatever the gains, so a
+//! state that starts outside them is brought inside by the first step.
+//!
+//! **Monotone mode.** Explicit steps can overshoot and lower `H`. With
+//! [`StepperConfig::monotone`], a step after which `H` is lower than before is retried with half the
+//! step, up to [`StepperConfig::max_halvings`] times; the last try is accepted whatever its `H`,
+//! and [`StepReport::halvings`] records how many halvings the step took. The clock still advances
+//! by the full `dt` (a halving shortens the displacement of that control period, as a smaller gain
+//! would), so a run of `n` steps always ends at `t = n · dt`.
+//!
+//! Everything is deterministic: the same inputs give the same states bit for bit.
+
+use std::f64::consts::FRAC_PI_2;
+
+use gvcover_geometry::{Coord, Density, Region, Tolerance};
+use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
+use gvcover_sensing::{DiskAgent, PtzCamera};
+
+use crate::{ControlError, ControlLaw, Gains, Swarm, Velocities};
+
+/// How far below the horizon the stepper keeps `|h| + δ`, radians.
+pub const HORIZON_MARGIN_RAD: f64 = 1e-6;
+
+/// Settings of a [`Stepper`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepperConfig {
+    /// The step `dt`, seconds; finite and positive.
+    pub dt_s: f64,
+    /// The gains, finite and non-negative.
+    pub gains: Gains,
+    /// Whether to halve a step after which `H` fell (module docs).
+    pub monotone: bool,
+    /// The most halvings of one step in monotone mode.
+    pub max_halvings: u32,
+}
+
+impl Default for StepperConfig {
+    /// `dt = 0.2 s` (Section 5.2), all gains zero, not monotone, at most 10 halvings.
+    fn default() -> Self {
+        Self {
+            dt_s: 0.2,
+            gains: Gains::default(),
+            monotone: false,
+            max_halvings: 10,
+        }
+    }
+}
+
+/// What one step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// The time after the step, seconds (`steps · dt`).
+    pub t_s: f64,
+    /// `H` after the step.
+    pub h: f64,
+    /// The coverage after the step ([`Evaluation::coverage`]).
+    pub coverage: f64,
+    /// The quality ratio after the step ([`Evaluation::quality_ratio`]).
+    pub quality_ratio: f64,
+    /// `H_after − H_before`: negative when the step lowered `H`.
+    pub h_change: f64,
+    /// How many times the step was halved (monotone mode; 0 otherwise).
+    pub halvings: u32,
+}
+
+/// Owns a swarm and advances it under a control law; it does not read any clock.
+pub struct Stepper {
+    region: Region,
+    density: Density,
+    swarm: Swarm,
+    law: Box<dyn ControlLaw>,
+    config: StepperConfig,
+    tol: Tolerance,
+    steps: u64,
+    evaluation: Evaluation,
+    velocities: Velocities,
+}
+
+impl std::fmt::Debug for Stepper {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Stepper")
+            .field("law", &self.law.name())
+            .field("config", &self.config)
+            .field("steps", &self.steps)
+            .field("swarm", &self.swarm)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Stepper {
+    /// A stepper at `t = 0`; evaluates the initial state and the law's direction there.
+    ///
+    /// Errors for an invalid step or gain, an empty altitude range, an agent state whose footprint
+    /// is not defined, or a law that does not apply to the swarm.
+    pub fn new(
+        region: Region,
+        density: Density,
+        swarm: Swarm,
+        law: Box<dyn ControlLaw>,
+        config: StepperConfig,
+        tol: Tolerance,
+    ) -> Result<Self, ControlError> {
+        if !(config.dt_s > 0.0 && config.dt_s.is_finite()) {
+            return Err(ControlError::InvalidStep { dt_s: config.dt_s });
+        }
+        for (field, value) in config.gains.named() {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(ControlError::InvalidGain { field, value });
+            }
+        }
+        if let Swarm::Ptz { camera, agents } = &swarm {
+            for (index, a) in agents.iter().enumerate() {
+                let (min_m, max_m) = altitude_range(camera, a);
+                if !(min_m <= max_m) {
+                    return Err(ControlError::EmptyAltitudeRange {
+                        index,
+                        min_m,
+                        max_m,
+                    });
+                }
+            }
+        }
+        let evaluation = evaluate(&region, &density, &swarm, &tol)?;
+        let velocities = law.velocities_evaluated(&region, &density, &swarm, &evaluation, &tol)?;
+        Ok(Self {
+            region,
+            density,
+            swarm,
+            law,
+            config,
+            tol,
+            steps: 0,
+            evaluation,
+            velocities,
+        })
+    }
+
+    /// One step (module docs). On error the state is unchanged.
+    pub fn step(&mut self) -> Result<StepReport, ControlError> {
+        let h_before = self.evaluation.h;
+        let mut dt = self.config.dt_s;
+        let mut halvings = 0;
+        let (swarm, evaluation) = loop {
+            let candidate = advance(&self.swarm, &self.velocities, &self.config.gains, dt);
+            let e = evaluate(&self.region, &self.density, &candidate, &self.tol)?;
+            if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {
+                dt *= 0.5;
+                halvings += 1;
+                continue;
+            }
+            break (candidate, e);
+        };
+        let velocities = self.law.velocities_evaluated(
+            &self.region,
+            &self.density,
+            &swarm,
+            &evaluation,
+            &self.tol,
+        )?;
+        self.swarm = swarm;
+        self.evaluation = evaluation;
+        self.velocities = velocities;
+        self.steps += 1;
+        Ok(StepReport {
+            t_s: self.time_s(),
+            h: self.evaluation.h,
+            coverage: self.evaluation.coverage,
+            quality_ratio: self.evaluation.quality_ratio,
+            h_change: self.evaluation.h - h_before,
+            halvings,
+        })
+    }
+
+    /// The current state.
+    pub fn swarm(&self) -> &Swarm {
+        &self.swarm
+    }
+
+    /// The time of the current state, seconds: the number of steps taken times `dt`.
+    pub fn time_s(&self) -> f64 {
+        self.steps as f64 * self.config.dt_s
+    }
+
+    /// The number of steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The evaluation of the current state.
+    pub fn evaluation(&self) -> &Evaluation {
+        &self.evaluation
+    }
+
+    /// The law's direction at the current state (for gradient laws, `∂H/∂ξ`), before the gains.
+    pub fn last_velocities(&self) -> &Velocities {
+        &self.velocities
+    }
+
+    /// The law being run.
+    pub fn law(&self) -> &dyn ControlLaw {
+        self.law.as_ref()
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &StepperConfig {
+        &self.config
+    }
+
+    /// The region.
+    pub fn region(&self) -> &Region {
+        &self.region
+    }
+
+    /// The density.
+    pub fn density(&self) -> &Density {
+        &self.density
+    }
+
+    /// The tolerance every evaluation uses.
+    pub fn tolerance(&self) -> &Tolerance {
+        &self.tol
+    }
+}
+
+/// Evaluates a swarm with the partition crate.
+pub fn evaluate(
+    region: &Region,
+    density: &Density,
+    swarm: &Swarm,
+    tol: &Tolerance,
+) -> Result<Evaluation, ControlError> {
+    Ok(match swarm {
+        Swarm::Ptz { camera, agents } => evaluate_ptz(region, density, camera, agents, tol)?,
+        Swarm::Disk { partition, agents } => {
+            evaluate_disk(region, density, agents, *partition, tol)?
+        }
+    })
+}
+
+/// `[z_min + r^z, z_max − r^z]` for one agent.
+fn altitude_range(camera: &PtzCamera, agent: &PtzAgent) -> (f64, f64) {
+    let rz = agent.uncertainty.vertical_m;
+    (camera.limits.z_min_m + rz, camera.limits.z_max_m - rz)
+}
+
+/// `x` limited to `[lo, hi]` without panicking (`lo` wins if the range is inverted; NaN stays NaN).
+fn limit(x: f64, lo: f64, hi: f64) -> f64 {
+    if x > hi {
+        hi.max(lo)
+    } else if x < lo {
+        lo
+    } else {
+        x
+    }
+}
+
+/// The state after moving by `dt · K ⊙ v` and applying the limits (module docs).
+pub fn advance(swarm: &Swarm, velocities: &Velocities, gains: &Gains, dt_s: f64) -> Swarm {
+    match (swarm, velocities) {
+        (Swarm::Ptz { camera, agents }, Velocities::Ptz(v)) => Swarm::Ptz {
+            camera: *camera,
+            agents: agents
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    let g = v.get(i).copied().unwrap_or_default();
+                    move_ptz(camera, a, &g, gains, dt_s)
+                })
+                .collect(),
+        },
+        (Swarm::Disk { partition, agents }, Velocities::Disk(v)) => Swarm::Disk {
+            partition: *partition,
+            agents: agents
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    let g = v.get(i).copied().unwrap_or(Coord { x: 0.0, y: 0.0 });
+                    DiskAgent {
+                        q: Coord {
+                            x: a.q.x + dt_s * gains.xy * g.x,
+                            y: a.q.y + dt_s * gains.xy * g.y,
+                        },
+                        ..*a
+                    }
+                })
+                .collect(),
+        },
+        // Directions of the other kind of swarm: nothing moves.
+        (s, _) => s.clone(),
+    }
+}
+
+fn move_ptz(
+    camera: &PtzCamera,
+    a: &PtzAgent,
+    g: &crate::PtzGradient,
+    k: &Gains,
+    dt: f64,
+) -> PtzAgent {
+    let l = &camera.limits;
+    let p = &a.pose;
+    let (z_lo, z_hi) = altitude_range(camera, a);
+    let z = limit(p.z_m + dt * k.z * g.z, z_lo, z_hi);
+    let fov = limit(
+        p.half_fov_rad + dt * k.zoom * g.zoom,
+        l.half_fov_min_rad,
+        l.half_fov_max_rad.min(FRAC_PI_2 - 2.0 * HORIZON_MARGIN_RAD),
+    );
+    let tilt_max = l
+        .tilt_max_rad
+        .min(FRAC_PI_2 - fov - HORIZON_MARGIN_RAD)
+        .max(0.0);
+    let tilt = limit(p.tilt_rad + dt * k.tilt * g.tilt, -tilt_max, tilt_max);
+    let mut out = *a;
+    out.pose.q = Coord {
+        x: p.q.x + dt * k.xy * g.x,
+        y: p.q.y + dt * k.xy * g.y,
+    };
+    out.pose.z_m = z;
+    out.pose.pan_rad = p.pan_rad + dt * k.pan * g.pan;
+    out.pose.tilt_rad = tilt;
+    out.pose.half_fov_rad = fov;
+    out
+}

@@ -1,0 +1,75 @@
+//! The state a control law acts on: a swarm of PTZ cameras or of disk sensors, and the gains.
+
+use gvcover_partition::{DiskPartitionKind, PtzAgent};
+use gvcover_sensing::{DiskAgent, PtzCamera};
+
+/// A homogeneous swarm: every agent has the same kind of sensor.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Swarm {
+    /// PTZ cameras sharing one camera model.
+    Ptz {
+        /// Limits, footprint model and erosion mode, shared by all agents.
+        camera: PtzCamera,
+        /// The agents' poses and uncertainties.
+        agents: Vec<PtzAgent>,
+    },
+    /// Disk sensors with GV (or Voronoi) cells.
+    Disk {
+        /// Which cells the agents get.
+        partition: DiskPartitionKind,
+        /// The agents.
+        agents: Vec<DiskAgent>,
+    },
+}
+
+impl Swarm {
+    /// The number of agents.
+    pub fn len(&self) -> usize {
+        match self {
+            Swarm::Ptz { agents, .. } => agents.len(),
+            Swarm::Disk { agents, .. } => agents.len(),
+        }
+    }
+
+    /// Whether the swarm has no agents.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// `"PTZ"` or `"disk"`, for messages.
+    pub fn sensor_name(&self) -> &'static str {
+        match self {
+            Swarm::Ptz { .. } => "PTZ",
+            Swarm::Disk { .. } => "disk",
+        }
+    }
+}
+
+/// Gains `K_ξ` of `u_ξ = K_ξ · (direction)_ξ`; a zero gain freezes that degree of freedom (the
+/// default freezes everything).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Gains {
+    /// `K_x = K_y`, for the ground position.
+    pub xy: f64,
+    /// `K_z`, for the altitude (PTZ only).
+    pub z: f64,
+    /// `K_θ`, for the pan (PTZ only).
+    pub pan: f64,
+    /// `K_h`, for the tilt (PTZ only).
+    pub tilt: f64,
+    /// `K_δ`, for the half field of view (PTZ only).
+    pub zoom: f64,
+}
+
+impl Gains {
+    /// The gains with their names, in the order `xy, z, pan, tilt, zoom`.
+    pub fn named(&self) -> [(&'static str, f64); 5] {
+        [
+            ("xy", self.xy),
+            ("z", self.z),
+            ("pan", self.pan),
+            ("tilt", self.tilt),
+            ("zoom", self.zoom),
+        ]
+    }
+}

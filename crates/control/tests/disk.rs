@@ -1,0 +1,238 @@
+//! Disk-sensor gradients against central finite differences of `H` from `evaluate_disk`, and the
+//! centroidal direction against a brute-force centroid.
+
+use gvcover_control::{centroid_direction, disk_gradient};
+use gvcover_geometry::{Density, Gaussian, Region, Tolerance};
+use gvcover_partition::DiskPartitionKind;
+use gvcover_sensing::DiskAgent;
+
+use crate::common::{c, concave, disk, disk_fd, fine, square};
+
+/// Finite-difference step, metres (see the PTZ tests for the choice).
+const STEP: f64 = 1e-3;
+/// `|g − fd| ≤ REL · max(|fd|, FLOOR · max_i ‖fd_i‖∞)` per component.
+const REL: f64 = 1e-4;
+/// See [`REL`].
+const FLOOR: f64 = 1e-2;
+
+fn check(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    rel: f64,
+) {
+    let start = std::time::Instant::now();
+    let g = disk_gradient(region, density, agents, kind, tol).unwrap();
+    let fd: Vec<_> = (0..agents.len())
+        .map(|i| disk_fd(region, density, agents, kind, i, STEP, tol))
+        .collect();
+    let scale = fd
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
+    assert!(scale > 1e-3, "nothing to compare: {fd:?}");
+    let mut worst = 0.0_f64;
+    for i in 0..agents.len() {
+        for (name, gv, fv) in [("x", g[i].x, fd[i].x), ("y", g[i].y, fd[i].y)] {
+            let err = (gv - fv).abs() / fv.abs().max(FLOOR * scale);
+            eprintln!(
+                "{kind:?} agent {i} {name}: gradient {gv:+.9e} fd {fv:+.9e} scaled error {err:.2e}"
+            );
+            worst = worst.max(err);
+            assert!(
+                err <= rel,
+                "{kind:?} agent {i} {name}: gradient {gv} vs finite difference {fv} ({err:.3e})"
+            );
+        }
+    }
+    eprintln!(
+        "worst scaled error {worst:.2e} ({:.2} s)",
+        start.elapsed().as_secs_f64()
+    );
+}
+
+/// Three agents with unequal uncertainties whose GV boundaries cross each other's guaranteed
+/// disks, and a fourth near the region's corner.
+fn agents() -> Vec<DiskAgent> {
+    vec![
+        disk(1.0, 1.0, 0.6, 0.1),
+        disk(1.8, 1.2, 0.5, 0.05),
+        disk(1.3, 1.9, 0.7, 0.15),
+        disk(0.2, 2.7, 0.45, 0.08),
+    ]
+}
+
+#[test]
+fn gv_gradient_with_unequal_radii() {
+    let region = square(3.0);
+    check(
+        &region,
+        &Density::Uniform,
+        &agents(),
+        DiskPartitionKind::Gv,
+        &fine(&region),
+        REL,
+    );
+}
+
+#[test]
+fn voronoi_gradient() {
+    let region = square(3.0);
+    check(
+        &region,
+        &Density::Uniform,
+        &agents(),
+        DiskPartitionKind::Voronoi,
+        &fine(&region),
+        REL,
+    );
+}
+
+#[test]
+fn gv_gradient_in_the_concave_region_with_a_gaussian() {
+    // Agents around the notch corner (2.5, 1.5); the disks cross the notch's edges.
+    let region = concave();
+    let agents = vec![
+        disk(2.3, 1.2, 0.6, 0.1),
+        disk(3.0, 1.0, 0.5, 0.05),
+        disk(2.0, 1.9, 0.55, 0.12),
+    ];
+    let g = Gaussian::new(c(2.6, 1.6), [[1.5, 0.2], [0.2, 1.0]]).unwrap();
+    check(
+        &region,
+        &Density::Gaussian(g),
+        &agents,
+        DiskPartitionKind::Gv,
+        &fine(&region),
+        REL,
+    );
+    check(
+        &region,
+        &Density::Uniform,
+        &agents,
+        DiskPartitionKind::Voronoi,
+        &fine(&region),
+        REL,
+    );
+}
+
+#[test]
+fn overlapping_uncertainty_gives_a_finite_gradient() {
+    // Agents 0 and 1 have overlapping uncertainty disks: both GV cells are empty, so their own
+    // terms vanish, and the third agent's gradient is its plain disk term.
+    let region = square(3.0);
+    let agents = vec![
+        disk(1.0, 1.0, 0.5, 0.1),
+        disk(1.15, 1.0, 0.5, 0.1),
+        disk(2.2, 2.2, 0.4, 0.05),
+    ];
+    let tol = Tolerance::for_extent(region.extent());
+    let g = disk_gradient(
+        &region,
+        &Density::Uniform,
+        &agents,
+        DiskPartitionKind::Gv,
+        &tol,
+    )
+    .unwrap();
+    assert_eq!((g[0].x, g[0].y, g[1].x, g[1].y), (0.0, 0.0, 0.0, 0.0));
+    assert!(g[2].x.abs() < 1e-9 && g[2].y.abs() < 1e-9, "{:?}", g[2]);
+    // Coincident agents without uncertainty (Voronoi): finite.
+    let same = vec![disk(1.0, 1.0, 0.5, 0.0), disk(1.0, 1.0, 0.5, 0.0)];
+    let g = disk_gradient(
+        &region,
+        &Density::Uniform,
+        &same,
+        DiskPartitionKind::Voronoi,
+        &tol,
+    )
+    .unwrap();
+    assert!(
+        g.iter().all(|v| v.x.is_finite() && v.y.is_finite()),
+        "{g:?}"
+    );
+}
+
+#[test]
+fn centroid_direction_matches_brute_force() {
+    let region = concave();
+    let agents = vec![
+        disk(1.0, 1.0, 0.6, 0.1),
+        disk(3.5, 1.0, 0.5, 0.05),
+        disk(1.5, 3.0, 0.7, 0.15),
+    ];
+    let tol = Tolerance::for_extent(region.extent());
+    let gauss = Density::Gaussian(Gaussian::new(c(2.0, 2.0), [[1.0, 0.3], [0.3, 2.0]]).unwrap());
+    for density in [Density::Uniform, gauss] {
+        for kind in [DiskPartitionKind::Gv, DiskPartitionKind::Voronoi] {
+            let dir = centroid_direction(&region, &density, &agents, kind, &tol).unwrap();
+            let r: Vec<f64> = agents
+                .iter()
+                .map(|a| {
+                    if kind == DiskPartitionKind::Gv {
+                        a.uncertainty_m
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            // Midpoint rule on a 1000 × 1000 grid over the region's box (spacing h = 5 mm), with
+            // the cells' exact definition (not their polygons): `p ∈ Ω` and
+            // `‖p − q_i‖ + r_i ≤ ‖p − q_j‖ − r_j`. Cell edges along grid lines (the notch) bias it
+            // by O(h): it converges to the computed centroid as 1/n (1.4e-3 at n = 1000, 4.4e-4
+            // at n = 3000 for the worst cell), hence the bound 2e-3.
+            let n = 1000;
+            let (min, max) = region.bounds();
+            let mut m = vec![[0.0; 3]; agents.len()];
+            for a in 0..n {
+                for b in 0..n {
+                    let p = c(
+                        min.x + (max.x - min.x) * (a as f64 + 0.5) / n as f64,
+                        min.y + (max.y - min.y) * (b as f64 + 0.5) / n as f64,
+                    );
+                    if !region.contains(p) {
+                        continue;
+                    }
+                    let d: Vec<f64> = agents
+                        .iter()
+                        .map(|g| (p - g.q).x.hypot((p - g.q).y))
+                        .collect();
+                    for i in 0..agents.len() {
+                        if (0..agents.len()).all(|j| j == i || d[i] + r[i] <= d[j] - r[j]) {
+                            let w = density.value(p);
+                            m[i][0] += w;
+                            m[i][1] += w * p.x;
+                            m[i][2] += w * p.y;
+                        }
+                    }
+                }
+            }
+            for i in 0..agents.len() {
+                let want = c(
+                    m[i][1] / m[i][0] - agents[i].q.x,
+                    m[i][2] / m[i][0] - agents[i].q.y,
+                );
+                assert!(
+                    (dir[i].x - want.x).abs() < 2e-3 && (dir[i].y - want.y).abs() < 2e-3,
+                    "{kind:?} agent {i}: {:?} vs brute force {want:?}",
+                    dir[i]
+                );
+            }
+        }
+    }
+    // An empty cell gives a zero direction.
+    let overlapping = vec![disk(1.0, 1.0, 0.5, 0.1), disk(1.1, 1.0, 0.5, 0.1)];
+    let dir = centroid_direction(
+        &region,
+        &Density::Uniform,
+        &overlapping,
+        DiskPartitionKind::Gv,
+        &tol,
+    )
+    .unwrap();
+    assert_eq!(
+        (dir[0].x, dir[0].y, dir[1].x, dir[1].y),
+        (0.0, 0.0, 0.0, 0.0)
+    );
+}

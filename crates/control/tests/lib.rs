@@ -1,0 +1,10 @@
+//! Integration tests of the control crate: gradients against finite differences of the objective,
+//! the centroidal direction against brute force, the stepper's limits, halvings and determinism.
+
+#![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
+
+mod common;
+mod disk;
+mod props;
+mod ptz;
+mod stepper;

@@ -1,0 +1,263 @@
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use gvcover_runner::{RunError, RunOptions, Scenario, evaluate, run};
+use serde_json::Value;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gvcover-run-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// The Section 5.2 square scenario shortened to `duration` seconds.
+fn short_square(duration: f64) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/planning-square.toml");
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("duration = 150.0", &format!("duration = {duration}"));
+    Scenario::parse(&text, "short.toml".as_ref()).unwrap()
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
+
+#[test]
+fn run_writes_the_complete_set_and_final_toml_continues_it() {
+    let dir = scratch("complete");
+    let scenario = short_square(2.0);
+    let stop = AtomicBool::new(false);
+    let mut calls = 0;
+    let summary = run(
+        &scenario,
+        &RunOptions {
+            out_dir: dir.clone(),
+            force: false,
+        },
+        &stop,
+        &mut |_, _| calls += 1,
+    )
+    .unwrap();
+    assert_eq!((summary.steps, calls), (10, 10));
+    assert!(!summary.interrupted);
+    let s = read_json(&dir.join("summary.json"));
+    for key in [
+        "scenario",
+        "steps",
+        "H",
+        "coverage",
+        "quality_ratio",
+        "steps_h_fell",
+        "largest_h_fall",
+        "wall_time_s",
+        "interrupted",
+        "agents",
+    ] {
+        assert!(s.get(key).is_some(), "summary.json has no {key}");
+    }
+    let agent = &s["agents"][0];
+    for key in ["position", "pan_deg", "tilt_deg", "half_fov_deg"] {
+        assert!(agent.get(key).is_some(), "summary agents have no {key}");
+    }
+    assert!(
+        s["H"].as_f64().unwrap() > s["H_initial"].as_f64().unwrap(),
+        "H rose over the run"
+    );
+    // The time series: a header, the start and one row per step.
+    let series = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let lines: Vec<&str> = series.lines().collect();
+    assert_eq!(lines[0], "t,H,coverage,quality_ratio");
+    assert_eq!(lines.len(), 1 + 1 + 10);
+    assert!(lines[11].starts_with("2,"), "{}", lines[11]);
+    let trajectory = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    assert_eq!(
+        trajectory.lines().next(),
+        Some("t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg")
+    );
+    assert_eq!(trajectory.lines().count(), 1 + 11 * 6);
+    // final.toml is a valid scenario whose evaluation is final.json's.
+    let last = Scenario::load(&dir.join("final.toml")).unwrap();
+    let final_json = read_json(&dir.join("final.json"));
+    let h = evaluate(&last).unwrap().h;
+    let reported = final_json["H"].as_f64().unwrap();
+    assert!((h - reported).abs() <= 1e-9 * reported, "{h} vs {reported}");
+    assert!((reported - summary.h).abs() == 0.0);
+    assert!(final_json["agents"][0]["gradient"]["zoom"].is_f64());
+    // Nothing temporary is left behind.
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "final.json",
+            "final.toml",
+            "summary.json",
+            "timeseries.csv",
+            "trajectory.csv"
+        ]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn runs_are_deterministic_apart_from_the_wall_time() {
+    let (a, b) = (scratch("det-a"), scratch("det-b"));
+    let scenario = short_square(1.0);
+    let stop = AtomicBool::new(false);
+    for dir in [&a, &b] {
+        run(
+            &scenario,
+            &RunOptions {
+                out_dir: dir.clone(),
+                force: false,
+            },
+            &stop,
+            &mut |_, _| (),
+        )
+        .unwrap();
+    }
+    for name in [
+        "final.toml",
+        "final.json",
+        "timeseries.csv",
+        "trajectory.csv",
+    ] {
+        assert_eq!(
+            std::fs::read(a.join(name)).unwrap(),
+            std::fs::read(b.join(name)).unwrap(),
+            "{name} differs"
+        );
+    }
+    let (mut sa, mut sb) = (
+        read_json(&a.join("summary.json")),
+        read_json(&b.join("summary.json")),
+    );
+    sa["wall_time_s"] = Value::Null;
+    sb["wall_time_s"] = Value::Null;
+    assert_eq!(sa, sb);
+    std::fs::remove_dir_all(&a).unwrap();
+    std::fs::remove_dir_all(&b).unwrap();
+}
+
+#[test]
+fn a_stopped_run_writes_everything_up_to_its_last_step_marked_interrupted() {
+    let dir = scratch("stopped");
+    let scenario = short_square(4.0);
+    let stop = AtomicBool::new(false);
+    let summary = run(
+        &scenario,
+        &RunOptions {
+            out_dir: dir.clone(),
+            force: false,
+        },
+        &stop,
+        &mut |done, _| {
+            if done == 3 {
+                stop.store(true, Ordering::SeqCst);
+            }
+        },
+    )
+    .unwrap();
+    assert!(summary.interrupted);
+    assert_eq!((summary.steps, summary.steps_planned), (3, 20));
+    assert_eq!(
+        read_json(&dir.join("summary.json"))["interrupted"],
+        Value::Bool(true)
+    );
+    let series = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    assert_eq!(series.lines().count(), 1 + 1 + 3);
+    assert!(Scenario::load(&dir.join("final.toml")).is_ok());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn existing_results_are_kept_without_force() {
+    let dir = scratch("existing");
+    let scenario = short_square(0.4);
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        out_dir: dir.clone(),
+        force: false,
+    };
+    run(&scenario, &options, &stop, &mut |_, _| ()).unwrap();
+    let before = std::fs::read(dir.join("summary.json")).unwrap();
+    match run(&scenario, &options, &stop, &mut |_, _| ()) {
+        Err(RunError::OutputExists { dir: d }) => assert_eq!(d, dir),
+        other => panic!("expected OutputExists, got {other:?}"),
+    }
+    assert_eq!(std::fs::read(dir.join("summary.json")).unwrap(), before);
+    run(
+        &scenario,
+        &RunOptions {
+            out_dir: dir.clone(),
+            force: true,
+        },
+        &stop,
+        &mut |_, _| (),
+    )
+    .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn gvcover_run_exit_codes() {
+    let dir = scratch("cli");
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let gvcover = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_gvcover"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    // A scenario without [control] cannot run.
+    let no_control = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/no-control.toml");
+    let out = gvcover(&[
+        "run",
+        no_control.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("[control]"));
+    assert!(!dir.join("summary.json").exists());
+    // A disk scenario runs (quietly, to a fresh directory), and a second run needs --force.
+    let gv = scenarios.join("gv-square.toml");
+    let out = gvcover(&[
+        "run",
+        gv.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "--quiet printed {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = read_json(&dir.join("summary.json"));
+    assert_eq!(
+        s["agents"][0].get("radius").and_then(Value::as_f64),
+        Some(0.45)
+    );
+    let out = gvcover(&[
+        "run",
+        gv.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--force"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
