@@ -1,1 +1,266 @@
-//! Shared set-up for the benchmarks (workloads).
+//! Shared set-up for the benchmarks: seeded workloads and the arithmetic that summarises them.
+//!
+//! - [`SplitMix64`] and [`uniform_disk_swarm`]: `n` disk agents placed uniformly at random in the
+//!   square `[0, √n]²` (one agent per square metre on average), reproducible from a seed;
+//! - [`fit_power_law`] and [`median`]: the growth exponent `k` of `time ≈ C · n^k` fitted to
+//!   measured medians.
+//!
+//! Nothing here times anything; the timing lives in the bench targets (`benches/eval.rs`,
+//! `benches/gv_partition.rs`), and `docs/performance.md` reports what they measured.
+
+use gvcover_geometry::{Coord, Region};
+use gvcover_sensing::DiskAgent;
+
+/// The SplitMix64 generator (Steele, Lea and Flood 2014; the seeding generator of
+/// `xoshiro256**`): a 64-bit state advanced by the golden-ratio increment, each output a
+/// bijective mix of the state.
+///
+/// ```
+/// use gvcover_benches::SplitMix64;
+/// let mut rng = SplitMix64::new(42);
+/// assert_eq!(rng.next_u64(), 13_679_457_532_755_275_413);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// A generator whose first output mixes `seed + 0x9E37_79B9_7F4A_7C15`.
+    pub fn new(seed: u64) -> Self {
+        Self { state: seed }
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A uniform number in `[0, 1)`: the top 53 bits of [`SplitMix64::next_u64`] times `2^-53`.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// `n` disk agents placed uniformly at random in the square `Ω = [0, √n]²`, and `Ω`.
+///
+/// Agent `k` gets `x = √n · u_{2k}` and `y = √n · u_{2k+1}`, where `u_0, u_1, …` are the outputs of
+/// [`SplitMix64::next_f64`] seeded with `seed`; every agent has sensing radius `radius_m` and
+/// uncertainty radius `uncertainty_m`. The density of agents is one per square metre whatever
+/// `n`, so the work per agent of a local algorithm does not depend on `n`.
+///
+/// # Panics
+///
+/// If `n == 0` (the square would be degenerate).
+///
+/// ```
+/// use gvcover_benches::uniform_disk_swarm;
+/// let (region, agents) = uniform_disk_swarm(100, 42, 0.5, 0.05);
+/// assert_eq!(region.area(), 100.0);
+/// assert_eq!(agents.len(), 100);
+/// assert!(agents.iter().all(|a| region.contains(a.q)));
+/// ```
+pub fn uniform_disk_swarm(
+    n: usize,
+    seed: u64,
+    radius_m: f64,
+    uncertainty_m: f64,
+) -> (Region, Vec<DiskAgent>) {
+    assert!(n > 0, "uniform_disk_swarm needs at least one agent");
+    let side = (n as f64).sqrt();
+    let c = |x, y| Coord { x, y };
+    let region = Region::new(
+        vec![c(0.0, 0.0), c(side, 0.0), c(side, side), c(0.0, side)],
+        vec![],
+    )
+    .expect("a square with a positive side is a valid region");
+    let mut rng = SplitMix64::new(seed);
+    let agents = (0..n)
+        .map(|_| {
+            let x = side * rng.next_f64();
+            let y = side * rng.next_f64();
+            DiskAgent {
+                q: c(x, y),
+                radius_m,
+                uncertainty_m,
+            }
+        })
+        .collect();
+    (region, agents)
+}
+
+/// A least-squares fit of `ln t = k · ln n + c`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PowerFit {
+    /// The growth exponent `k`: `1` is linear growth, `2` quadratic.
+    pub exponent: f64,
+    /// The intercept `c` (natural logarithm of the time at `n = 1`, in the unit of the input).
+    pub log_coefficient: f64,
+}
+
+/// Fits `ln t = k · ln n + c` to the points `(n, t)` by ordinary least squares.
+///
+/// `None` when fewer than two points have positive, finite `n` and `t`, or when all those `n` are
+/// equal; other points are ignored.
+///
+/// ```
+/// use gvcover_benches::fit_power_law;
+/// let fit = fit_power_law(&[(10.0, 3.0), (100.0, 30.0), (1000.0, 300.0)]).unwrap();
+/// assert!((fit.exponent - 1.0).abs() < 1e-12);
+/// ```
+pub fn fit_power_law(points: &[(f64, f64)]) -> Option<PowerFit> {
+    let logs: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(n, t)| n.is_finite() && t.is_finite() && *n > 0.0 && *t > 0.0)
+        .map(|(n, t)| (n.ln(), t.ln()))
+        .collect();
+    if logs.len() < 2 {
+        return None;
+    }
+    let m = logs.len() as f64;
+    let mean_x = logs.iter().map(|p| p.0).sum::<f64>() / m;
+    let mean_y = logs.iter().map(|p| p.1).sum::<f64>() / m;
+    let sxx: f64 = logs.iter().map(|p| (p.0 - mean_x).powi(2)).sum();
+    let sxy: f64 = logs.iter().map(|p| (p.0 - mean_x) * (p.1 - mean_y)).sum();
+    if !(sxx > 0.0) {
+        return None;
+    }
+    let exponent = sxy / sxx;
+    Some(PowerFit {
+        exponent,
+        log_coefficient: mean_y - exponent * mean_x,
+    })
+}
+
+/// The median of `samples` (the mean of the two middle values for an even count); `None` when
+/// empty or when a sample is NaN.
+///
+/// ```
+/// assert_eq!(gvcover_benches::median(&[3.0, 1.0, 2.0]), Some(2.0));
+/// ```
+pub fn median(samples: &[f64]) -> Option<f64> {
+    if samples.is_empty() || samples.iter().any(|s| s.is_nan()) {
+        return None;
+    }
+    let mut s = samples.to_vec();
+    s.sort_by(f64::total_cmp);
+    let mid = s.len() / 2;
+    Some(if s.len() % 2 == 1 {
+        s[mid]
+    } else {
+        0.5 * (s[mid - 1] + s[mid])
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reference values computed independently in Python 3 with integer arithmetic:
+    /// `s = (s + 0x9E3779B97F4A7C15) % 2**64`, then the two multiply-xorshift rounds, from
+    /// `s = 42`.
+    #[test]
+    fn splitmix64_matches_reference_outputs() {
+        let mut rng = SplitMix64::new(42);
+        let got: Vec<u64> = (0..4).map(|_| rng.next_u64()).collect();
+        assert_eq!(
+            got,
+            [
+                13_679_457_532_755_275_413,
+                2_949_826_092_126_892_291,
+                5_139_283_748_462_763_858,
+                6_349_198_060_258_255_764,
+            ]
+        );
+    }
+
+    /// `x_k = √n · (out_{2k} >> 11) · 2^-53`, `y_k` from `out_{2k+1}`, computed in Python 3 for
+    /// seed 42; the values are exact products of doubles, so they must agree to the last bit.
+    #[test]
+    fn first_agents_match_reference_coordinates() {
+        let (_, agents) = uniform_disk_swarm(100, 42, 0.5, 0.05);
+        assert_eq!(agents[0].q.x, 7.415648787718233);
+        assert_eq!(agents[0].q.y, 1.599103928769201);
+        assert_eq!(agents[1].q.x, 2.786011302551387);
+        assert_eq!(agents[1].q.y, 3.4419071652363753);
+        let (region, agents) = uniform_disk_swarm(1000, 42, 0.5, 0.05);
+        assert_eq!(agents[0].q.x, 23.450340497056093);
+        assert_eq!(agents[0].q.y, 5.056810630234332);
+        assert_eq!(agents[1].q.x, 8.810141303034857);
+        assert_eq!(agents[1].q.y, 10.884266137000465);
+        assert_eq!(agents[1].radius_m, 0.5);
+        assert_eq!(agents[1].uncertainty_m, 0.05);
+        assert_eq!(
+            region.bounds().1,
+            Coord {
+                x: 1000f64.sqrt(),
+                y: 1000f64.sqrt()
+            }
+        );
+    }
+
+    #[test]
+    fn swarm_is_deterministic_and_seed_dependent() {
+        let (_, a) = uniform_disk_swarm(50, 7, 0.5, 0.05);
+        let (_, b) = uniform_disk_swarm(50, 7, 0.5, 0.05);
+        let (_, c) = uniform_disk_swarm(50, 8, 0.5, 0.05);
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+    }
+
+    #[test]
+    fn uniform_numbers_have_the_expected_mean() {
+        let mut rng = SplitMix64::new(1);
+        let n = 100_000;
+        let mean = (0..n).map(|_| rng.next_f64()).sum::<f64>() / n as f64;
+        // Standard error of the mean of U(0, 1) is sqrt(1/12 / n) ≈ 0.0009; allow 5 of them.
+        assert!((mean - 0.5).abs() < 0.0046, "mean {mean}");
+    }
+
+    #[test]
+    fn fit_recovers_exponent_and_coefficient_of_exact_power_law() {
+        let pts: Vec<(f64, f64)> = [100.0, 300.0, 1000.0, 3000.0, 10000.0]
+            .iter()
+            .map(|&n: &f64| (n, 2.5e-6 * n.powf(1.3)))
+            .collect();
+        let fit = fit_power_law(&pts).expect("five valid points");
+        assert!((fit.exponent - 1.3).abs() < 1e-12, "{fit:?}");
+        assert!(
+            (fit.log_coefficient - 2.5e-6f64.ln()).abs() < 1e-10,
+            "{fit:?}"
+        );
+    }
+
+    #[test]
+    fn fit_is_least_squares_for_noisy_points() {
+        // ln n = 0, 1, 2 and ln t = 0, 2, 2: means 1 and 4/3, Sxy = Sxx = 2, so the least-squares
+        // line has slope 1 and intercept 4/3 - 1 = 1/3.
+        let e = std::f64::consts::E;
+        let fit = fit_power_law(&[(1.0, 1.0), (e, e * e), (e * e, e * e)]).expect("three points");
+        assert!((fit.exponent - 1.0).abs() < 1e-12, "{fit:?}");
+        assert!((fit.log_coefficient - 1.0 / 3.0).abs() < 1e-12, "{fit:?}");
+    }
+
+    #[test]
+    fn fit_rejects_degenerate_input() {
+        assert_eq!(fit_power_law(&[]), None);
+        assert_eq!(fit_power_law(&[(10.0, 1.0)]), None);
+        assert_eq!(fit_power_law(&[(10.0, 1.0), (10.0, 2.0)]), None);
+        assert_eq!(
+            fit_power_law(&[(10.0, 1.0), (0.0, 2.0), (20.0, f64::NAN)]),
+            None
+        );
+    }
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median(&[5.0, 1.0, 4.0, 2.0, 3.0]), Some(3.0));
+        assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), Some(2.5));
+        assert_eq!(median(&[]), None);
+        assert_eq!(median(&[1.0, f64::NAN]), None);
+    }
+}

@@ -1,0 +1,226 @@
+//! The GV partition and the disk-sensor objective at growing swarm sizes.
+//!
+//! `n ∈ {100, 300, 1000, 3000, 10000}` disk agents (sensing radius 0.5 m, uncertainty 0.05 m)
+//! uniformly at random in `[0, √n]²` ([`uniform_disk_swarm`], seed 42): one agent per square
+//! metre, so a partition whose work is local grows linearly in `n`.
+//!
+//! - group `gv_partition`: [`gv_cells`] with [`DiskPartitionKind::Gv`];
+//! - group `evaluate_disk`: [`evaluate_disk`] (the partition, the guaranteed footprints, `H` and
+//!   the coverage, which takes a union of all footprints). One run at `n = 10000` takes several
+//!   seconds, so ten samples would take well over a minute: that size is measured only with
+//!   `GVCOVER_BENCH_LARGE=1` in the environment.
+//!
+//! After the criterion groups, a short manual timing loop fits `ln t = k ln n + c` to the median
+//! wall time per `n` (one warm-up run, then a block of 3 to 25 runs lasting at least 0.3 s) and
+//! prints `gv_partition fitted exponent: k` (and the same for `evaluate_disk`) to stderr, because
+//! criterion does not hand its estimates back to the caller. The loop also reads the thread's
+//! on-CPU time over the block (Linux), which leaves out the time spent waiting for a core on a
+//! loaded machine, and prints the exponent fitted to it as well. The loop ignores criterion's
+//! name filter; pass `--list`, or set `GVCOVER_BENCH_FIT=0`, to skip it.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput};
+use gvcover_benches::{fit_power_law, median, uniform_disk_swarm};
+use gvcover_geometry::{Density, Region, Tolerance};
+use gvcover_partition::{DiskPartitionKind, GvCells, evaluate_disk, gv_cells};
+use gvcover_sensing::DiskAgent;
+
+/// Swarm sizes.
+const SIZES: [usize; 5] = [100, 300, 1000, 3000, 10000];
+/// Seed of the placement.
+const SEED: u64 = 42;
+/// Sensing radius `r^s`, metres.
+const RADIUS_M: f64 = 0.5;
+/// Uncertainty radius `r^u`, metres (the issue's `r = 0.05` for 1,000 agents).
+const UNCERTAINTY_M: f64 = 0.05;
+/// Sizes at or above this are left out of the `evaluate_disk` group unless
+/// `GVCOVER_BENCH_LARGE=1`.
+const LARGE_OBJECTIVE: usize = 10000;
+
+/// Whether `GVCOVER_BENCH_LARGE=1` asks for the slow `evaluate_disk` sizes.
+fn large_objective() -> bool {
+    std::env::var("GVCOVER_BENCH_LARGE").is_ok_and(|v| v == "1")
+}
+
+/// The workloads of the `evaluate_disk` group and fit.
+fn objective_loads(loads: &[Workload]) -> impl Iterator<Item = &Workload> {
+    let large = large_objective();
+    loads.iter().filter(move |w| large || w.n < LARGE_OBJECTIVE)
+}
+
+/// One workload: the region, its tolerances and the agents.
+struct Workload {
+    n: usize,
+    region: Region,
+    tol: Tolerance,
+    agents: Vec<DiskAgent>,
+}
+
+fn workloads() -> Vec<Workload> {
+    SIZES
+        .iter()
+        .map(|&n| {
+            let (region, agents) = uniform_disk_swarm(n, SEED, RADIUS_M, UNCERTAINTY_M);
+            let tol = Tolerance::for_extent(region.extent());
+            Workload {
+                n,
+                region,
+                tol,
+                agents,
+            }
+        })
+        .collect()
+}
+
+/// The GV cells, returned whole so that none of the work can be optimised away (they are dropped
+/// inside the timing either way).
+fn partition(w: &Workload) -> GvCells {
+    gv_cells(&w.region, &w.agents, DiskPartitionKind::Gv, &w.tol)
+}
+
+fn objective(w: &Workload) -> f64 {
+    evaluate_disk(
+        &w.region,
+        &Density::Uniform,
+        &w.agents,
+        DiskPartitionKind::Gv,
+        &w.tol,
+    )
+    .expect("generated agents are finite with non-negative radii")
+    .h
+}
+
+/// Settings for groups whose largest case takes a large fraction of a second per run: flat
+/// sampling (every sample the same number of iterations, so at least `sample_size` runs rather
+/// than the 55 of linear sampling), ten samples and a short measurement window.
+fn configure(group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>) {
+    group
+        .sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+}
+
+fn bench(c: &mut Criterion, loads: &[Workload]) {
+    let mut group = c.benchmark_group("gv_partition");
+    configure(&mut group);
+    for w in loads {
+        group.throughput(Throughput::Elements(w.n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(w.n), w, |b, w| {
+            b.iter(|| partition(black_box(w)))
+        });
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("evaluate_disk");
+    configure(&mut group);
+    for w in objective_loads(loads) {
+        group.throughput(Throughput::Elements(w.n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(w.n), w, |b, w| {
+            b.iter(|| objective(black_box(w)))
+        });
+    }
+    group.finish();
+}
+
+/// Nanoseconds this thread has spent on a CPU, from `/proc/thread-self/schedstat` (Linux); `None`
+/// elsewhere. Unlike wall time it leaves out the time spent waiting for a core, which matters on
+/// a machine shared with other jobs. The kernel brings the counter up to date only at scheduler
+/// ticks and context switches, so one reading can lag by a tick (a few milliseconds): read it
+/// around a block of runs that lasts much longer than that.
+fn on_cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
+/// Shortest block of timed runs, seconds: long against the lag of [`on_cpu_ns`].
+const MIN_BLOCK_S: f64 = 0.3;
+
+/// One size's timings.
+struct Timing {
+    /// Median wall time of one run, seconds.
+    wall_s: f64,
+    /// Mean on-CPU time of one run over the block, seconds, when available.
+    cpu_s: Option<f64>,
+    /// Number of timed runs.
+    reps: usize,
+}
+
+/// Times `f`: one untimed warm-up run, then a block of at least three runs lasting about
+/// [`MIN_BLOCK_S`] (at most 25 runs).
+fn time_block<T>(mut f: impl FnMut() -> T) -> Timing {
+    let start = Instant::now();
+    black_box(f());
+    let warm_s = start.elapsed().as_secs_f64();
+    let reps = ((MIN_BLOCK_S / warm_s).ceil() as usize).clamp(3, 25);
+    let cpu_start = on_cpu_ns();
+    let wall: Vec<f64> = (0..reps)
+        .map(|_| {
+            let start = Instant::now();
+            black_box(f());
+            start.elapsed().as_secs_f64()
+        })
+        .collect();
+    let cpu_s = match (cpu_start, on_cpu_ns()) {
+        (Some(a), Some(b)) => Some(b.saturating_sub(a) as f64 * 1e-9 / reps as f64),
+        _ => None,
+    };
+    Timing {
+        wall_s: median(&wall).expect("at least one finite sample"),
+        cpu_s,
+        reps,
+    }
+}
+
+/// Times `f` at every size, prints the medians and the fitted exponents to stderr.
+fn fit<'a>(
+    label: &str,
+    loads: impl IntoIterator<Item = &'a Workload>,
+    f: impl Fn(&Workload) -> f64,
+) {
+    let mut wall_points = Vec::new();
+    let mut cpu_points = Vec::new();
+    for w in loads {
+        let t = time_block(|| f(w));
+        let cpu_text = t
+            .cpu_s
+            .map_or(String::from("n/a"), |c| format!("{:.3} ms", c * 1e3));
+        eprintln!(
+            "{label} n={:>5}: median {:>10.3} ms wall ({:>7.2} µs per agent), mean on-CPU {cpu_text}, {} runs",
+            w.n,
+            t.wall_s * 1e3,
+            t.wall_s * 1e6 / w.n as f64,
+            t.reps,
+        );
+        let (wall, cpu) = (t.wall_s, t.cpu_s);
+        wall_points.push((w.n as f64, wall));
+        if let Some(c) = cpu {
+            cpu_points.push((w.n as f64, c));
+        }
+    }
+    match fit_power_law(&wall_points) {
+        Some(fit) => eprintln!("{label} fitted exponent: {:.3}", fit.exponent),
+        None => eprintln!("{label} fitted exponent: not available (degenerate timings)"),
+    }
+    if cpu_points.len() == wall_points.len()
+        && let Some(fit) = fit_power_law(&cpu_points)
+    {
+        eprintln!("{label} fitted exponent (on-CPU time): {:.3}", fit.exponent);
+    }
+}
+
+fn main() {
+    let loads = workloads();
+    let mut c = Criterion::default().configure_from_args();
+    bench(&mut c, &loads);
+    c.final_summary();
+
+    let listing = std::env::args().any(|a| a == "--list");
+    let wanted = std::env::var("GVCOVER_BENCH_FIT").map_or(true, |v| v != "0");
+    if !listing && wanted {
+        fit("gv_partition", &loads, |w| partition(w).cells.len() as f64);
+        fit("evaluate_disk", objective_loads(&loads), objective);
+    }
+}

@@ -1,0 +1,152 @@
+//! Hover and step responses of the default tracker.
+
+use gvcover_vehicle::{Tracker, TrackerConfig};
+use nalgebra::Vector3;
+
+/// Coverage step of the paper's runs, seconds.
+const STEP_S: f64 = 0.2;
+
+#[test]
+fn hover_holds_position_with_zero_error() {
+    let start = Vector3::new(1.0, -2.0, 3.0);
+    let mut t = Tracker::new(TrackerConfig::default(), start).unwrap();
+    let mut worst: f64 = 0.0;
+    for _ in 0..50 {
+        let s = t.track(start, STEP_S).unwrap();
+        worst = worst.max(s.max_error_m).max((s.position - start).norm());
+    }
+    assert!(worst < 1e-9, "hover drifted by {worst} m");
+}
+
+/// Flies a 1 m step to `start + offset`, in coverage steps, for 10 s; returns the peak tracking
+/// error, the time after which the error stays below 1 cm, and the final distance to the
+/// set-point.
+fn step_response(offset: Vector3<f64>) -> (f64, f64, f64) {
+    let start = Vector3::new(0.0, 0.0, 1.0);
+    let target = start + offset;
+    let mut t = Tracker::new(TrackerConfig::default(), start).unwrap();
+    let mut peak: f64 = 0.0;
+    let mut settled_s = 0.0;
+    for k in 1..=50 {
+        let s = t.track(target, STEP_S).unwrap();
+        peak = peak.max(s.max_error_m);
+        if s.max_error_m >= 0.01 {
+            settled_s = k as f64 * STEP_S;
+        }
+    }
+    (peak, settled_s, (t.position() - target).norm())
+}
+
+#[test]
+fn unit_steps_converge() {
+    let d = 1.0 / 3f64.sqrt();
+    for (name, offset) in [
+        ("x", Vector3::x()),
+        ("z", Vector3::z()),
+        ("-z", -Vector3::z()),
+        ("diagonal", Vector3::new(d, d, d)),
+    ] {
+        let (peak, settled_s, final_m) = step_response(offset);
+        eprintln!(
+            "{name}: peak {peak:.3e} m, below 1 cm after {settled_s} s, final {final_m:.3e} m"
+        );
+        // The quintic peaks at 1 m/s and 1.64 m/s²; the feed-forward keeps the error under 1 mm.
+        assert!(peak < 0.002, "{name}: peak error {peak} m");
+        assert!(
+            settled_s == 0.0,
+            "{name}: error above 1 cm until {settled_s} s"
+        );
+        assert!(
+            final_m < 1e-9,
+            "{name}: ended {final_m} m from the set-point"
+        );
+        assert!(
+            final_m < 1e-4,
+            "{name}: ended {final_m} m from the set-point"
+        );
+    }
+}
+
+#[test]
+fn one_metre_initial_error_converges_under_feedback_alone() {
+    // The reference jumps by 1 m with no smoothing (the vehicle starts 1 m from a reference at
+    // rest), diagonally and along each axis: the feedback alone must bring the error below
+    // 1 cm within 3 s (the linearised position loop, ω = 4 rad/s and ζ = 0.7, needs 1.7 s)
+    // and the vehicle must stay upright.
+    use gvcover_vehicle::{ReferencePoint, State, geometric_control, rk4_step};
+    let c = TrackerConfig::default();
+    let d = 1.0 / 3f64.sqrt();
+    for offset in [
+        Vector3::x(),
+        Vector3::y(),
+        Vector3::z(),
+        -Vector3::z(),
+        Vector3::new(d, -d, d),
+    ] {
+        let reference = ReferencePoint::at_rest(Vector3::new(0.0, 0.0, 2.0));
+        let mut s = State::at_rest(reference.position_m + offset);
+        let mut below_since_s = None;
+        for k in 1..=5000 {
+            let out = geometric_control(&c.params, &c.gains, &s, &reference, 0.0);
+            s = rk4_step(&c.params, &s, &out.input, c.inner_dt_s);
+            assert!(
+                s.rotation.matrix()[(2, 2)] > 0.0,
+                "{offset:?}: flipped over"
+            );
+            let e = (s.position_m - reference.position_m).norm();
+            match (e < 0.01, below_since_s) {
+                (true, None) => below_since_s = Some(k as f64 * c.inner_dt_s),
+                (false, _) => below_since_s = None,
+                _ => {}
+            }
+        }
+        let t = below_since_s.unwrap();
+        eprintln!("{offset:?}: below 1 cm from {t} s");
+        assert!(t < 3.0, "{offset:?}: below 1 cm only from {t} s");
+        assert!((s.position_m - reference.position_m).norm() < 1e-6);
+    }
+}
+
+#[test]
+fn feed_forward_angular_velocity_matches_the_desired_attitude_rate() {
+    // Along a closed-loop flight of a quintic step, Ω_d from the analytic feed-forward must
+    // match the rate at which R_d actually turns, (R_d(t)ᵀ R_d(t + dt))^∨ / dt, to first order
+    // in dt (the forward difference's error, and the thrust's step changes at each sample).
+    use gvcover_vehicle::{
+        Quintic, ReferenceLimits, ReferencePoint, State, geometric_control, rk4_step,
+    };
+    use nalgebra::Rotation3;
+    let c = TrackerConfig::default();
+    let limits = ReferenceLimits {
+        max_speed_m_s: 1.0,
+        max_acceleration_m_s2: 2.0,
+    };
+    let start = Vector3::new(0.0, 0.0, 1.0);
+    let q = Quintic::plan(
+        &ReferencePoint::at_rest(start),
+        start + Vector3::new(1.0, -0.5, 0.3),
+        Vector3::zeros(),
+        0.0,
+        &limits,
+    );
+    let dt = c.inner_dt_s;
+    let mut s = State::at_rest(start);
+    let mut previous: Option<(Rotation3<f64>, Vector3<f64>)> = None;
+    let (mut worst, mut largest): (f64, f64) = (0.0, 0.0);
+    for k in 0..1000 {
+        let out = geometric_control(&c.params, &c.gains, &s, &q.sample(k as f64 * dt), 0.0);
+        if let Some((rd, wd)) = previous {
+            let turned = (rd.inverse() * out.desired_rotation).scaled_axis() / dt;
+            worst = worst.max((turned - wd).norm());
+            largest = largest.max(wd.norm());
+        }
+        previous = Some((out.desired_rotation, out.desired_angular_velocity_rad_s));
+        s = rk4_step(&c.params, &s, &out.input, dt);
+    }
+    eprintln!("Ω_d: largest {largest:.3} rad/s, worst mismatch {worst:.3e} rad/s");
+    assert!(largest > 0.5, "the flight hardly turned: {largest} rad/s");
+    assert!(
+        worst < 0.02 * largest,
+        "mismatch {worst} rad/s against {largest} rad/s"
+    );
+}
