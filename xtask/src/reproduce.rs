@@ -1,0 +1,591 @@
+//! `cargo xtask reproduce`: run every scenario of `scenarios/paper/`, and the sensitivity variants,
+//! and write `docs/reproduction.md`, `docs/reproduction.json` and the figures in `docs/figures/`.
+//!
+//! Everything written is a deterministic function of the scenario files (no wall times, no paths
+//! of the machine), so `--check` can regenerate the tables in memory and compare them with the
+//! committed ones.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::AtomicBool;
+
+use anyhow::{Context, Result, bail};
+use gvcover_runner::{RunOptions, RunSummary, Scenario, Swarm, run};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::paper::{CLAIMS, REPORTED};
+
+/// What the command was asked to do.
+pub(crate) struct Options {
+    /// Compare the regenerated tables with the committed ones instead of writing them.
+    pub(crate) check: bool,
+    /// Skip the figures (tables only).
+    pub(crate) no_figures: bool,
+}
+
+/// One run to make: an id, the scenario, and the sensitivity parameter it varies (if any).
+pub(crate) struct Job {
+    pub(crate) id: String,
+    pub(crate) scenario: Scenario,
+    /// The file it comes from, relative to the workspace root.
+    pub(crate) file: String,
+}
+
+/// What one run gave.
+pub(crate) struct Outcome {
+    pub(crate) id: String,
+    pub(crate) file: String,
+    pub(crate) scenario: Scenario,
+    pub(crate) summary: RunSummary,
+    /// `t, H, coverage, quality_ratio` per step.
+    pub(crate) series: Vec<[f64; 4]>,
+    /// Per agent, the rows `t, x, y, z, pan_deg, tilt_deg, half_fov_deg` of its trajectory (NaN
+    /// where a disk sensor has no such value).
+    pub(crate) paths: Vec<Vec<[f64; 7]>>,
+}
+
+/// One row of `docs/reproduction.json`.
+#[derive(Debug, Serialize)]
+struct Entry {
+    id: &'static str,
+    section: &'static str,
+    case: &'static str,
+    quantity: &'static str,
+    unit: &'static str,
+    paper: f64,
+    ours: f64,
+    scenario: String,
+}
+
+/// Rounds to `digits` decimals, so that the tables do not carry the last bits of a run.
+fn round(v: f64, digits: i32) -> f64 {
+    let k = 10f64.powi(digits);
+    (v * k).round() / k
+}
+
+fn read_csv(path: &Path) -> Result<Vec<Vec<String>>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    Ok(text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect())
+}
+
+fn num(s: &str) -> f64 {
+    s.parse().unwrap_or(f64::NAN)
+}
+
+/// Runs one job into `target/reproduce/ID`.
+fn run_job(root: &Path, job: &Job) -> Result<Outcome> {
+    let dir = root.join("target/reproduce").join(&job.id);
+    let stop = AtomicBool::new(false);
+    let summary = run(
+        &job.scenario,
+        &RunOptions {
+            out_dir: dir.clone(),
+            force: true,
+        },
+        &stop,
+        &mut |_, _| (),
+    )
+    .with_context(|| format!("running {}", job.id))?;
+    let series = read_csv(&dir.join("timeseries.csv"))?
+        .iter()
+        .map(|r| [num(&r[0]), num(&r[1]), num(&r[2]), num(&r[3])])
+        .collect();
+    let mut paths = vec![Vec::new(); job.scenario.swarm().len()];
+    for r in read_csv(&dir.join("trajectory.csv"))? {
+        let agent: usize = r[1].parse().context("trajectory.csv: agent index")?;
+        if let Some(p) = paths.get_mut(agent) {
+            p.push([
+                num(&r[0]),
+                num(&r[2]),
+                num(&r[3]),
+                num(&r[4]),
+                num(&r[5]),
+                num(&r[6]),
+                num(&r[7]),
+            ]);
+        }
+    }
+    Ok(Outcome {
+        id: job.id.clone(),
+        file: job.file.clone(),
+        scenario: job.scenario.clone(),
+        summary,
+        series,
+        paths,
+    })
+}
+
+/// The scenario files of `scenarios/paper/`, sorted.
+fn paper_jobs(root: &Path) -> Result<Vec<Job>> {
+    let dir = root.join("scenarios/paper");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .with_context(|| format!("reading {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|path| {
+            let scenario = Scenario::load(&path).map_err(|e| anyhow::anyhow!("{e}"))?;
+            let id = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            Ok(Job {
+                id,
+                scenario,
+                file: format!(
+                    "scenarios/paper/{}",
+                    path.file_name()
+                        .map(|s| s.to_string_lossy())
+                        .unwrap_or_default()
+                ),
+            })
+        })
+        .collect()
+}
+
+/// A sensitivity variant: `base` with `from` replaced by `to` in its text.
+struct Variant {
+    /// What is varied, for the table.
+    parameter: &'static str,
+    /// The value, as shown.
+    value: String,
+    base: &'static str,
+    edits: Vec<(String, String)>,
+}
+
+/// The values the paper does not give, each over a plausible range (NOTES.md section 7).
+fn variants() -> Vec<Variant> {
+    let mut v = Vec::new();
+    for r in ["0.0", "0.025", "0.05", "0.1"] {
+        v.push(Variant {
+            parameter: "uncertainty r^q = r^z (m)",
+            value: r.to_owned(),
+            base: "5.2-case1-square",
+            edits: vec![
+                ("horizontal = 0.05".into(), format!("horizontal = {r}")),
+                ("vertical = 0.05".into(), format!("vertical = {r}")),
+            ],
+        });
+    }
+    for d in ["15.0", "20.0", "25.0", "30.0"] {
+        v.push(Variant {
+            parameter: "initial half field of view δ (deg)",
+            value: d.to_owned(),
+            base: "5.2-case1-square",
+            edits: vec![("half_fov_deg = 20.0".into(), format!("half_fov_deg = {d}"))],
+        });
+    }
+    for (s, shown) in [
+        ("0.5", "0.5 I"),
+        ("1.0", "I"),
+        ("2.0", "2 I"),
+        ("4.0", "4 I"),
+    ] {
+        v.push(Variant {
+            parameter: "Gaussian covariance Σ (m², μ = [2.6, 2])",
+            value: shown.to_owned(),
+            base: "5.2-case4-gaussian-2.6-2",
+            edits: vec![(
+                "covariance = [[1.0, 0.0], [0.0, 1.0]]".into(),
+                format!("covariance = [[{s}, 0.0], [0.0, {s}]]"),
+            )],
+        });
+    }
+    v
+}
+
+fn variant_jobs(root: &Path) -> Result<Vec<(Variant, Job)>> {
+    variants()
+        .into_iter()
+        .enumerate()
+        .map(|(k, var)| {
+            let file = format!("scenarios/paper/{}.toml", var.base);
+            let mut text = std::fs::read_to_string(root.join(&file))
+                .with_context(|| format!("reading {file}"))?;
+            for (from, to) in &var.edits {
+                if !text.contains(from.as_str()) {
+                    bail!("{file}: sensitivity edit {from:?} not found");
+                }
+                text = text.replace(from.as_str(), to);
+            }
+            let scenario =
+                Scenario::parse(&text, file.as_ref()).map_err(|e| anyhow::anyhow!("{e}"))?;
+            let id = format!("sensitivity-{k:02}");
+            Ok((var, Job { id, scenario, file }))
+        })
+        .collect()
+}
+
+/// Runs jobs two at a time (or as rayon decides), with one progress bar.
+fn run_all(root: &Path, jobs: &[&Job]) -> Result<Vec<Outcome>> {
+    let bar = ProgressBar::with_draw_target(Some(jobs.len() as u64), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("reproduce [{bar:30}] {pos}/{len} runs, {elapsed}: {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    let running = Mutex::new(BTreeMap::<String, ()>::new());
+    let outcomes: Vec<Result<Outcome>> = jobs
+        .par_iter()
+        .map(|job| {
+            if let Ok(mut r) = running.lock() {
+                r.insert(job.id.clone(), ());
+                bar.set_message(r.keys().cloned().collect::<Vec<_>>().join(", "));
+            }
+            let out = run_job(root, job);
+            if let Ok(mut r) = running.lock() {
+                r.remove(&job.id);
+                bar.set_message(r.keys().cloned().collect::<Vec<_>>().join(", "));
+            }
+            bar.inc(1);
+            out
+        })
+        .collect();
+    bar.finish_and_clear();
+    outcomes.into_iter().collect()
+}
+
+/// Percent, as the paper writes them.
+fn pct(v: f64) -> f64 {
+    round(100.0 * v, 2)
+}
+
+/// The altitude range an outcome flew, and whether it stayed within the camera's limits.
+fn altitude_range(o: &Outcome) -> Option<(f64, f64, bool)> {
+    let Swarm::Ptz { camera, .. } = o.scenario.swarm() else {
+        return None;
+    };
+    let zs = o.paths.iter().flatten().map(|r| r[3]);
+    let (lo, hi) = zs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| {
+        (lo.min(z), hi.max(z))
+    });
+    let l = camera.limits;
+    Some((lo, hi, lo >= l.z_min_m && hi <= l.z_max_m))
+}
+
+/// How much `H` rose over the last tenth of the run, relative to its final value.
+fn late_rise(o: &Outcome) -> f64 {
+    let n = o.series.len();
+    if n < 11 {
+        return 0.0;
+    }
+    let last = o.series[n - 1][1];
+    let before = o.series[n - 1 - (n - 1) / 10][1];
+    if last > 0.0 {
+        (last - before) / last
+    } else {
+        0.0
+    }
+}
+
+/// The agents at the altitude cap `z_max − r^z` at the end.
+fn at_cap(o: &Outcome) -> (usize, usize) {
+    let Swarm::Ptz { camera, agents } = o.scenario.swarm() else {
+        return (0, 0);
+    };
+    let cap = |i: usize| camera.limits.z_max_m - agents[i].uncertainty.vertical_m;
+    let n = o
+        .paths
+        .iter()
+        .enumerate()
+        .filter(|(i, p)| p.last().is_some_and(|r| r[3] >= cap(*i) - 1e-9))
+        .count();
+    (n, agents.len())
+}
+
+/// The density at the first agent's starting ground position.
+fn gaussian_at_start(o: &Outcome) -> f64 {
+    let Some(first) = o.paths.first().and_then(|p| p.first()) else {
+        return 0.0;
+    };
+    o.scenario.density().value(gvcover_geometry::Coord {
+        x: first[1],
+        y: first[2],
+    })
+}
+
+/// The parameters of a scenario that matter to its result, one line.
+fn parameters(s: &Scenario) -> String {
+    let mut out = String::new();
+    if let Some(c) = s.control() {
+        let g = c.gains();
+        let _ = write!(
+            out,
+            "law {}, dt {} s, {} s; gains xy {}",
+            c.law().name(),
+            c.dt_s(),
+            c.duration_s(),
+            g.xy
+        );
+        if matches!(s.swarm(), Swarm::Ptz { .. }) {
+            let _ = write!(
+                out,
+                ", z {}, pan {}, tilt {}, zoom {}",
+                g.z, g.pan, g.tilt, g.zoom
+            );
+        }
+        out.push_str("; ");
+    }
+    match s.swarm() {
+        Swarm::Ptz { camera, agents } => {
+            let a = &agents[0];
+            let l = camera.limits;
+            let _ = write!(
+                out,
+                "{} PTZ agents, z ∈ [{}, {}] m, |h| ≤ {:.0}°, δ ∈ [{:.0}°, {:.0}°], r^q = {} m, r^z = {} m, initial δ = {:.0}°, {:?} footprint, {:?} erosion",
+                agents.len(),
+                l.z_min_m,
+                l.z_max_m,
+                l.tilt_max_rad.to_degrees(),
+                l.half_fov_min_rad.to_degrees(),
+                l.half_fov_max_rad.to_degrees(),
+                a.uncertainty.horizontal_m,
+                a.uncertainty.vertical_m,
+                a.pose.half_fov_rad.to_degrees(),
+                camera.footprint,
+                camera.erosion,
+            );
+        }
+        Swarm::Disk { partition, agents } => {
+            let radii: Vec<String> = agents
+                .iter()
+                .map(|a| format!("{}", a.uncertainty_m))
+                .collect();
+            let _ = write!(
+                out,
+                "{} disk agents, {:?} cells, r^u = [{}] m",
+                agents.len(),
+                partition,
+                radii.join(", ")
+            );
+        }
+    }
+    match s.density() {
+        gvcover_geometry::Density::Uniform => out.push_str("; uniform density"),
+        gvcover_geometry::Density::Gaussian(g) => {
+            let _ = write!(
+                out,
+                "; Gaussian density, μ = [{}, {}], Σ = {:?}",
+                g.mean.x, g.mean.y, g.covariance
+            );
+        }
+    }
+    out
+}
+
+/// The explanation of the difference for one reported number, from what the runs show.
+fn explanation(r: &crate::paper::Reported, o: &Outcome, ours: f64) -> String {
+    let diff = ours - r.paper;
+    if diff.abs() < 0.5 {
+        return "Reproduced (within half a percentage point).".into();
+    }
+    match (r.section, r.quantity) {
+        ("5.2", _) => {
+            let (cap, n) = at_cap(o);
+            let rise = late_rise(o);
+            format!(
+                "Not reproduced. At 150 s {cap} of {n} agents sit at the altitude cap z_max − r^z, and H rose by {:.1} % of its final value over the last 15 s, so the run had not converged. The paper does not give r^q, r^z or the initial δ (we use the public PTZ code's 0.05 m, 0.05 m and 20°); the sensitivity table below shows how much the end coverage moves with them, and NOTES.md section 7 records that the public MATLAB code itself reaches only 32 % at 40 s from this start. All six agents start with equal quality, so their overlaps start as ties, with no force between them.",
+                100.0 * rise
+            )
+        }
+        ("5.1", _) if o.summary.h == 0.0 => "Not reproduced. The start puts the uncertainty disks 0.1 apart with r^u ≥ 0.1: they overlap, so every strict GV cell is empty, H = 0 and no law has anything to follow (docs/model.md, Guaranteed Voronoi cells). The paper does not say how its run leaves that state.".into(),
+        ("5.1", _) => format!(
+            "Not reproduced. Our centroidal run ends at {ours:.2} %: every guaranteed sensing disk lies in its own cell and in Ω. A ratio of 86.1 % means that at the end of the paper's run parts of the disks still lay in neighbours' cells or outside Ω; the paper gives neither the gains, the step nor the duration of Section 5.1 (ours are in the parameters above), so where its run stopped cannot be recovered."
+        ),
+        _ => String::new(),
+    }
+}
+
+/// The generated Markdown and JSON, from the outcomes.
+fn tables(
+    outcomes: &BTreeMap<String, Outcome>,
+    sensitivity: &[(Variant, Outcome)],
+) -> Result<(String, String)> {
+    let mut md = String::new();
+    let mut entries = Vec::new();
+    md.push_str("# Reproduction of Liu et al. (2022), Section 5\n\n");
+    md.push_str("Generated by `cargo xtask reproduce` from the scenario files in `scenarios/paper/`; do not edit by hand\n");
+    md.push_str("(`cargo xtask reproduce --check` fails when this file is stale). Every value the paper does not\n");
+    md.push_str("give is marked \"our choice\" in the scenario file that uses it; `docs/model.md` gives the reasons.\n\n");
+    md.push_str("## The paper's numbers and ours\n\n");
+    md.push_str("| id | case | quantity | paper | ours | difference | scenario |\n|---|---|---|---|---|---|---|\n");
+    for r in REPORTED {
+        let o = outcomes
+            .get(r.scenario)
+            .with_context(|| format!("no run of {}", r.scenario))?;
+        let ours = match r.quantity {
+            "coverage" => pct(o.summary.coverage),
+            _ => pct(o.summary.quality_ratio),
+        };
+        let _ = writeln!(
+            md,
+            "| `{}` | {} {} | {} | {:.2} % | {:.2} % | {:+.2} | `{}` |",
+            r.id,
+            r.section,
+            r.case,
+            r.quantity,
+            r.paper,
+            ours,
+            ours - r.paper,
+            o.file
+        );
+        entries.push(Entry {
+            id: r.id,
+            section: r.section,
+            case: r.case,
+            quantity: r.quantity,
+            unit: "%",
+            paper: r.paper,
+            ours,
+            scenario: o.file.clone(),
+        });
+    }
+    md.push_str("\n## Each number\n\n");
+    for r in REPORTED {
+        let o = &outcomes[r.scenario];
+        let ours = entries
+            .iter()
+            .find(|e| e.id == r.id)
+            .map_or(f64::NAN, |e| e.ours);
+        let _ = writeln!(md, "### `{}`\n", r.id);
+        let _ = writeln!(md, "- Paper: {:.2} % ({}).", r.paper, r.source);
+        let _ = writeln!(
+            md,
+            "- Ours: {ours:.2} % after {} steps ({} s).",
+            o.summary.steps, o.summary.t_s
+        );
+        let _ = writeln!(md, "- Parameters: {}.", parameters(&o.scenario));
+        let _ = writeln!(
+            md,
+            "- Difference: {:+.2} percentage points. {}\n",
+            ours - r.paper,
+            explanation(r, o, ours)
+        );
+    }
+
+    md.push_str("## Qualitative claims\n\n");
+    for (claim, source) in CLAIMS {
+        let _ = writeln!(md, "- *{claim}* ({source}).");
+    }
+    md.push_str("\n| run | coverage | quality ratio | H start → end | steps where H fell | largest fall | altitude range (m) | within limits |\n|---|---|---|---|---|---|---|---|\n");
+    for o in outcomes.values() {
+        let alt = altitude_range(o).map_or(("–".to_owned(), "–".to_owned()), |(lo, hi, ok)| {
+            (
+                format!("{lo:.3} – {hi:.3}"),
+                if ok { "yes" } else { "**no**" }.to_owned(),
+            )
+        });
+        let _ = writeln!(
+            md,
+            "| `{}` | {:.2} % | {:.2} % | {:.4} → {:.4} | {} of {} | {:.2e} | {} | {} |",
+            o.id,
+            pct(o.summary.coverage),
+            pct(o.summary.quality_ratio),
+            o.summary.h_initial,
+            o.summary.h,
+            o.summary.steps_h_fell,
+            o.summary.steps,
+            o.summary.largest_h_fall,
+            alt.0,
+            alt.1
+        );
+    }
+    if let Some(o) = outcomes.get("5.2-case4-gaussian-2.6-2") {
+        let _ = writeln!(
+            md,
+            "\nThe Gaussian runs of Section 5.2 case 4 barely move: `H` ends at {:.4} (μ = [2.6, 2]). Eq. 28 is a normalised density, so with Σ = I (our choice) φ is at most 1/(2π) ≈ 0.16 and about {:.3} at the agents' starting points, against 1 for the uniform runs; the gradient of `H` scales with φ on the footprint boundaries, and with the paper's gains the agents move tens of times more slowly than in the uniform case. The paper's Fig. 16 shows them gathering over the peak; it does not give Σ, and the sensitivity table shows that Σ alone does not close the gap.",
+            o.summary.h,
+            gaussian_at_start(o)
+        );
+    }
+    md.push_str("\n## Sensitivity to the values the paper does not give\n\n");
+    md.push_str("Each row changes one value of the named base scenario and runs it to its end (150 s); the\n");
+    md.push_str("other values stay as in `scenarios/paper/`.\n\n");
+    md.push_str("| parameter | value | base scenario | coverage | quality ratio | H |\n|---|---|---|---|---|---|\n");
+    for (v, o) in sensitivity {
+        let _ = writeln!(
+            md,
+            "| {} | {} | `{}` | {:.2} % | {:.2} % | {:.4} |",
+            v.parameter,
+            v.value,
+            v.base,
+            pct(o.summary.coverage),
+            pct(o.summary.quality_ratio),
+            o.summary.h
+        );
+    }
+    md.push_str("\n## Figures\n\nIn `docs/figures/` (regenerated by `cargo xtask reproduce`; `--no-figures` skips them):\n\n");
+    for o in outcomes.values() {
+        let _ = writeln!(
+            md,
+            "- `{0}`: [partition, start and end](figures/{0}-partition.png), [coverage and H](figures/{0}-series.png), [positions](figures/{0}-positions.png), [3-D view](figures/{0}-3d.png)",
+            o.id
+        );
+    }
+    md.push_str("- [Voronoi vs GV (Fig. 2)](figures/fig2-voronoi-vs-gv.png), [hyperbolic boundaries (Fig. 3)](figures/fig3-hyperbolas.png), [animation of Section 5.2 case 1](figures/5.2-case1-square.gif)\n");
+    let json = serde_json::to_string_pretty(&entries)? + "\n";
+    Ok((md, json))
+}
+
+/// Writes `path` through a temporary file, so a reader never sees half of it.
+fn write_atomic(path: &Path, contents: &str) -> Result<()> {
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, contents).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))
+}
+
+pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {
+    let jobs = paper_jobs(root)?;
+    let variants = variant_jobs(root)?;
+    let mut all: Vec<&Job> = jobs.iter().collect();
+    all.extend(variants.iter().map(|(_, j)| j));
+    let mut outcomes = run_all(root, &all)?;
+    let sensitivity_outcomes = outcomes.split_off(jobs.len());
+    let outcomes: BTreeMap<String, Outcome> =
+        outcomes.into_iter().map(|o| (o.id.clone(), o)).collect();
+    let sensitivity: Vec<(Variant, Outcome)> = variants
+        .into_iter()
+        .map(|(v, _)| v)
+        .zip(sensitivity_outcomes)
+        .collect();
+    let (md, json) = tables(&outcomes, &sensitivity)?;
+    let (md_path, json_path) = (
+        root.join("docs/reproduction.md"),
+        root.join("docs/reproduction.json"),
+    );
+    if options.check {
+        let stale: Vec<&Path> = [(&md_path, &md), (&json_path, &json)]
+            .into_iter()
+            .filter(|(p, text)| std::fs::read_to_string(p).map_or(true, |old| &old != *text))
+            .map(|(p, _)| p.as_path())
+            .collect();
+        if !stale.is_empty() {
+            let names: Vec<String> = stale.iter().map(|p| p.display().to_string()).collect();
+            bail!(
+                "stale: {} (run `cargo xtask reproduce` and commit the result)",
+                names.join(", ")
+            );
+        }
+        eprintln!("docs/reproduction.md and docs/reproduction.json are up to date");
+        return Ok(());
+    }
+    write_atomic(&md_path, &md)?;
+    write_atomic(&json_path, &json)?;
+    if !options.no_figures {
+        crate::figures::all(root, &outcomes)?;
+    }
+    eprintln!("wrote {} and {}", md_path.display(), json_path.display());
+    Ok(())
+}
