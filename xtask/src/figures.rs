@@ -155,6 +155,28 @@ fn run_figures(dir: &Path, o: &Outcome, style: &Style) -> Result<()> {
         &end,
         style,
     )?;
+    if o.summary.vehicle.is_some() {
+        let errors: Vec<Series> = o
+            .paths
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Series {
+                name: format!("UAV {}", i + 1),
+                points: p
+                    .iter()
+                    .map(|r| (r[0], 1e3 * (r[7] * r[7] + r[8] * r[8] + r[9] * r[9]).sqrt()))
+                    .collect(),
+            })
+            .collect();
+        line_chart(
+            &f("errors.png"),
+            &format!("{}: position error |actual − reference|", o.id),
+            "t (s)",
+            "mm",
+            &errors,
+            &chart,
+        )?;
+    }
     Ok(())
 }
 

@@ -43,9 +43,9 @@ pub(crate) struct Outcome {
     pub(crate) summary: RunSummary,
     /// `t, H, coverage, quality_ratio` per step.
     pub(crate) series: Vec<[f64; 4]>,
-    /// Per agent, the rows `t, x, y, z, pan_deg, tilt_deg, half_fov_deg` of its trajectory (NaN
-    /// where a disk sensor has no such value).
-    pub(crate) paths: Vec<Vec<[f64; 7]>>,
+    /// Per agent, the rows `t, x, y, z, pan_deg, tilt_deg, half_fov_deg, err_x, err_y, err_z` of
+    /// its trajectory (NaN where a disk sensor or a kinematic run has no such value).
+    pub(crate) paths: Vec<Vec<[f64; 10]>>,
 }
 
 /// One row of `docs/reproduction.json`.
@@ -103,14 +103,18 @@ fn run_job(root: &Path, job: &Job) -> Result<Outcome> {
     for r in read_csv(&dir.join("trajectory.csv"))? {
         let agent: usize = r[1].parse().context("trajectory.csv: agent index")?;
         if let Some(p) = paths.get_mut(agent) {
+            let at = |k: usize| r.get(k).map_or(f64::NAN, |v| num(v));
             p.push([
-                num(&r[0]),
-                num(&r[2]),
-                num(&r[3]),
-                num(&r[4]),
-                num(&r[5]),
-                num(&r[6]),
-                num(&r[7]),
+                at(0),
+                at(2),
+                at(3),
+                at(4),
+                at(5),
+                at(6),
+                at(7),
+                at(11),
+                at(12),
+                at(13),
             ]);
         }
     }
@@ -510,6 +514,34 @@ fn tables(
             gaussian_at_start(o)
         );
     }
+    md.push_str("\n## Flown runs (Figs. 11, 13, 15)\n\n");
+    md.push_str("The paper shows each UAV's position and position error while it flies to its planned site, errors \"less than 0.2 m converging to 0\". In the `-flown` scenarios every agent is a quadrotor (`gvcover-vehicle`, the default 27 g vehicle) tracking the planned set-points; coverage is evaluated at the actual positions. Deviation = distance between actual and planned position after the first 2 s, against the planner's uncertainty radii.\n\n");
+    md.push_str("| run | coverage (flown) | coverage (kinematic) | largest tracking error | after 2 s | horizontal deviation | vertical deviation | within r^q, r^z |\n|---|---|---|---|---|---|---|---|\n");
+    for o in outcomes.values() {
+        let Some(v) = &o.summary.vehicle else {
+            continue;
+        };
+        let kinematic = outcomes
+            .get(o.id.trim_end_matches("-flown"))
+            .map_or(f64::NAN, |k| pct(k.summary.coverage));
+        let _ = writeln!(
+            md,
+            "| `{}` | {:.2} % | {:.2} % | {:.2} mm | {:.2} mm | {:.2} mm | {:.2} mm | {} |",
+            o.id,
+            pct(o.summary.coverage),
+            kinematic,
+            1e3 * v.max_tracking_error_m,
+            1e3 * v.max_tracking_error_after_transient_m,
+            1e3 * v.max_horizontal_deviation_m,
+            1e3 * v.max_vertical_deviation_m,
+            if v.within_uncertainty {
+                "yes"
+            } else {
+                "**no**"
+            }
+        );
+    }
+    md.push_str("\nOur errors are far below the paper's 0.2 m: the vehicle model has no drag, wind, motor lag or state-estimation noise, and the planned set-points move slowly (the gains of Section 5.2 give speeds of centimetres per second).\n");
     md.push_str("\n## Sensitivity to the values the paper does not give\n\n");
     md.push_str("Each row changes one value of the named base scenario and runs it to its end (150 s); the\n");
     md.push_str("other values stay as in `scenarios/paper/`.\n\n");
@@ -534,6 +566,7 @@ fn tables(
             o.id
         );
     }
+    md.push_str("- flown runs: [positions and errors](figures/5.2-case1-square-flown-errors.png) (Fig. 11), [case 2](figures/5.2-case2-rectangle-flown-errors.png) (Fig. 13), [case 3](figures/5.2-case3-concave-flown-errors.png) (Fig. 15)\n");
     md.push_str("- [Voronoi vs GV (Fig. 2)](figures/fig2-voronoi-vs-gv.png), [hyperbolic boundaries (Fig. 3)](figures/fig3-hyperbolas.png), [animation of Section 5.2 case 1](figures/5.2-case1-square.gif)\n");
     let json = serde_json::to_string_pretty(&entries)? + "\n";
     Ok((md, json))

@@ -221,7 +221,14 @@ proptest! {
             sum2 += v * v;
         }
         let mean = sum / n as f64;
-        let sd = ((sum2 / n as f64 - mean * mean).max(0.0) / n as f64).sqrt();
+        // The sample's standard error is unreliable when few samples hit the covered set (it is 0
+        // with no hit, though a small covered set may simply have been missed): floor it at the
+        // standard error of a set hit with probability 3/n (the rule of three), at the largest
+        // value the integrand can take.
+        let peak = match density { Density::Uniform => 1.0, Density::Gaussian(g) => g.peak() };
+        let v_max = fs.iter().copied().fold(0.0, f64::max) * peak * box_area;
+        let rare = v_max * 3f64.sqrt() / n as f64;
+        let sd = ((sum2 / n as f64 - mean * mean).max(0.0) / n as f64).sqrt().max(rare);
         // Five standard errors, plus the flattening bias (polygons are inscribed).
         prop_assert!((e.h - mean).abs() <= 5.0 * sd + 1e-4 * e.h.abs() + 1e-12, "H {} vs Monte Carlo {} ± {}", e.h, mean, sd);
     }

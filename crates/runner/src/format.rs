@@ -28,6 +28,7 @@ pub(crate) struct RawScenario {
     pub(crate) partition: Option<Spanned<RawPartition>>,
     pub(crate) agents: Option<Spanned<Vec<Spanned<RawAgent>>>>,
     pub(crate) control: Option<Spanned<RawControl>>,
+    pub(crate) vehicle: Option<Spanned<RawVehicle>>,
 }
 
 /// `[region]`: rings of `[x, y]` vertices in metres.
@@ -147,4 +148,28 @@ pub(crate) struct RawGains {
     pub(crate) pan: Option<Num>,
     pub(crate) tilt: Option<Num>,
     pub(crate) zoom: Option<Num>,
+}
+
+/// `[vehicle]`: the quadrotor that flies each PTZ agent's planned set-points (every field optional;
+/// an empty table flies the default vehicle).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawVehicle {
+    pub(crate) mass_kg: Option<Num>,
+    pub(crate) inertia_kg_m2: Option<NumList>,
+    pub(crate) max_thrust_n: Option<Num>,
+    pub(crate) inner_dt: Option<Num>,
+    pub(crate) max_speed: Option<Num>,
+    pub(crate) max_acceleration: Option<Num>,
+    pub(crate) gains: Option<Spanned<RawVehicleGains>>,
+}
+
+/// `[vehicle.gains]`: the geometric controller's gains (default: scaled to the vehicle).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawVehicleGains {
+    pub(crate) position: Option<Num>,
+    pub(crate) velocity: Option<Num>,
+    pub(crate) attitude: Option<Num>,
+    pub(crate) angular_rate: Option<Num>,
 }

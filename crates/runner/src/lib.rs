@@ -27,6 +27,8 @@ pub mod report;
 pub use report::{AgentEntry, GradientEntry, Report, ReportError, TieEntry};
 
 // Simulation.
+pub mod flight;
+pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
 pub use simulate::{RunError, RunOptions, RunSummary, run};

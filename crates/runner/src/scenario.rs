@@ -72,6 +72,8 @@ pub struct Scenario {
     /// For PTZ swarms, the angle limits as written in the file.
     pub(crate) degree_limits: Option<DegreeLimits>,
     pub(crate) control: Option<ControlSpec>,
+    /// The vehicles that fly the planned set-points, if the file has a `[vehicle]` table.
+    pub(crate) vehicle: Option<gvcover_vehicle::TrackerConfig>,
 }
 
 impl Scenario {
@@ -161,6 +163,12 @@ impl Scenario {
             swarm,
             ..self.clone()
         }
+    }
+
+    /// The vehicle layer, if the file has a `[vehicle]` table: each PTZ agent is a quadrotor that
+    /// flies its planned set-points (`gvcover-vehicle`); without it, runs are kinematic.
+    pub fn vehicle(&self) -> Option<&gvcover_vehicle::TrackerConfig> {
+        self.vehicle.as_ref()
     }
 
     /// The control settings, if the file has a `[control]` table.

@@ -29,6 +29,7 @@ use gvcover_geometry::Tolerance;
 use serde::Serialize;
 use thiserror::Error;
 
+use crate::flight::{Fleet, FlightSummary};
 use crate::output::{OutputFile, write_file};
 use crate::{EvaluateError, Report, ReportError, Scenario, gradients};
 
@@ -85,6 +86,10 @@ pub enum RunError {
     /// The gradient of the final state failed: a bug. Remedy: report it with the scenario file.
     #[error("cannot evaluate the final state")]
     Final(#[source] EvaluateError),
+    /// A vehicle could not fly (its parameters passed validation, so this is a bug). Remedy:
+    /// report it with the scenario file.
+    #[error("the vehicle layer failed")]
+    Vehicle(#[source] gvcover_vehicle::VehicleError),
     /// The final state could not be reported (a non-finite number): a bug.
     #[error("cannot report the final state")]
     Report(#[source] ReportError),
@@ -156,8 +161,11 @@ pub struct RunSummary {
     pub interrupted: bool,
     /// Wall-clock time of the run, seconds (the one field that differs between identical runs).
     pub wall_time_s: f64,
-    /// Final state of each agent, in input order.
+    /// Final state of each agent, in input order (for flown runs, the vehicles' actual positions).
     pub agents: Vec<AgentState>,
+    /// What the vehicles did, for flown runs (`[vehicle]` in the scenario).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<FlightSummary>,
 }
 
 /// The final states in the scenario file's terms.
@@ -190,13 +198,19 @@ fn holds_results(dir: &Path) -> bool {
     OUTPUT_FILES.iter().any(|f| dir.join(f).exists())
 }
 
-/// Rows of `trajectory.csv` for the swarm at time `t`.
-fn trajectory_rows(out: &mut impl Write, t: f64, swarm: &Swarm) -> std::io::Result<()> {
+/// Rows of `trajectory.csv` for the swarm at time `t`; for flown runs, each row ends with the
+/// vehicle's reference and error.
+fn trajectory_rows(
+    out: &mut impl Write,
+    t: f64,
+    swarm: &Swarm,
+    flight: Option<&[gvcover_vehicle::TrackStep]>,
+) -> std::io::Result<()> {
     match swarm {
         Swarm::Ptz { agents, .. } => {
             for (i, a) in agents.iter().enumerate() {
                 let p = &a.pose;
-                writeln!(
+                write!(
                     out,
                     "{t},{i},{},{},{},{},{},{}",
                     p.q.x,
@@ -206,6 +220,11 @@ fn trajectory_rows(out: &mut impl Write, t: f64, swarm: &Swarm) -> std::io::Resu
                     p.tilt_rad.to_degrees(),
                     p.half_fov_rad.to_degrees()
                 )?;
+                if let Some(step) = flight.and_then(|f| f.get(i)) {
+                    let (r, e) = (step.reference, step.error);
+                    write!(out, ",{},{},{},{},{},{}", r.x, r.y, r.z, e.x, e.y, e.z)?;
+                }
+                writeln!(out)?;
             }
         }
         Swarm::Disk { agents, .. } => {
@@ -268,16 +287,33 @@ pub fn run(
     )
     .map_err(control(0.0))?;
 
+    let mut fleet = match scenario.vehicle() {
+        Some(config) => Some(Fleet::new(config, stepper.swarm()).map_err(RunError::Vehicle)?),
+        None => None,
+    };
     let mut series = OutputFile::create(dir, "timeseries.csv").map_err(io(dir))?;
     let mut trajectory = OutputFile::create(dir, "trajectory.csv").map_err(io(dir))?;
     let write_err = |f: &OutputFile| io(f.path());
     writeln!(series, "t,H,coverage,quality_ratio").map_err(write_err(&series))?;
-    writeln!(trajectory, "t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg")
-        .map_err(write_err(&trajectory))?;
+    let header = if fleet.is_some() {
+        "t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg,ref_x,ref_y,ref_z,err_x,err_y,err_z"
+    } else {
+        "t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg"
+    };
+    writeln!(trajectory, "{header}").map_err(write_err(&trajectory))?;
     let e = stepper.evaluation();
     let h_initial = e.h;
     writeln!(series, "0,{},{},{}", e.h, e.coverage, e.quality_ratio).map_err(write_err(&series))?;
-    trajectory_rows(&mut trajectory, 0.0, stepper.swarm()).map_err(write_err(&trajectory))?;
+    trajectory_rows(
+        &mut trajectory,
+        0.0,
+        stepper.swarm(),
+        fleet.as_ref().map(Fleet::last),
+    )
+    .map_err(write_err(&trajectory))?;
+    // For flown runs: the evaluation at the vehicles' actual positions, and its H.
+    let mut flown: Option<(Swarm, gvcover_partition::Evaluation)> = None;
+    let mut h_previous = h_initial;
 
     let total = spec.steps();
     let (mut steps, mut fell, mut largest_fall, mut halvings) = (0u64, 0u64, 0.0f64, 0u64);
@@ -287,8 +323,27 @@ pub fn run(
             interrupted = true;
             break;
         }
-        let report = stepper.step().map_err(control(stepper.time_s()))?;
+        let mut report = stepper.step().map_err(control(stepper.time_s()))?;
         steps += 1;
+        if let Some(fleet) = &mut fleet {
+            fleet
+                .fly(stepper.swarm(), spec.dt_s(), report.t_s)
+                .map_err(RunError::Vehicle)?;
+            let actual = fleet.actual(stepper.swarm());
+            let e = gvcover_control::evaluate(
+                stepper.region(),
+                stepper.density(),
+                &actual,
+                stepper.tolerance(),
+            )
+            .map_err(control(report.t_s))?;
+            report.h = e.h;
+            report.coverage = e.coverage;
+            report.quality_ratio = e.quality_ratio;
+            report.h_change = e.h - h_previous;
+            flown = Some((actual, e));
+        }
+        h_previous = report.h;
         let h_before = report.h - report.h_change;
         if report.h_change < -H_ROUNDING_REL * h_before.abs() {
             fell += 1;
@@ -301,17 +356,26 @@ pub fn run(
             report.t_s, report.h, report.coverage, report.quality_ratio
         )
         .map_err(write_err(&series))?;
-        trajectory_rows(&mut trajectory, report.t_s, stepper.swarm())
-            .map_err(write_err(&trajectory))?;
+        let shown = flown.as_ref().map_or(stepper.swarm(), |(swarm, _)| swarm);
+        trajectory_rows(
+            &mut trajectory,
+            report.t_s,
+            shown,
+            fleet.as_ref().map(Fleet::last),
+        )
+        .map_err(write_err(&trajectory))?;
         progress(steps, total);
     }
 
-    let final_scenario = scenario.with_swarm(stepper.swarm().clone());
+    let (final_swarm, e) = match &flown {
+        Some((swarm, e)) => (swarm, e),
+        None => (stepper.swarm(), stepper.evaluation()),
+    };
+    let final_scenario = scenario.with_swarm(final_swarm.clone());
     let gradient = gradients(&final_scenario).map_err(RunError::Final)?;
-    let report = Report::new(&final_scenario, stepper.evaluation())
+    let report = Report::new(&final_scenario, e)
         .and_then(|r| r.with_gradients(gradient))
         .map_err(RunError::Report)?;
-    let e = stepper.evaluation();
     let mut summary = RunSummary {
         scenario: scenario.name().to_owned(),
         law: law_name,
@@ -327,7 +391,8 @@ pub fn run(
         halvings,
         interrupted,
         wall_time_s: 0.0,
-        agents: agent_states(stepper.swarm()),
+        agents: agent_states(final_swarm),
+        vehicle: fleet.as_ref().map(|f| f.summary().clone()),
     };
     let json = report.to_json().map_err(RunError::Report)?;
     write_file(dir, "final.json", format!("{json}\n").as_bytes()).map_err(io(dir))?;

@@ -11,12 +11,15 @@ use gvcover_partition::{DiskPartitionKind, PtzAgent};
 use gvcover_sensing::{
     DiskAgent, ErosionMode, FootprintModel, PtzCamera, PtzLimits, PtzPose, Uncertainty, check_pose,
 };
+use gvcover_vehicle::nalgebra::{Matrix3, Vector3};
+use gvcover_vehicle::{TrackerConfig, TrackingGains};
 use toml::Spanned;
 
 use crate::control::whole_steps;
 use crate::format::{
     DensityKind, LawKind, ModelChoice, Num, NumList, PartitionKind, RawAgent, RawControl,
-    RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty, SensorKind,
+    RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty, RawVehicle,
+    SensorKind,
 };
 use crate::problem::{Problem, Source};
 use crate::scenario::{DegreeLimits, MAX_AGENTS, MAX_LENGTH_M};
@@ -64,6 +67,10 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
     let partition = c.partition(raw.partition.as_ref(), kind);
     let agents = c.agents(raw.agents.as_ref(), sensor.as_ref(), uncertainty);
     let control = raw.control.as_ref().and_then(|t| c.control(t, kind));
+    let vehicle = match &raw.vehicle {
+        None => Some(None),
+        Some(t) => c.vehicle(t, kind, control.as_ref()).map(Some),
+    };
     if let (Some(_), Some(Sensor::Ptz(camera, _)), Some(Agents::Ptz(agents)), Some(list)) =
         (&control, &sensor, &agents, &raw.agents)
     {
@@ -71,6 +78,13 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
     }
 
     let Checker { problems, .. } = c;
+    let Some(vehicle) = vehicle else {
+        return Err(if problems.is_empty() {
+            vec![internal(source)]
+        } else {
+            problems
+        });
+    };
     match (
         name,
         region,
@@ -106,6 +120,7 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
                 swarm,
                 degree_limits,
                 control,
+                vehicle,
             })
         }
         _ if problems.is_empty() => Err(vec![internal(source)]),
@@ -1074,6 +1089,134 @@ impl Checker<'_> {
             return None;
         }
         Some(agent_)
+    }
+
+    /// `[vehicle]`: PTZ only, with a `[control]` table whose step is a whole number of inner steps.
+    fn vehicle(
+        &mut self,
+        table: &Spanned<RawVehicle>,
+        kind: Option<SensorKind>,
+        control: Option<&ControlSpec>,
+    ) -> Option<TrackerConfig> {
+        let raw = table.get_ref();
+        if kind == Some(SensorKind::Disk) {
+            self.report("vehicle", Some(table.span()), None, "the vehicle layer flies ptz agents (sensor.kind = \"ptz\"); disk scenarios stay kinematic");
+            return None;
+        }
+        let mut ok = true;
+        let mut config = TrackerConfig::default();
+        let mut positive = |c: &mut Self, path: &str, n: &Option<Num>, unit: &str| -> Option<f64> {
+            let n = n.as_ref()?;
+            match c.finite(path, n) {
+                Some(v) if v > 0.0 => Some(v),
+                Some(v) => {
+                    c.report(
+                        path,
+                        Some(n.span()),
+                        Some(num_text(v)),
+                        format!("must be positive ({unit})"),
+                    );
+                    ok = false;
+                    None
+                }
+                None => {
+                    ok = false;
+                    None
+                }
+            }
+        };
+        if let Some(m) = positive(self, "vehicle.mass_kg", &raw.mass_kg, "kilograms") {
+            config.params.mass_kg = m;
+        }
+        if let Some(t) = positive(self, "vehicle.max_thrust_n", &raw.max_thrust_n, "newtons") {
+            config.params.max_thrust_n = t;
+        }
+        if let Some(dt) = positive(self, "vehicle.inner_dt", &raw.inner_dt, "seconds") {
+            config.inner_dt_s = dt;
+        }
+        if let Some(v) = positive(self, "vehicle.max_speed", &raw.max_speed, "m/s") {
+            config.max_speed_m_s = v;
+        }
+        if let Some(a) = positive(
+            self,
+            "vehicle.max_acceleration",
+            &raw.max_acceleration,
+            "m/s²",
+        ) {
+            config.max_acceleration_m_s2 = a;
+        }
+        let mut bad_inertia = false;
+        if let Some(list) = &raw.inertia_kg_m2 {
+            let values: Vec<f64> = list.get_ref().iter().map(|v| *v.get_ref()).collect();
+            if values.len() == 3 && values.iter().all(|v| v.is_finite() && *v > 0.0) {
+                config.params.inertia_kg_m2 =
+                    Matrix3::from_diagonal(&Vector3::new(values[0], values[1], values[2]));
+            } else {
+                self.report(
+                    "vehicle.inertia_kg_m2",
+                    Some(list.span()),
+                    Some(list_text(list.get_ref())),
+                    "must be the three positive principal moments [Ixx, Iyy, Izz] in kg·m²",
+                );
+                bad_inertia = true;
+            }
+        }
+        config.gains = TrackingGains::for_vehicle(&config.params);
+        if let Some(g) = &raw.gains {
+            let g = g.get_ref();
+            if let Some(v) = positive(self, "vehicle.gains.position", &g.position, "N/m") {
+                config.gains.position = v;
+            }
+            if let Some(v) = positive(self, "vehicle.gains.velocity", &g.velocity, "N·s/m") {
+                config.gains.velocity = v;
+            }
+            if let Some(v) = positive(self, "vehicle.gains.attitude", &g.attitude, "N·m") {
+                config.gains.attitude = v;
+            }
+            if let Some(v) = positive(
+                self,
+                "vehicle.gains.angular_rate",
+                &g.angular_rate,
+                "N·m·s/rad",
+            ) {
+                config.gains.angular_rate = v;
+            }
+        }
+        if !ok || bad_inertia {
+            return None;
+        }
+        if let Err(e) = config.validate() {
+            self.report("vehicle", Some(table.span()), None, e.to_string());
+            return None;
+        }
+        match control {
+            None => {
+                self.report(
+                    "vehicle",
+                    Some(table.span()),
+                    None,
+                    "flies the set-points of a simulation: add a [control] table",
+                );
+                None
+            }
+            Some(c) => {
+                let ratio = c.dt_s() / config.inner_dt_s;
+                if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
+                    let at = raw.inner_dt.as_ref().map_or(table.span(), |n| n.span());
+                    self.report(
+                        "vehicle.inner_dt",
+                        Some(at),
+                        Some(num_text(config.inner_dt_s)),
+                        format!(
+                            "must divide control.dt = {} into a whole number of steps",
+                            num_text(c.dt_s())
+                        ),
+                    );
+                    return None;
+                }
+                Some(config)
+            }
+        }
     }
 
     fn control(

@@ -217,6 +217,34 @@ impl Scenario {
                 ]),
             );
         }
+        if let Some(v) = &self.vehicle {
+            let p = &v.params;
+            let i = p.inertia_kg_m2;
+            let g = &v.gains;
+            root.insert(
+                "vehicle".into(),
+                table([
+                    ("mass_kg", float(p.mass_kg)),
+                    (
+                        "inertia_kg_m2",
+                        Value::Array(vec![float(i[(0, 0)]), float(i[(1, 1)]), float(i[(2, 2)])]),
+                    ),
+                    ("max_thrust_n", float(p.max_thrust_n)),
+                    ("inner_dt", float(v.inner_dt_s)),
+                    ("max_speed", float(v.max_speed_m_s)),
+                    ("max_acceleration", float(v.max_acceleration_m_s2)),
+                    (
+                        "gains",
+                        table([
+                            ("position", float(g.position)),
+                            ("velocity", float(g.velocity)),
+                            ("attitude", float(g.attitude)),
+                            ("angular_rate", float(g.angular_rate)),
+                        ]),
+                    ),
+                ]),
+            );
+        }
         root.insert("agents".into(), Value::Array(agents));
         // Serialising a table of plain values cannot fail; an empty string would still be an
         // invalid scenario rather than a panic.

@@ -4,6 +4,7 @@
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod cli;
+mod flight;
 mod run;
 mod validation;
 mod write;
