@@ -28,6 +28,7 @@ pub use report::{AgentEntry, GradientEntry, Report, ReportError, TieEntry};
 
 // Simulation.
 pub mod flight;
+pub mod work;
 pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;

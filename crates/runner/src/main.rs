@@ -19,6 +19,9 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 #[derive(Debug, Parser)]
 #[command(name = "gvcover", version, about, propagate_version = true)]
 struct Cli {
+    /// Worker threads for the per-agent work (default: one per core). Results do not depend on it.
+    #[arg(long, global = true, value_name = "N")]
+    threads: Option<usize>,
     #[command(subcommand)]
     command: Command,
 }
@@ -48,6 +51,9 @@ enum Command {
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,
+        /// Run even when the estimated time exceeds the limit (gvcover_runner::work).
+        #[arg(long)]
+        yes: bool,
     },
 }
 
@@ -112,8 +118,20 @@ fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {
     }
 }
 
-fn simulate(path: &std::path::Path, options: &RunOptions, quiet: bool) -> Result<(), Failure> {
+fn simulate(
+    path: &std::path::Path,
+    options: &RunOptions,
+    quiet: bool,
+    yes: bool,
+) -> Result<(), Failure> {
     let scenario = Scenario::load(path).map_err(Failure::input)?;
+    let estimate = gvcover_runner::work::estimate(&scenario);
+    if estimate.needs_confirmation() && !yes {
+        return Err(Failure::input(format!(
+            "{}: {estimate}; pass --yes to run it anyway",
+            path.display()
+        )));
+    }
     let stop = Arc::new(AtomicBool::new(false));
     {
         // First Ctrl-C: finish the current step and write everything; a second one: leave now.
@@ -191,6 +209,19 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            let _ = writeln!(std::io::stderr(), "error: --threads must be at least 1");
+            return ExitCode::from(2);
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
+            let _ = writeln!(std::io::stderr(), "error: cannot start {n} threads: {e}");
+            return ExitCode::from(1);
+        }
+    }
     let result = match &cli.command {
         Command::Eval { scenario, json } => eval(scenario, *json),
         Command::Run {
@@ -198,6 +229,7 @@ fn main() -> ExitCode {
             out,
             force,
             quiet,
+            yes,
         } => simulate(
             scenario,
             &RunOptions {
@@ -205,6 +237,7 @@ fn main() -> ExitCode {
                 force: *force,
             },
             *quiet,
+            *yes,
         ),
     };
     match result {

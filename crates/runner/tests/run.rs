@@ -261,3 +261,86 @@ fn gvcover_run_exit_codes() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--force"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn large_runs_need_yes_and_threads_do_not_change_results() {
+    let gvcover = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_gvcover"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    // 2,000 disk agents × 2,000 steps: estimated well above the limit.
+    let mut text = String::from(
+        "name = \"big\"\n[region]\nouter = [[0, 0], [100, 0], [100, 100], [0, 100]]\n[sensor]\nkind = \"disk\"\n\
+         [control]\nlaw = \"centroid\"\ndt = 0.1\nduration = 200.0\n[control.gains]\nxy = 1.0\n",
+    );
+    for k in 0..2000 {
+        text.push_str(&format!(
+            "[[agents]]\nposition = [{}, {}]\nradius = 0.5\n",
+            1.0 + (k % 45) as f64 * 2.2,
+            1.0 + (k / 45) as f64 * 2.2
+        ));
+    }
+    let dir = scratch("big");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("big.toml");
+    std::fs::write(&file, text).unwrap();
+    let out_dir = dir.join("out");
+    let out = gvcover(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("2000 agents × 2000 steps") && err.contains("--yes"),
+        "{err}"
+    );
+    assert!(
+        !out_dir.exists(),
+        "nothing is written before the confirmation"
+    );
+
+    // The same short run on one and on two threads writes the same bytes.
+    let square = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/planning-square.toml");
+    let short = std::fs::read_to_string(square)
+        .unwrap()
+        .replace("duration = 150.0", "duration = 1.0");
+    let short_file = dir.join("short.toml");
+    std::fs::write(&short_file, short).unwrap();
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    for (threads, d) in [("1", &one), ("2", &two)] {
+        let out = gvcover(&[
+            "--threads",
+            threads,
+            "run",
+            short_file.to_str().unwrap(),
+            "--out",
+            d.to_str().unwrap(),
+            "-q",
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    for name in ["timeseries.csv", "trajectory.csv", "final.json"] {
+        assert_eq!(
+            std::fs::read(one.join(name)).unwrap(),
+            std::fs::read(two.join(name)).unwrap(),
+            "{name}"
+        );
+    }
+    assert_eq!(
+        gvcover(&["--threads", "0", "eval", short_file.to_str().unwrap()])
+            .status
+            .code(),
+        Some(2)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
