@@ -140,18 +140,7 @@ impl Cutter {
                 if bbox.overlaps(chord) && !e.is_empty() {
                     // Closed form: `|u₀ + s Δu|² = 1` in the ellipse's normalised frame. Only
                     // approximate positions are needed (the exact switch is bisected later).
-                    let (pa, pb) = (e.to_local(a), e.to_local(b));
-                    let u0 = Coord {
-                        x: pa.x / e.a,
-                        y: pa.y / e.b,
-                    };
-                    let du = Coord {
-                        x: (pb.x - pa.x) / e.a,
-                        y: (pb.y - pa.y) / e.b,
-                    };
-                    let qa = du.x * du.x + du.y * du.y;
-                    let qb = 2.0 * (u0.x * du.x + u0.y * du.y);
-                    let qc = u0.x * u0.x + u0.y * u0.y - 1.0;
+                    let [qa, qb, qc] = e.segment_quadratic(a, b);
                     let disc = qb * qb - 4.0 * qa * qc;
                     if qa > 0.0 && disc > 0.0 {
                         let root = disc.sqrt();

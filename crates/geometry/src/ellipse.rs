@@ -90,6 +90,27 @@ impl Ellipse {
     }
 }
 
+impl Ellipse {
+    /// The coefficients `[A, B, C]` of `A s² + B s + C`, which is zero where the point
+    /// `a + s (b − a)` lies on the boundary: `|u₀ + s Δu|² − 1` in the ellipse's normalised frame.
+    pub fn segment_quadratic(&self, a: Coord<f64>, b: Coord<f64>) -> [f64; 3] {
+        let (pa, pb) = (self.to_local(a), self.to_local(b));
+        let u0 = Coord {
+            x: pa.x / self.a,
+            y: pa.y / self.b,
+        };
+        let du = Coord {
+            x: (pb.x - pa.x) / self.a,
+            y: (pb.y - pa.y) / self.b,
+        };
+        [
+            du.x * du.x + du.y * du.y,
+            2.0 * (u0.x * du.x + u0.y * du.y),
+            u0.x * u0.x + u0.y * u0.y - 1.0,
+        ]
+    }
+}
+
 impl ConvexRegion for Ellipse {
     /// `‖[x/a, y/b]‖ − 1` in the local frame: convex, and zero exactly on the boundary.
     fn level(&self, p: Coord<f64>) -> f64 {
@@ -168,18 +189,7 @@ impl ConvexRegion for Ellipse {
         if self.is_empty() {
             return Crossings::NONE;
         }
-        let (pa, pb) = (self.to_local(a), self.to_local(b));
-        let u0 = Coord {
-            x: pa.x / self.a,
-            y: pa.y / self.b,
-        };
-        let du = Coord {
-            x: (pb.x - pa.x) / self.a,
-            y: (pb.y - pa.y) / self.b,
-        };
-        let qa = du.x * du.x + du.y * du.y;
-        let qb = 2.0 * (u0.x * du.x + u0.y * du.y);
-        let qc = u0.x * u0.x + u0.y * u0.y - 1.0;
+        let [qa, qb, qc] = self.segment_quadratic(a, b);
         crossings_from_candidates(
             |s| self.level(lerp(a, b, s)),
             la,
