@@ -5,6 +5,7 @@
 
 mod common;
 mod disk;
+mod gradient_check;
 mod props;
 mod ptz;
 mod stepper;
