@@ -90,7 +90,7 @@ impl Gaussian {
 
     /// `∫_P φ` over a polygon with holes, by Green's theorem.
     ///
-    /// In whitened coordinates ([`Gaussian::whiten`], `φ` the standard normal `ψ(x) ψ(y)`),
+    /// In whitened coordinates (`p ↦ L⁻¹ (p − μ)`, `φ` the standard normal `ψ(x) ψ(y)`),
     /// `∫∫_P ψ(x) ψ(y) dx dy = ∮_{∂P} M(x, y) dy` with `∂M/∂x = ψ(x) ψ(y)`: `M = Φ(x) ψ(y)`, or
     /// `M = −Φ(−x) ψ(y)` (they differ by a function of `y` alone, whose integral around a closed
     /// ring vanishes), whichever is smaller on the ring, so that rings far out in a tail keep
