@@ -156,6 +156,63 @@ pub fn median(samples: &[f64]) -> Option<f64> {
     })
 }
 
+/// `n` PTZ agents at random poses over the square `[0, √n · 1.2]²` (Section 5.2's camera limits),
+/// placed with [`SplitMix64`] from `seed`: ground position, altitude in `[0.5, 1.5]` m, pan, tilt
+/// within ±20° and half field of view in `[16°, 30°]`, in that order per agent; uncertainty
+/// `r^q = r^z = 0.05` m. At these densities each footprint overlaps a few neighbours'.
+///
+/// Returns the region, the camera and the agents. Panics for `n = 0` (no region).
+pub fn random_ptz_swarm(
+    n: usize,
+    seed: u64,
+) -> (
+    Region,
+    gvcover_sensing::PtzCamera,
+    Vec<gvcover_partition::PtzAgent>,
+) {
+    use gvcover_sensing::{
+        ErosionMode, FootprintModel, PtzCamera, PtzLimits, PtzPose, Uncertainty,
+    };
+    assert!(n > 0, "a swarm needs at least one agent");
+    #[allow(clippy::cast_precision_loss)]
+    let side = (n as f64).sqrt() * 1.2;
+    let c = |x, y| Coord { x, y };
+    let region = Region::new(
+        vec![c(0.0, 0.0), c(side, 0.0), c(side, side), c(0.0, side)],
+        vec![],
+    )
+    .unwrap_or_else(|e| panic!("square region: {e}"));
+    let camera = PtzCamera {
+        limits: PtzLimits {
+            z_min_m: 0.3,
+            z_max_m: 2.3,
+            tilt_max_rad: 30f64.to_radians(),
+            half_fov_min_rad: 15f64.to_radians(),
+            half_fov_max_rad: 35f64.to_radians(),
+        },
+        footprint: FootprintModel::Paper,
+        erosion: ErosionMode::Paper,
+    };
+    let mut rng = SplitMix64::new(seed);
+    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+    let agents = (0..n)
+        .map(|_| gvcover_partition::PtzAgent {
+            pose: PtzPose {
+                q: c(u(0.0, side), u(0.0, side)),
+                z_m: u(0.5, 1.5),
+                pan_rad: u(-std::f64::consts::PI, std::f64::consts::PI),
+                tilt_rad: u(-20.0, 20.0).to_radians(),
+                half_fov_rad: u(16.0, 30.0).to_radians(),
+            },
+            uncertainty: Uncertainty {
+                horizontal_m: 0.05,
+                vertical_m: 0.05,
+            },
+        })
+        .collect();
+    (region, camera, agents)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -263,61 +320,4 @@ mod tests {
         assert_eq!(median(&[]), None);
         assert_eq!(median(&[1.0, f64::NAN]), None);
     }
-}
-
-/// `n` PTZ agents at random poses over the square `[0, √n · 1.2]²` (Section 5.2's camera limits),
-/// placed with [`SplitMix64`] from `seed`: ground position, altitude in `[0.5, 1.5]` m, pan, tilt
-/// within ±20° and half field of view in `[16°, 30°]`, in that order per agent; uncertainty
-/// `r^q = r^z = 0.05` m. At these densities each footprint overlaps a few neighbours'.
-///
-/// Returns the region, the camera and the agents. Panics for `n = 0` (no region).
-pub fn random_ptz_swarm(
-    n: usize,
-    seed: u64,
-) -> (
-    Region,
-    gvcover_sensing::PtzCamera,
-    Vec<gvcover_partition::PtzAgent>,
-) {
-    use gvcover_sensing::{
-        ErosionMode, FootprintModel, PtzCamera, PtzLimits, PtzPose, Uncertainty,
-    };
-    assert!(n > 0, "a swarm needs at least one agent");
-    #[allow(clippy::cast_precision_loss)]
-    let side = (n as f64).sqrt() * 1.2;
-    let c = |x, y| Coord { x, y };
-    let region = Region::new(
-        vec![c(0.0, 0.0), c(side, 0.0), c(side, side), c(0.0, side)],
-        vec![],
-    )
-    .unwrap_or_else(|e| panic!("square region: {e}"));
-    let camera = PtzCamera {
-        limits: PtzLimits {
-            z_min_m: 0.3,
-            z_max_m: 2.3,
-            tilt_max_rad: 30f64.to_radians(),
-            half_fov_min_rad: 15f64.to_radians(),
-            half_fov_max_rad: 35f64.to_radians(),
-        },
-        footprint: FootprintModel::Paper,
-        erosion: ErosionMode::Paper,
-    };
-    let mut rng = SplitMix64::new(seed);
-    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
-    let agents = (0..n)
-        .map(|_| gvcover_partition::PtzAgent {
-            pose: PtzPose {
-                q: c(u(0.0, side), u(0.0, side)),
-                z_m: u(0.5, 1.5),
-                pan_rad: u(-std::f64::consts::PI, std::f64::consts::PI),
-                tilt_rad: u(-20.0, 20.0).to_radians(),
-                half_fov_rad: u(16.0, 30.0).to_radians(),
-            },
-            uncertainty: Uncertainty {
-                horizontal_m: 0.05,
-                vertical_m: 0.05,
-            },
-        })
-        .collect();
-    (region, camera, agents)
 }
