@@ -244,3 +244,49 @@ fn vertical_uncertainty_that_leaves_no_altitude_room_is_reported_for_simulations
         ],
     );
 }
+
+#[test]
+fn hole_crossing_the_outer_ring_is_reported() {
+    let text = PTZ.replace(
+        "[0.0, 6.0]]\n",
+        "[0.0, 6.0]]\nholes = [[[5.0, 1.0], [7.0, 1.0], [7.0, 2.0], [5.0, 2.0]]]\n",
+    );
+    assert_names(&text, &["region.holes[0]", "inside region.outer"]);
+}
+
+#[test]
+fn self_intersecting_ring_is_reported() {
+    let text = PTZ.replace(
+        "[[0.0, 0.0], [6.0, 0.0], [6.0, 6.0], [0.0, 6.0]]",
+        "[[0.0, 0.0], [6.0, 6.0], [6.0, 0.0], [0.0, 6.0]]",
+    );
+    assert_names(&text, &["s.toml:3:9:", "region.outer", "intersect"]);
+}
+
+#[test]
+fn oversized_agent_list_states_the_limit() {
+    let mut text = DISK.to_owned();
+    for k in 0..gvcover_runner::MAX_AGENTS {
+        text.push_str(&format!(
+            "[[agents]]\nposition = [{}, 1.0]\nradius = 0.1\n",
+            0.001 * (k % 1000) as f64
+        ));
+    }
+    // One more than the limit (the template has one agent already).
+    assert_names(
+        &text,
+        &["agents", "100001 entries", "at most 100000 agents"],
+    );
+}
+
+#[test]
+fn unknown_field_and_malformed_toml_are_reported_with_positions() {
+    assert_names(
+        &PTZ.replace("half_fov_deg = 20.0", "half_fov_deg = 20.0\nzoom = 2"),
+        &["s.toml:12:1:", "agents[0].zoom", "unknown field"],
+    );
+    assert_names(
+        &PTZ.replace("[1.0, 1.0, 0.5]", "[1.0, 1.0, 0.5"),
+        &["s.toml:", "TOML syntax error"],
+    );
+}
