@@ -52,6 +52,7 @@ enum Check {
     Disagrees(f64, f64),
 }
 
+#[allow(clippy::too_many_arguments)]
 fn check(
     g: f64,
     region: &Region,
@@ -134,9 +135,9 @@ fn every_component_matches_a_central_difference_over_random_swarms() {
         // The first and the last agent, all six components.
         for i in [0, agents.len() - 1] {
             let gi = g[i].to_array();
-            for k in 0..6 {
+            for (k, &gk) in gi.iter().enumerate() {
                 checked += 1;
-                match check(gi[k], region, &density, &cam, &agents, i, k, &tol) {
+                match check(gk, region, &density, &cam, &agents, i, k, &tol) {
                     Check::Agrees(e) => errors.push(e),
                     Check::Skipped => skipped += 1,
                     Check::Disagrees(a, fd) => failures.push(format!(

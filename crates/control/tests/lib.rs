@@ -4,8 +4,10 @@
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod common;
+mod degenerate;
 mod disk;
 mod gradient_check;
 mod props;
 mod ptz;
+mod random_states;
 mod stepper;

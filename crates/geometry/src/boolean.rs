@@ -1,19 +1,25 @@
 //! Boolean operations on polygons, through `geo`'s `BooleanOps` (i_overlay), made safe.
 //!
-//! i_overlay panics on non-finite coordinates and can return zero-area parts; every call here
-//! guards the first and drops the second.
+//! i_overlay panics on non-finite coordinates and on coordinates beyond `2^500`, and can return
+//! zero-area parts; every call here guards the first two and drops the third.
 
 use geo::{BooleanOps, MultiPolygon, Polygon};
 
 use crate::clip::signed_area;
 
-/// Whether every coordinate of the polygon is finite.
+/// The largest coordinate magnitude, in metres, that the boolean operations take. i_overlay
+/// panics beyond `2^500 ≈ 3.3e150`; areas of polygons this large still fit in an `f64`. Polygons
+/// beyond it are treated like non-finite ones: such sizes only arise from degenerate states (a
+/// sensing radius of `1e174` m), where `f64` has no precision left at the scale of any region.
+pub const MAX_COORDINATE: f64 = 1e100;
+
+/// Whether every coordinate of the polygon is finite and at most [`MAX_COORDINATE`] in magnitude.
 pub fn is_finite(p: &Polygon<f64>) -> bool {
     p.exterior()
         .0
         .iter()
         .chain(p.interiors().iter().flat_map(|r| r.0.iter()))
-        .all(|c| c.x.is_finite() && c.y.is_finite())
+        .all(|c| c.x.abs() <= MAX_COORDINATE && c.y.abs() <= MAX_COORDINATE)
 }
 
 /// Drops parts whose outer ring has (numerically) no area.
@@ -28,7 +34,7 @@ pub fn sanitize(mp: MultiPolygon<f64>) -> MultiPolygon<f64> {
     )
 }
 
-/// `a ∩ b`; empty when either has a non-finite coordinate.
+/// `a ∩ b`; empty when either has a non-finite coordinate (or one beyond [`MAX_COORDINATE`]).
 pub fn intersection(a: &MultiPolygon<f64>, b: &MultiPolygon<f64>) -> MultiPolygon<f64> {
     if a.0.is_empty() || b.0.is_empty() || !a.0.iter().all(is_finite) || !b.0.iter().all(is_finite)
     {

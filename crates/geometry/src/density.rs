@@ -116,6 +116,9 @@ impl Gaussian {
 /// Largest whitened length of one Gauss–Legendre piece in [`Gaussian::integrate_polygon`].
 pub const GREEN_PIECE: f64 = 0.25;
 
+/// Whitened `|y|` beyond which the standard normal density underflows to exactly `0.0`.
+const NEGLIGIBLE_Y: f64 = 40.0;
+
 /// The standard normal density.
 fn std_normal_pdf(x: f64) -> f64 {
     const INV_SQRT_TAU: f64 = 0.398_942_280_401_432_7;
@@ -149,6 +152,14 @@ fn green_ring(pts: &[Coord<f64>]) -> f64 {
         let (a, b) = (pts[k], pts[(k + 1) % n]);
         let (dx, dy) = (b.x - a.x, b.y - a.y);
         if dy == 0.0 {
+            continue;
+        }
+        // Where |y| ≥ 40 (whitened), ψ(y) < e^-800 is exactly 0 in f64 and the edge adds exactly
+        // nothing: skip it rather than cut it into pieces. Without this, a polygon much larger than
+        // the Gaussian (a 1e6 m disk under σ = 0.1 m) took minutes.
+        if (a.y >= NEGLIGIBLE_Y && b.y >= NEGLIGIBLE_Y)
+            || (a.y <= -NEGLIGIBLE_Y && b.y <= -NEGLIGIBLE_Y)
+        {
             continue;
         }
         let len = dx.hypot(dy);

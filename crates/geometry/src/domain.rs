@@ -276,7 +276,50 @@ impl Region {
         {
             return MultiPolygon::new(vec![]);
         }
-        self.intersect(&poly.to_polygon())
+        self.intersect(&self.frame_clip(poly, tol).to_polygon())
+    }
+
+    /// A convex `poly` clipped exactly to Ω's bounding box grown by the extent on every side, so
+    /// `frame_clip(poly) ∩ Ω = poly ∩ Ω`. Boolean operations snap to a grid that scales with their
+    /// operands' extent; clipping first keeps that grid at Ω's scale when `poly` is much larger
+    /// than Ω (a footprint of 1e6 m over a corridor 1e-3 m wide). The margin is wide so that
+    /// polygons of Ω's own size, the usual case, pass unchanged and results do not move.
+    pub fn frame_clip(&self, poly: &CurvedPolygon, tol: &Tolerance) -> CurvedPolygon {
+        if let Some((min, max)) = poly.bounds()
+            && min.x >= self.min.x - self.extent()
+            && min.y >= self.min.y - self.extent()
+            && max.x <= self.max.x + self.extent()
+            && max.y <= self.max.y + self.extent()
+        {
+            return poly.clone();
+        }
+        let pad = self.extent();
+        let (lo, hi) = (
+            Coord {
+                x: self.min.x - pad,
+                y: self.min.y - pad,
+            },
+            Coord {
+                x: self.max.x + pad,
+                y: self.max.y + pad,
+            },
+        );
+        let corners = [
+            lo,
+            Coord { x: hi.x, y: lo.y },
+            hi,
+            Coord { x: lo.x, y: hi.y },
+        ];
+        let mut out = poly.clone();
+        for k in 0..4 {
+            if out.is_empty() {
+                break;
+            }
+            if let Some(h) = HalfPlane::left_of(corners[k], corners[(k + 1) % 4]) {
+                out = clip_convex(&out, &h, REGION_EDGE, tol);
+            }
+        }
+        out
     }
 
     /// For a convex region: `poly ∩ Ω` by exact clipping, keeping edge tags (new edges on `∂Ω` are

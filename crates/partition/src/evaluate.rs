@@ -9,6 +9,7 @@ use gvcover_sensing::{
     DiskAgent, PtzCamera, PtzPose, SensingError, Uncertainty, footprint, guaranteed_footprint,
     quality,
 };
+use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::{DiskPartitionKind, Tie, gv_cells, quality_partition};
@@ -131,7 +132,15 @@ pub fn evaluate_ptz(
         h += tie.quality * tie.measure;
         covered += tie.measure;
     }
-    let uncovered = difference(region.multi_polygon(), &union_all(polygons.iter()));
+    // Clipped to a frame around Ω (exactly) before the union: a footprint far away or much larger
+    // than Ω would widen the boolean operation's snapping grid and blur the neutral zone.
+    let near: Vec<Polygon<f64>> = guaranteed
+        .iter()
+        .map(|g| region.frame_clip(g, tol))
+        .filter(|c| !c.is_empty())
+        .map(|c| c.to_polygon())
+        .collect();
+    let uncovered = difference(region.multi_polygon(), &union_all(near.iter()));
     Ok(Evaluation {
         region_area: region.area(),
         region_measure,
@@ -161,38 +170,58 @@ pub fn evaluate_disk(
     }
     let cells = gv_cells(region, agents, kind, tol);
     let region_measure = density.integrate_polygon(region.polygon());
+    // Per agent and independent: in parallel, collected in index order; the sums below run in
+    // that order, so the result does not depend on the number of threads.
+    let per_agent: Vec<PerAgent> = agents
+        .par_iter()
+        .enumerate()
+        .map(|(i, agent)| {
+            let sensing = if agent.radius_m > 0.0 {
+                CurvedPolygon::from_region(
+                    &Ellipse::circle(agent.q, agent.radius_m),
+                    CurveId(0),
+                    tol,
+                )
+                .points
+            } else {
+                Vec::new()
+            };
+            let (guaranteed, covered, footprint, disc) = match agent.guaranteed_disk() {
+                Some(disk) => {
+                    let g = CurvedPolygon::from_region(&disk, SENSING_CURVE, tol);
+                    let footprint = density.integrate_polygon(&g.to_polygon());
+                    let seen = clip_convex(&cells.convex[i], &disk, SENSING_CURVE, tol);
+                    (
+                        g.points,
+                        region.intersect_convex(&seen, tol),
+                        footprint,
+                        Some((agent.q, disk.a)),
+                    )
+                }
+                None => (Vec::new(), MultiPolygon::new(vec![]), 0.0, None),
+            };
+            let covered_measure = density.integrate(&covered);
+            let cell = cells.cells[i].clone();
+            let report = AgentReport {
+                quality: None,
+                footprint: sensing,
+                guaranteed_footprint: guaranteed,
+                cell_measure: density.integrate(&cell),
+                cell,
+                covered_measure,
+            };
+            (report, footprint, disc)
+        })
+        .collect();
     let mut h = 0.0;
     let mut footprint_measure = 0.0;
     let mut discs = Vec::new();
     let mut reports = Vec::with_capacity(agents.len());
-    for (i, agent) in agents.iter().enumerate() {
-        let sensing = if agent.radius_m > 0.0 {
-            CurvedPolygon::from_region(&Ellipse::circle(agent.q, agent.radius_m), CurveId(0), tol)
-                .points
-        } else {
-            Vec::new()
-        };
-        let (guaranteed, covered) = match agent.guaranteed_disk() {
-            Some(disk) => {
-                let g = CurvedPolygon::from_region(&disk, SENSING_CURVE, tol);
-                footprint_measure += density.integrate_polygon(&g.to_polygon());
-                discs.push((agent.q, disk.a));
-                let seen = clip_convex(&cells.convex[i], &disk, SENSING_CURVE, tol);
-                (g.points, region.intersect_convex(&seen, tol))
-            }
-            None => (Vec::new(), MultiPolygon::new(vec![])),
-        };
-        let covered_measure = density.integrate(&covered);
-        h += covered_measure;
-        let cell = cells.cells[i].clone();
-        reports.push(AgentReport {
-            quality: None,
-            footprint: sensing,
-            guaranteed_footprint: guaranteed,
-            cell_measure: density.integrate(&cell),
-            cell,
-            covered_measure,
-        });
+    for (report, footprint, disc) in per_agent {
+        h += report.covered_measure;
+        footprint_measure += footprint;
+        discs.extend(disc);
+        reports.push(report);
     }
     let seen = crate::disk_union_measure(region, density, &discs, tol);
     let in_cells: f64 = reports.iter().map(|r| r.cell_measure).sum();
@@ -207,6 +236,10 @@ pub fn evaluate_disk(
         agents: reports,
     })
 }
+
+/// One disk agent's share of an evaluation: its report, `∫ φ` over its guaranteed disk, and the
+/// disk (centre, radius) if it is not empty.
+type PerAgent = (AgentReport, f64, Option<(Coord<f64>, f64)>);
 
 /// Curve id of the guaranteed sensing disk in a disk agent's covered polygon.
 pub const SENSING_CURVE: CurveId = CurveId(u32::MAX - 2);

@@ -16,6 +16,7 @@ use gvcover_geometry::{
     Tolerance, clip_convex,
 };
 use gvcover_sensing::DiskAgent;
+use rayon::prelude::*;
 use rstar::RTree;
 use rstar::primitives::GeomWithData;
 
@@ -63,7 +64,7 @@ pub fn gv_cells(
 ) -> GvCells {
     let convex = convex_cells(region, agents, kind, tol);
     let cells = convex
-        .iter()
+        .par_iter()
         .map(|c| region.intersect_convex(c, tol))
         .collect();
     GvCells { convex, cells }
@@ -88,8 +89,10 @@ pub fn convex_cells(
     );
     let r_max = radii.iter().copied().fold(0.0, f64::max);
     let frame = window(region);
+    // One cell per agent, independent of the others: in parallel on rayon's pool (the caller's
+    // thread count), collected in index order, so the result does not depend on the threads.
     agents
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, a)| {
             if finite(a) {

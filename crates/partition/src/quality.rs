@@ -8,7 +8,9 @@
 //! point of `Ω` is then in exactly one of: some `W_i`, some tie region, the neutral zone.
 
 use gvcover_geometry::boolean::{difference, intersection, union_all};
-use gvcover_geometry::{Density, MultiPolygon, Polygon, Region, Tolerance};
+use gvcover_geometry::{
+    CurvedPolygon, Density, LineString, MultiPolygon, Polygon, Region, Tolerance,
+};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
 
@@ -45,6 +47,21 @@ pub fn quality_partition(
     qualities: &[f64],
     tol: &Tolerance,
 ) -> QualityPartition {
+    // Clipped to a frame around Ω first (exactly; every result lies in Ω): a footprint much larger
+    // than Ω would otherwise coarsen the boolean operations' snapping grid.
+    let clipped: Vec<Polygon<f64>> = footprints
+        .iter()
+        .map(|p| {
+            let convex = CurvedPolygon::from_convex_ring(&p.exterior().0);
+            let c = region.frame_clip(&convex, tol);
+            if c.is_empty() {
+                Polygon::new(LineString::new(vec![]), vec![])
+            } else {
+                c.to_polygon()
+            }
+        })
+        .collect();
+    let footprints = &clipped[..];
     let n = footprints.len();
     let class = quality_classes(qualities, tol.quality);
     let boxes: Vec<Option<AABB<[f64; 2]>>> = footprints.iter().map(bounding_box).collect();

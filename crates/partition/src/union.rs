@@ -13,6 +13,7 @@
 use gvcover_geometry::{
     Coord, CurveId, CurvedPolygon, Density, Ellipse, HalfPlane, Region, Tolerance, clip_convex,
 };
+use rayon::prelude::*;
 use rstar::RTree;
 use rstar::primitives::GeomWithData;
 
@@ -43,49 +44,57 @@ pub fn disk_union_measure(
         .filter(|d| valid(d))
         .map(|d| d.1)
         .fold(0.0, f64::max);
-    let mut total = 0.0;
-    for (i, &(qi, ri)) in disks.iter().enumerate() {
-        if !valid(&(qi, ri)) {
-            continue;
-        }
-        let mut piece = CurvedPolygon::from_region(&Ellipse::circle(qi, ri), CurveId(0), tol);
-        let reach = ri + r_max;
-        for entry in tree.locate_within_distance([qi.x, qi.y], reach * reach) {
-            let j = entry.data;
-            if j == i || piece.is_empty() {
-                continue;
+    // Each disk's piece is independent: in parallel, summed in index order afterwards, so the
+    // result does not depend on the number of threads.
+    let pieces: Vec<f64> = disks
+        .par_iter()
+        .enumerate()
+        .map(|(i, &(qi, ri))| {
+            if !valid(&(qi, ri)) {
+                return 0.0;
             }
-            let (qj, rj) = disks[j];
-            let n = qj - qi;
-            let d2 = n.x * n.x + n.y * n.y;
-            if d2 >= (ri + rj) * (ri + rj) {
-                continue; // disjoint or tangent: the radical axis misses the disk
-            }
-            if d2 == 0.0 {
-                // Concentric: the larger disk holds the smaller; equal disks go to the lower index.
-                if rj > ri || (rj == ri && j < i) {
-                    piece = CurvedPolygon::empty();
+            let mut piece = CurvedPolygon::from_region(&Ellipse::circle(qi, ri), CurveId(0), tol);
+            let reach = ri + r_max;
+            for entry in tree.locate_within_distance([qi.x, qi.y], reach * reach) {
+                let j = entry.data;
+                if j == i || piece.is_empty() {
+                    continue;
                 }
-                continue;
+                let (qj, rj) = disks[j];
+                let n = qj - qi;
+                let d2 = n.x * n.x + n.y * n.y;
+                if d2 >= (ri + rj) * (ri + rj) {
+                    continue; // disjoint or tangent: the radical axis misses the disk
+                }
+                if d2 == 0.0 {
+                    // Concentric: the larger disk holds the smaller; equal disks go to the lower index.
+                    if rj > ri || (rj == ri && j < i) {
+                        piece = CurvedPolygon::empty();
+                    }
+                    continue;
+                }
+                // 2 p·(q_j − q_i) ≤ ‖q_j‖² − ‖q_i‖² − r_j² + r_i².
+                let len = d2.sqrt();
+                let c = 0.5
+                    * ((qj.x * qj.x + qj.y * qj.y) - (qi.x * qi.x + qi.y * qi.y) - rj * rj
+                        + ri * ri);
+                let h = HalfPlane {
+                    normal: Coord {
+                        x: n.x / len,
+                        y: n.y / len,
+                    },
+                    offset: c / len,
+                };
+                piece = clip_convex(&piece, &h, RADICAL_AXIS, tol);
             }
-            // 2 p·(q_j − q_i) ≤ ‖q_j‖² − ‖q_i‖² − r_j² + r_i².
-            let len = d2.sqrt();
-            let c = 0.5
-                * ((qj.x * qj.x + qj.y * qj.y) - (qi.x * qi.x + qi.y * qi.y) - rj * rj + ri * ri);
-            let h = HalfPlane {
-                normal: Coord {
-                    x: n.x / len,
-                    y: n.y / len,
-                },
-                offset: c / len,
-            };
-            piece = clip_convex(&piece, &h, RADICAL_AXIS, tol);
-        }
-        if !piece.is_empty() {
-            total += density.integrate(&region.intersect_convex(&piece, tol));
-        }
-    }
-    total
+            if piece.is_empty() {
+                0.0
+            } else {
+                density.integrate(&region.intersect_convex(&piece, tol))
+            }
+        })
+        .collect();
+    pieces.iter().sum()
 }
 
 #[cfg(test)]

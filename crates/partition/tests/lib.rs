@@ -3,5 +3,6 @@
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod common;
+mod degenerate;
 mod disk;
 mod ptz;

@@ -5,6 +5,7 @@
 
 mod cli;
 mod flight;
+mod hardening;
 mod run;
 mod validation;
 mod write;

@@ -348,13 +348,28 @@ fn large_runs_need_yes_and_threads_do_not_change_results() {
 /// The control issue's acceptance run: the Section 5.2 square scenario for its whole 150 s.
 #[test]
 fn paper_square_run_raises_h_respects_limits_and_counts_falls_as_recounted() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper/5.2-case1-square.toml");
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper/5.2-case1-square.toml");
     let scenario = Scenario::load(&path).unwrap();
     let dir = scratch("paper-square");
     let stop = AtomicBool::new(false);
-    let summary = run(&scenario, &RunOptions { out_dir: dir.clone(), force: false }, &stop, &mut |_, _| ()).unwrap();
+    let summary = run(
+        &scenario,
+        &RunOptions {
+            out_dir: dir.clone(),
+            force: false,
+        },
+        &stop,
+        &mut |_, _| (),
+    )
+    .unwrap();
     assert_eq!(summary.steps, 750);
-    assert!(summary.h > summary.h_initial, "{} → {}", summary.h_initial, summary.h);
+    assert!(
+        summary.h > summary.h_initial,
+        "{} → {}",
+        summary.h_initial,
+        summary.h
+    );
     // Limits at every step: z ∈ [z_min + r^z, z_max − r^z] = [0.35, 2.25] once moving (the start
     // is the file's 0.5), |h| ≤ 30°, δ ∈ [15°, 35°], |h| + δ < 90°.
     let trajectory = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
@@ -362,12 +377,19 @@ fn paper_square_run_raises_h_respects_limits_and_counts_falls_as_recounted() {
         let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
         let (z, tilt, fov) = (f[4], f[6], f[7]);
         assert!((0.35 - 1e-12..=2.25 + 1e-12).contains(&z), "{line}");
-        assert!(tilt.abs() <= 30.0 + 1e-9 && (15.0 - 1e-9..=35.0 + 1e-9).contains(&fov), "{line}");
+        assert!(
+            tilt.abs() <= 30.0 + 1e-9 && (15.0 - 1e-9..=35.0 + 1e-9).contains(&fov),
+            "{line}"
+        );
         assert!(tilt.abs() + fov < 90.0, "{line}");
     }
     // The summary's fall count, recounted from the time series with the same rounding rule.
     let series = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
-    let hs: Vec<f64> = series.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    let hs: Vec<f64> = series
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
     assert_eq!(hs.len(), 751);
     let (mut falls, mut largest) = (0u64, 0.0f64);
     for w in hs.windows(2) {
@@ -426,19 +448,47 @@ half_fov_deg = 18.0
     let scenario = Scenario::parse(text, "mirror.toml".as_ref()).unwrap();
     let dir = scratch("mirror");
     let stop = AtomicBool::new(false);
-    let summary = run(&scenario, &RunOptions { out_dir: dir.clone(), force: false }, &stop, &mut |_, _| ()).unwrap();
+    let summary = run(
+        &scenario,
+        &RunOptions {
+            out_dir: dir.clone(),
+            force: false,
+        },
+        &stop,
+        &mut |_, _| (),
+    )
+    .unwrap();
     let state = |i: usize| match &summary.agents[i] {
-        gvcover_runner::simulate::AgentState::Ptz { position, tilt_deg, half_fov_deg, .. } => (*position, *tilt_deg, *half_fov_deg),
+        gvcover_runner::simulate::AgentState::Ptz {
+            position,
+            tilt_deg,
+            half_fov_deg,
+            ..
+        } => (*position, *tilt_deg, *half_fov_deg),
         other => panic!("{other:?}"),
     };
     for (a, b) in [(0, 1), (2, 3)] {
         let ((pa, ta, fa), (pb, tb, fb)) = (state(a), state(b));
         // The agents moved (the check is not of a frozen swarm) ...
-        assert!((pa[2] - if a == 0 { 0.8 } else { 1.1 }).abs() > 1e-3, "agent {a} did not climb");
+        assert!(
+            (pa[2] - if a == 0 { 0.8 } else { 1.1 }).abs() > 1e-3,
+            "agent {a} did not climb"
+        );
         // ... and stayed mirror images of each other.
-        assert!((pa[0] + pb[0] - 6.0).abs() < 1e-6, "x: {} + {}", pa[0], pb[0]);
-        assert!((pa[1] - pb[1]).abs() < 1e-6 && (pa[2] - pb[2]).abs() < 1e-6, "{pa:?} vs {pb:?}");
-        assert!((ta + tb).abs() < 1e-5 && (fa - fb).abs() < 1e-5, "tilt {ta}, {tb}; fov {fa}, {fb}");
+        assert!(
+            (pa[0] + pb[0] - 6.0).abs() < 1e-6,
+            "x: {} + {}",
+            pa[0],
+            pb[0]
+        );
+        assert!(
+            (pa[1] - pb[1]).abs() < 1e-6 && (pa[2] - pb[2]).abs() < 1e-6,
+            "{pa:?} vs {pb:?}"
+        );
+        assert!(
+            (ta + tb).abs() < 1e-5 && (fa - fb).abs() < 1e-5,
+            "tilt {ta}, {tb}; fov {fa}, {fb}"
+        );
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -462,17 +512,37 @@ fn every_shipped_scenario_runs_a_few_steps() {
     for file in files {
         let text = std::fs::read_to_string(&file).unwrap();
         let full = Scenario::parse(&text, &file).unwrap_or_else(|e| panic!("{e}"));
-        let dt = full.control().unwrap_or_else(|| panic!("{}: no [control]", file.display())).dt_s();
+        let dt = full
+            .control()
+            .unwrap_or_else(|| panic!("{}: no [control]", file.display()))
+            .dt_s();
         let short: String = text
             .lines()
-            .map(|l| if l.trim_start().starts_with("duration =") { format!("duration = {}", 3.0 * dt) } else { l.to_owned() })
+            .map(|l| {
+                if l.trim_start().starts_with("duration =") {
+                    format!("duration = {}", 3.0 * dt)
+                } else {
+                    l.to_owned()
+                }
+            })
             .collect::<Vec<_>>()
             .join("\n");
         let scenario = Scenario::parse(&short, &file).unwrap();
-        let dir = scratch(&format!("shipped-{}", file.file_stem().unwrap().to_string_lossy()));
+        let dir = scratch(&format!(
+            "shipped-{}",
+            file.file_stem().unwrap().to_string_lossy()
+        ));
         let stop = AtomicBool::new(false);
-        let summary = run(&scenario, &RunOptions { out_dir: dir.clone(), force: false }, &stop, &mut |_, _| ())
-            .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let summary = run(
+            &scenario,
+            &RunOptions {
+                out_dir: dir.clone(),
+                force: false,
+            },
+            &stop,
+            &mut |_, _| (),
+        )
+        .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
         assert_eq!(summary.steps, 3, "{}", file.display());
         assert!(summary.h.is_finite() && (0.0..=1.0).contains(&summary.coverage));
         std::fs::remove_dir_all(&dir).unwrap();

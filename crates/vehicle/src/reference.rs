@@ -140,7 +140,8 @@ impl Quintic {
     /// The caps are raised to the start speed, the end speed and the start acceleration where
     /// those already exceed them (no segment could do better). From rest to rest the duration
     /// is the closed form `max(T_min, 15 D / 8 v_max, √(5.77 D / a_max))`; otherwise the search
-    /// starts at `T_min` (or [`SHORTEST_DURATION_S`]), lengthens by 25 % until both caps hold,
+    /// starts at `max(T_min, D / v_max)` (`T_min` at least [`SHORTEST_DURATION_S`]), lengthens by
+    /// 25 % until both caps hold,
     /// then bisects back to within 4·10⁻⁶ of the shortest such duration (assuming the caps,
     /// once met, stay met over that last 25 %; the result meets them in any case).
     ///
@@ -235,7 +236,10 @@ impl Quintic {
                 .max(REST_TO_REST_PEAK_SPEED * distance_m / v_max)
                 .max((REST_TO_REST_PEAK_ACCELERATION * distance_m / a_max).sqrt())
         } else {
-            min_duration_s
+            // The mean speed D/T never exceeds the peak, so no duration below D/v_max meets the
+            // speed cap: start there, so that the lengthenings below span 10⁴ times a duration
+            // that can matter (from a tiny `T_min` they would stop short of any feasible one).
+            min_duration_s.max(distance_m / v_max)
         };
         let (e, q) = excess(first_s);
         if e <= 1.0 + CAP_TOLERANCE {

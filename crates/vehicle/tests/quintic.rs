@@ -118,3 +118,28 @@ proptest! {
         }
     }
 }
+
+/// Found by the property above: from rest, a tiny `T_min` and a far end point, the search's
+/// lengthenings (10⁴ times the first duration) stopped short of any duration meeting the caps, and
+/// the best infeasible one (2.9 % over the speed cap) was returned.
+#[test]
+fn tiny_minimum_duration_still_meets_the_caps() {
+    let limits = ReferenceLimits {
+        max_speed_m_s: 1.0,
+        max_acceleration_m_s2: 2.0,
+    };
+    let start = ReferencePoint::at_rest(Vector3::new(1.6696944821192765, 0.0, 0.0));
+    let q = Quintic::plan(
+        &start,
+        Vector3::new(0.0, 1.8200956808645783, 0.0),
+        Vector3::new(0.0, -0.25 * 1.6064552544161295, 0.0),
+        0.0004446642845586729,
+        &limits,
+    );
+    let (v, a) = sampled_peaks(&q);
+    assert!(
+        v <= 1.0 + 1e-9 && a <= 2.0 + 1e-9,
+        "peaks {v} m/s, {a} m/s² over {} s",
+        q.duration_s()
+    );
+}
