@@ -1,0 +1,68 @@
+//! Memory stays bounded over long runs: the time series and trajectories stream to disk.
+//!
+//! A separate test binary (not a module of `tests/lib.rs`) because it installs a counting global
+//! allocator (the `cap` crate; the workspace forbids `unsafe` code of its own), and the one test
+//! it holds must not share the counter with tests running in parallel.
+
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::alloc::System;
+use std::sync::atomic::AtomicBool;
+
+use cap::Cap;
+use gvcover_runner::{RunOptions, Scenario, run};
+
+/// The system allocator, counting the bytes in use and their peak (the `cap` crate).
+#[global_allocator]
+static ALLOCATOR: Cap<System> = Cap::new(System, usize::MAX);
+
+/// Runs `steps` steps and returns the peak of bytes in use so far in the process.
+fn peak_after_run(steps: u32) -> usize {
+    let text = format!(
+        "name = \"long\"\n[region]\nouter = [[0, 0], [4, 0], [4, 4], [0, 4]]\n[sensor]\nkind = \"disk\"\n\
+         [control]\nlaw = \"centroid\"\ndt = 0.01\nduration = {}\n[control.gains]\nxy = 0.5\n\
+         [[agents]]\nposition = [0.5, 0.5]\nradius = 0.4\n[[agents]]\nposition = [0.9, 0.6]\nradius = 0.3\n\
+         [[agents]]\nposition = [0.6, 1.0]\nradius = 0.35\n",
+        f64::from(steps) * 0.01
+    );
+    let scenario = Scenario::parse(&text, "long.toml".as_ref()).unwrap();
+    let dir = std::env::temp_dir().join(format!("gvcover-memory-{steps}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let stop = AtomicBool::new(false);
+    let summary = run(
+        &scenario,
+        &RunOptions {
+            out_dir: dir.clone(),
+            force: false,
+        },
+        &stop,
+        &mut |_, _| (),
+    )
+    .unwrap();
+    let peak = ALLOCATOR.max_allocated();
+    assert_eq!(summary.steps, u64::from(steps));
+    // The files hold every step: memory stayed flat because they streamed, not because nothing
+    // was written.
+    let rows = std::fs::read_to_string(dir.join("trajectory.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(rows, 1 + 3 * (steps as usize + 1));
+    std::fs::remove_dir_all(&dir).unwrap();
+    peak
+}
+
+#[test]
+fn memory_does_not_grow_with_the_number_of_steps() {
+    // The peak only grows, so the long run after the short one can raise it only by what the
+    // long run needs beyond the short one.
+    let short = peak_after_run(100);
+    let long = peak_after_run(3000);
+    eprintln!("peak bytes in use: {short} after 100 steps, {long} after 3000 more");
+    // Thirty times the steps; the trajectory alone would be about 3000 × 3 rows × 80 bytes =
+    // 720 kB if it were kept. Allow a tenth of that for allocator and buffer noise.
+    assert!(
+        long <= short + 72_000,
+        "peak grew from {short} to {long} bytes"
+    );
+}
