@@ -5,4 +5,5 @@
 mod common;
 mod degenerate;
 mod disk;
+mod pruning;
 mod ptz;
