@@ -5,13 +5,14 @@
 //! of the machine), so `--check` can regenerate the tables in memory and compare them with the
 //! committed ones.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::AtomicBool;
 
 use anyhow::{Context, Result, bail};
+use gvcover_runner::output::write_file;
 use gvcover_runner::{RunOptions, RunSummary, Scenario, Swarm, run};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
@@ -240,18 +241,18 @@ fn run_all(root: &Path, jobs: &[&Job]) -> Result<Vec<Outcome>> {
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
-    let running = Mutex::new(BTreeMap::<String, ()>::new());
+    let running = Mutex::new(BTreeSet::<String>::new());
     let outcomes: Vec<Result<Outcome>> = jobs
         .par_iter()
         .map(|job| {
             if let Ok(mut r) = running.lock() {
-                r.insert(job.id.clone(), ());
-                bar.set_message(r.keys().cloned().collect::<Vec<_>>().join(", "));
+                r.insert(job.id.clone());
+                bar.set_message(r.iter().cloned().collect::<Vec<_>>().join(", "));
             }
             let out = run_job(root, job);
             if let Ok(mut r) = running.lock() {
                 r.remove(&job.id);
-                bar.set_message(r.keys().cloned().collect::<Vec<_>>().join(", "));
+                bar.set_message(r.iter().cloned().collect::<Vec<_>>().join(", "));
             }
             bar.inc(1);
             out
@@ -572,13 +573,6 @@ fn tables(
     Ok((md, json))
 }
 
-/// Writes `path` through a temporary file, so a reader never sees half of it.
-fn write_atomic(path: &Path, contents: &str) -> Result<()> {
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, contents).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))
-}
-
 pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {
     let jobs = paper_jobs(root)?;
     let variants = variant_jobs(root)?;
@@ -614,8 +608,10 @@ pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {
         eprintln!("docs/reproduction.md and docs/reproduction.json are up to date");
         return Ok(());
     }
-    write_atomic(&md_path, &md)?;
-    write_atomic(&json_path, &json)?;
+    let docs = root.join("docs");
+    for (name, text) in [("reproduction.md", &md), ("reproduction.json", &json)] {
+        write_file(&docs, name, text.as_bytes()).with_context(|| format!("writing docs/{name}"))?;
+    }
     if !options.no_figures {
         crate::figures::all(root, &outcomes)?;
     }

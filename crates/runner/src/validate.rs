@@ -336,15 +336,12 @@ impl Checker<'_> {
     }
 
     fn region(&mut self, table: Option<&Spanned<RawRegion>>) -> Option<Region> {
-        let Some(table) = table else {
-            self.report(
-                "region",
-                None,
-                None,
-                "is required: a [region] table with outer = [[x, y], …]",
-            );
-            return None;
-        };
+        let table = self.require(
+            "region",
+            table,
+            None,
+            "a [region] table with outer = [[x, y], …]",
+        )?;
         let raw = table.get_ref();
         let outer = self.require(
             "region.outer",
@@ -551,15 +548,12 @@ impl Checker<'_> {
     }
 
     fn sensor(&mut self, table: Option<&Spanned<RawSensor>>) -> Option<Sensor> {
-        let Some(table) = table else {
-            self.report(
-                "sensor",
-                None,
-                None,
-                "is required: a [sensor] table with kind = \"ptz\" or \"disk\"",
-            );
-            return None;
-        };
+        let table = self.require(
+            "sensor",
+            table,
+            None,
+            "a [sensor] table with kind = \"ptz\" or \"disk\"",
+        )?;
         let raw = table.get_ref();
         let kind = self.require(
             "sensor.kind",
@@ -760,15 +754,7 @@ impl Checker<'_> {
         sensor: Option<&Sensor>,
         uncertainty: Uncertainty,
     ) -> Option<Agents> {
-        let Some(list) = list else {
-            self.report(
-                "agents",
-                None,
-                None,
-                "is required: at least one [[agents]] entry",
-            );
-            return None;
-        };
+        let list = self.require("agents", list, None, "at least one [[agents]] entry")?;
         let entries = list.get_ref();
         if entries.is_empty() {
             self.report(

@@ -1,15 +1,9 @@
 //! Flown runs: the vehicle layer between the planner and the coverage evaluation.
 
-use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
+use std::path::Path;
 
-use gvcover_runner::{RunOptions, Scenario, run};
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gvcover-flight-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+use crate::common::{run_to, scratch};
+use gvcover_runner::Scenario;
 
 fn square_text() -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -23,17 +17,7 @@ fn flown_square_run_stays_within_the_uncertainty_radius_after_the_transient() {
     let scenario = Scenario::parse(&square_text(), "flown.toml".as_ref()).unwrap();
     assert!(scenario.vehicle().is_some());
     let dir = scratch("square");
-    let stop = AtomicBool::new(false);
-    let summary = run(
-        &scenario,
-        &RunOptions {
-            out_dir: dir.clone(),
-            force: false,
-        },
-        &stop,
-        &mut |_, _| (),
-    )
-    .unwrap();
+    let summary = run_to(&scenario, &dir);
     let v = summary
         .vehicle
         .clone()
@@ -91,17 +75,7 @@ fn a_slow_vehicle_falls_behind_and_says_so() {
         .replace("[vehicle]                              # our choice: the default vehicle (docs/model.md)", "[vehicle]\nmax_speed = 0.01");
     let scenario = Scenario::parse(&text, "slow.toml".as_ref()).unwrap();
     let dir = scratch("slow");
-    let stop = AtomicBool::new(false);
-    let summary = run(
-        &scenario,
-        &RunOptions {
-            out_dir: dir.clone(),
-            force: false,
-        },
-        &stop,
-        &mut |_, _| (),
-    )
-    .unwrap();
+    let summary = run_to(&scenario, &dir);
     let v = summary.vehicle.expect("flown");
     assert!(!v.within_uncertainty, "{v:?}");
     assert!(v.max_horizontal_deviation_m > 0.05);

@@ -4,6 +4,7 @@
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod cli;
+mod common;
 mod flight;
 mod hardening;
 mod run;

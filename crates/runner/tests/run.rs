@@ -1,15 +1,10 @@
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use crate::common::{run_to, scratch};
 use gvcover_runner::{RunError, RunOptions, Scenario, evaluate, run};
 use serde_json::Value;
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gvcover-run-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 /// The Section 5.2 square scenario shortened to `duration` seconds.
 fn short_square(duration: f64) -> Scenario {
@@ -108,18 +103,8 @@ fn run_writes_the_complete_set_and_final_toml_continues_it() {
 fn runs_are_deterministic_apart_from_the_wall_time() {
     let (a, b) = (scratch("det-a"), scratch("det-b"));
     let scenario = short_square(1.0);
-    let stop = AtomicBool::new(false);
     for dir in [&a, &b] {
-        run(
-            &scenario,
-            &RunOptions {
-                out_dir: dir.clone(),
-                force: false,
-            },
-            &stop,
-            &mut |_, _| (),
-        )
-        .unwrap();
+        run_to(&scenario, dir);
     }
     for name in [
         "final.toml",
@@ -352,17 +337,7 @@ fn paper_square_run_raises_h_respects_limits_and_counts_falls_as_recounted() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper/5.2-case1-square.toml");
     let scenario = Scenario::load(&path).unwrap();
     let dir = scratch("paper-square");
-    let stop = AtomicBool::new(false);
-    let summary = run(
-        &scenario,
-        &RunOptions {
-            out_dir: dir.clone(),
-            force: false,
-        },
-        &stop,
-        &mut |_, _| (),
-    )
-    .unwrap();
+    let summary = run_to(&scenario, &dir);
     assert_eq!(summary.steps, 750);
     assert!(
         summary.h > summary.h_initial,
@@ -447,17 +422,7 @@ half_fov_deg = 18.0
 "#;
     let scenario = Scenario::parse(text, "mirror.toml".as_ref()).unwrap();
     let dir = scratch("mirror");
-    let stop = AtomicBool::new(false);
-    let summary = run(
-        &scenario,
-        &RunOptions {
-            out_dir: dir.clone(),
-            force: false,
-        },
-        &stop,
-        &mut |_, _| (),
-    )
-    .unwrap();
+    let summary = run_to(&scenario, &dir);
     let state = |i: usize| match &summary.agents[i] {
         gvcover_runner::simulate::AgentState::Ptz {
             position,

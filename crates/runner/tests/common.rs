@@ -1,0 +1,28 @@
+//! Shared fixtures of the runner's tests.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+use gvcover_runner::{RunOptions, RunSummary, Scenario, run};
+
+/// A fresh, empty (not yet created) directory under the system's temporary directory.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gvcover-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Runs `scenario` to its end into `dir` (which must not hold results), without progress.
+pub fn run_to(scenario: &Scenario, dir: &Path) -> RunSummary {
+    let stop = AtomicBool::new(false);
+    run(
+        scenario,
+        &RunOptions {
+            out_dir: dir.to_path_buf(),
+            force: false,
+        },
+        &stop,
+        &mut |_, _| (),
+    )
+    .unwrap()
+}
