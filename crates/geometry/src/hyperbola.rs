@@ -2,7 +2,10 @@
 
 use geo::Coord;
 
-use crate::region::{ConvexRegion, Crossings, crossings_from_candidates, lerp, quadratic_roots};
+use crate::Tolerance;
+use crate::region::{
+    ConvexRegion, Crossings, crossings_from_candidates, fast_hypot, lerp, quadratic_roots,
+};
 
 /// `H_ij^g = {q : ‖q − q_i‖ + r_i ≤ ‖q − q_j‖ − r_j}`: the points guaranteed closer to every
 /// possible position of agent `i` (a disk of radius `r_i` around `q_i`) than to any of agent `j`.
@@ -87,6 +90,33 @@ impl HyperbolicHalfPlane {
     }
 }
 
+/// Most chords one arc is cut into (as for the bisection default, `2^24`).
+const MAX_CHORDS: f64 = 16_777_216.0;
+
+impl HyperbolicHalfPlane {
+    /// Appends the points strictly inside `(ta, tb)` that cut the piece into equal parameter steps
+    /// each within `chord_m` of the curve (the bound in [`ConvexRegion::flatten_arc`]'s docs).
+    fn split_for_chord(&self, ta: f64, tb: f64, chord_m: f64, out: &mut Vec<(Coord<f64>, f64)>) {
+        let h = 0.5 * (tb - ta);
+        let near = 0.0_f64.clamp(ta, tb);
+        let speed = fast_hypot(self.alpha * near.sinh(), self.beta * near.cosh());
+        let x = chord_m * speed / (self.alpha * self.beta);
+        if !(x > 0.0) || (h.cosh() - 1.0) <= x {
+            return;
+        }
+        // acosh(1 + x), without the cancellation of forming 1 + x.
+        let h_max = (x + (x * (x + 2.0)).sqrt()).ln_1p();
+        let n = (h / h_max).ceil().clamp(1.0, MAX_CHORDS);
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = n as usize;
+        let dt = (tb - ta) / n as f64;
+        for k in 1..n {
+            let t = ta + dt * k as f64;
+            out.push((self.point(t), t));
+        }
+    }
+}
+
 impl ConvexRegion for HyperbolicHalfPlane {
     /// `x + α sqrt(1 + y²/β²)` in the pair frame: convex, and `≤ 0` exactly on `H_ij^g`.
     fn level(&self, p: Coord<f64>) -> f64 {
@@ -117,6 +147,55 @@ impl ConvexRegion for HyperbolicHalfPlane {
 
     fn param(&self, p: Coord<f64>) -> f64 {
         (self.to_local(p).y / self.beta).asinh()
+    }
+
+    /// Closed-form knots instead of the default bisection, which rounds the number of chords up to
+    /// a power of two per arc and evaluates `cosh`, `sinh` twice per knot.
+    ///
+    /// With `ψ(t) = atan((α/β) tanh t)` the tangent `(−α sinh t, β cosh t)` makes the angle `ψ`
+    /// with the branch's axis of symmetry, so the turn between two parameters is exactly the
+    /// difference of their `ψ`. Knots equally spaced in `ψ` give the fewest chords that each turn
+    /// by at most `tol.max_turn_rad`; their parameters are `t = atanh((β/α) tan ψ)`.
+    ///
+    /// A chord from `t_m − h` to `t_m + h` lies at most `(cosh h − 1) αβ / |γ'(t_m)|` from the
+    /// curve (the branch is an affine image of `(cosh t, sinh t)`, for which the farthest point is
+    /// at the middle parameter and the deviation is `(cosh h − 1)` times the middle point, whose
+    /// cross product with the tangent is `αβ`). `|γ'|` is smallest at the parameter nearest `0`,
+    /// so any piece whose sagitta bound exceeds `tol.chord_m` is cut into equal parameter steps
+    /// of half-width at most `acosh(1 + chord_m |γ'|_min / (αβ))`.
+    fn flatten_arc(&self, t0: f64, t1: f64, tol: &Tolerance, out: &mut Vec<(Coord<f64>, f64)>) {
+        if self.is_empty() || self.is_straight() || !(t1 > t0) || !(t1 - t0).is_finite() {
+            return;
+        }
+        let ratio = self.alpha / self.beta;
+        let psi = |t: f64| (ratio * t.tanh()).atan();
+        let (psi0, psi1) = (psi(t0), psi(t1));
+        let turn = tol.max_turn_rad;
+        let pieces = if turn > 0.0 && psi1 > psi0 {
+            ((psi1 - psi0) / turn).ceil().clamp(1.0, MAX_CHORDS)
+        } else {
+            1.0
+        };
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let pieces = pieces as usize;
+        let dpsi = (psi1 - psi0) / pieces as f64;
+        let mut ta = t0;
+        for k in 1..=pieces {
+            let tb = if k == pieces {
+                t1
+            } else {
+                let t = ((psi0 + dpsi * k as f64).tan() / ratio).atanh();
+                // Rounding near the asymptotes can push the knot out of order; keep it in range.
+                if t.is_finite() { t.clamp(ta, t1) } else { ta }
+            };
+            if tb > ta {
+                self.split_for_chord(ta, tb, tol.chord_m, out);
+                if k < pieces {
+                    out.push((self.point(tb), tb));
+                }
+                ta = tb;
+            }
+        }
     }
 
     fn period(&self) -> Option<f64> {

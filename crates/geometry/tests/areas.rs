@@ -128,3 +128,58 @@ fn zero_radius_pair_cuts_along_the_bisector() {
         "a straight cut adds no flattening points"
     );
 }
+
+#[test]
+fn flattened_hyperbola_keeps_both_bounds_with_few_chords() {
+    // Sharp (α/β = 20), moderate and nearly straight branches, arcs through and beside the vertex,
+    // at a tolerance where the turn binds and one where the chord does.
+    let shapes = [(0.05, 0.5), (0.4, 1.0), (0.999, 1.0), (1e-4, 2.0)];
+    let arcs = [(-3.0, 3.0), (-0.2, 0.05), (1.0, 6.0), (-9.0, -8.5)];
+    let turn_only = Tolerance {
+        chord_m: 1e9,
+        ..Tolerance::for_extent(6.0)
+    };
+    for tol in [
+        Tolerance::for_extent(6.0),
+        Tolerance::for_extent(6000.0),
+        turn_only,
+    ] {
+        for &(alpha, cc) in &shapes {
+            let h = HyperbolicHalfPlane::new(c(-cc, 0.3), alpha, c(cc, 0.3), alpha);
+            for &(t0, t1) in &arcs {
+                let mut knots = vec![(h.point(t0), t0)];
+                h.flatten_arc(t0, t1, &tol, &mut knots);
+                knots.push((h.point(t1), t1));
+                let mut turn_total = 0.0;
+                for w in knots.windows(2) {
+                    let ((a, ta), (b, tb)) = (w[0], w[1]);
+                    assert!(tb > ta, "knots out of order: {ta} then {tb}");
+                    assert!((h.point(ta) - a).x.hypot((h.point(ta) - a).y) < 1e-12);
+                    let (d0, d1) = (h.tangent(ta), h.tangent(tb));
+                    let turn = (d0.x * d1.y - d0.y * d1.x).atan2(d0.x * d1.x + d0.y * d1.y);
+                    assert!(
+                        turn.abs() <= tol.max_turn_rad * (1.0 + 1e-9),
+                        "({alpha}, {cc}) [{t0}, {t1}]: chord turns {turn}"
+                    );
+                    turn_total += turn.abs();
+                    let len = (b - a).x.hypot((b - a).y);
+                    for s in 1..16 {
+                        let q = h.point(ta + (tb - ta) * s as f64 / 16.0);
+                        let d = ((b - a).x * (q - a).y - (b - a).y * (q - a).x).abs() / len;
+                        assert!(
+                            d <= tol.chord_m * (1.0 + 1e-9),
+                            "({alpha}, {cc}) [{t0}, {t1}]: deviation {d} > {}",
+                            tol.chord_m
+                        );
+                    }
+                }
+                // Where only the turn binds, the chords are as few as it allows.
+                let chords = knots.len() - 1;
+                if tol == turn_only {
+                    let fewest = (turn_total / tol.max_turn_rad).ceil().max(1.0) as usize;
+                    assert_eq!(chords, fewest, "({alpha}, {cc}) [{t0}, {t1}]");
+                }
+            }
+        }
+    }
+}
