@@ -11,7 +11,7 @@
 use geo::{Coord, LineString, Polygon};
 
 use crate::Tolerance;
-use crate::region::{ConvexRegion, lerp};
+use crate::region::{ConvexRegion, Crossings, lerp};
 
 /// Identifies the curve an edge approximates; [`CurveId::NONE`] for edges that are exactly straight
 /// parts of the input polygon.
@@ -207,24 +207,54 @@ pub fn clip_convex<R: ConvexRegion + ?Sized>(
     id: CurveId,
     tol: &Tolerance,
 ) -> CurvedPolygon {
+    let mut levels = Vec::new();
+    clip_convex_if_cut(poly, region, id, tol, &mut levels).unwrap_or_else(|| poly.clone())
+}
+
+/// [`clip_convex`] without the copy when nothing is cut: `None` when `poly` lies wholly in the
+/// region (the intersection is `poly` itself), the intersection otherwise. `levels` is scratch
+/// space, reused between calls so that the common uncut case does not allocate.
+pub fn clip_convex_if_cut<R: ConvexRegion + ?Sized>(
+    poly: &CurvedPolygon,
+    region: &R,
+    id: CurveId,
+    tol: &Tolerance,
+    levels: &mut Vec<f64>,
+) -> Option<CurvedPolygon> {
     if poly.is_empty() || region.is_empty() {
-        return CurvedPolygon::empty();
+        return Some(CurvedPolygon::empty());
     }
-    let n = poly.points.len();
-    let levels: Vec<f64> = poly.points.iter().map(|&p| region.level(p)).collect();
+    levels.clear();
+    levels.extend(poly.points.iter().map(|&p| region.level(p)));
     if levels.iter().any(|l| l.is_nan()) {
-        return CurvedPolygon::empty();
+        return Some(CurvedPolygon::empty());
     }
     if levels.iter().all(|&l| l <= 0.0) {
-        return poly.clone();
+        return None;
     }
+    Some(cut(poly, region, id, tol, levels))
+}
 
+/// The cut of [`clip_convex`] once the vertex levels are known and some vertex is outside.
+fn cut<R: ConvexRegion + ?Sized>(
+    poly: &CurvedPolygon,
+    region: &R,
+    id: CurveId,
+    tol: &Tolerance,
+    levels: &[f64],
+) -> CurvedPolygon {
+    let n = poly.points.len();
     let mut out = Builder::new(n);
     for k in 0..n {
         let (a, b) = (poly.points[k], poly.points[(k + 1) % n]);
         let (la, lb) = (levels[k], levels[(k + 1) % n]);
         let tag = poly.edges[k];
-        let cross = region.crossings(a, b, la, lb);
+        // A convex region holds the segment between two of its points: no crossing to solve.
+        let cross = if la <= 0.0 && lb <= 0.0 {
+            Crossings::NONE
+        } else {
+            region.crossings(a, b, la, lb)
+        };
         let cs = cross.as_slice();
         if la <= 0.0 {
             // Inside vertex; the edge from it runs to the first crossing (an exit) or to `b`.
@@ -281,8 +311,9 @@ struct Builder {
 impl Builder {
     fn new(n: usize) -> Self {
         Self {
-            points: Vec::with_capacity(n + 8),
-            edges: Vec::with_capacity(n + 8),
+            // Room for the input and a typical new arc without reallocating.
+            points: Vec::with_capacity(n + 32),
+            edges: Vec::with_capacity(n + 32),
             pending: None,
             first_entry: None,
         }
@@ -332,8 +363,11 @@ impl Builder {
         if let Some(period) = region.period() {
             t_end = t_exit + (t_entry - t_exit).rem_euclid(period);
         }
-        let gap = (to - from).x.hypot((to - from).y);
-        if gap <= tol.merge_m || t_end <= t_exit || region.is_straight() {
+        let gap = to - from;
+        if gap.x * gap.x + gap.y * gap.y <= tol.merge_m * tol.merge_m
+            || t_end <= t_exit
+            || region.is_straight()
+        {
             self.edges[idx] = EdgeTag {
                 curve: id,
                 t0: t_exit,
@@ -398,17 +432,20 @@ fn merge_close(poly: &mut CurvedPolygon, eps: f64) {
     if n < 2 {
         return;
     }
-    let mut keep_pts = Vec::with_capacity(n);
-    let mut keep_edges = Vec::with_capacity(n);
+    // In place: vertex `k` is compared with its original successor, which is still in place
+    // (the write index never passes `k`) except the first, saved before it can be overwritten.
+    let first = poly.points[0];
+    let mut kept = 0;
     for k in 0..n {
         let p = poly.points[k];
-        let q = poly.points[(k + 1) % n];
-        let d = (q - p).x.hypot((q - p).y);
-        if d > eps || (k + 1 == n && keep_pts.is_empty()) {
-            keep_pts.push(p);
-            keep_edges.push(poly.edges[k]);
+        let q = if k + 1 < n { poly.points[k + 1] } else { first };
+        let d = q - p;
+        if d.x * d.x + d.y * d.y > eps * eps || (k + 1 == n && kept == 0) {
+            poly.points[kept] = p;
+            poly.edges[kept] = poly.edges[k];
+            kept += 1;
         }
     }
-    poly.points = keep_pts;
-    poly.edges = keep_edges;
+    poly.points.truncate(kept);
+    poly.edges.truncate(kept);
 }

@@ -3,7 +3,7 @@
 use geo::{BooleanOps, Coord, LineString, MultiPolygon, Polygon};
 use thiserror::Error;
 
-use crate::clip::{CurveId, CurvedPolygon, clip_convex, signed_area};
+use crate::clip::{CurveId, CurvedPolygon, clip_convex, clip_convex_if_cut, signed_area};
 use crate::{HalfPlane, Tolerance};
 
 /// The curve id of polygon edges that lie on the region's boundary.
@@ -332,12 +332,15 @@ impl Region {
         let outer = self.outer();
         let n = outer.len();
         let mut out = poly.clone();
+        let mut levels = Vec::with_capacity(poly.points.len());
         for k in 0..n {
             if out.is_empty() {
                 break;
             }
-            if let Some(h) = HalfPlane::left_of(outer[k], outer[(k + 1) % n]) {
-                out = clip_convex(&out, &h, REGION_EDGE, tol);
+            if let Some(h) = HalfPlane::left_of(outer[k], outer[(k + 1) % n])
+                && let Some(cut) = clip_convex_if_cut(&out, &h, REGION_EDGE, tol, &mut levels)
+            {
+                out = cut;
             }
         }
         out

@@ -93,25 +93,59 @@ impl HyperbolicHalfPlane {
 /// Most chords one arc is cut into (as for the bisection default, `2^24`).
 const MAX_CHORDS: f64 = 16_777_216.0;
 
+/// A flattening knot: its parameter `t`, `u = tanh t` and its point.
+#[derive(Clone, Copy)]
+struct Knot {
+    t: f64,
+    u: f64,
+    p: Coord<f64>,
+}
+
 impl HyperbolicHalfPlane {
-    /// Appends the points strictly inside `(ta, tb)` that cut the piece into equal parameter steps
-    /// each within `chord_m` of the curve (the bound in [`ConvexRegion::flatten_arc`]'s docs).
-    fn split_for_chord(&self, ta: f64, tb: f64, chord_m: f64, out: &mut Vec<(Coord<f64>, f64)>) {
-        let h = 0.5 * (tb - ta);
-        let near = 0.0_f64.clamp(ta, tb);
-        let speed = fast_hypot(self.alpha * near.sinh(), self.beta * near.cosh());
+    /// The knot at `u = tanh t`, without transcendental functions but one `ln_1p` for `t`:
+    /// `cosh t = 1/sqrt(1 − u²)`, `sinh t = u cosh t`, `t = ½ ln(1 + 2u/(1 − u))`.
+    fn knot_at_tanh(&self, u: f64) -> Knot {
+        let w = 1.0 / ((1.0 - u) * (1.0 + u)).sqrt();
+        Knot {
+            t: 0.5 * (2.0 * u / (1.0 - u)).ln_1p(),
+            u,
+            p: self.to_world(Coord {
+                x: -self.alpha * w,
+                y: self.beta * u * w,
+            }),
+        }
+    }
+
+    /// Appends the points strictly inside `(a.t, b.t)` that cut the piece into equal parameter
+    /// steps each within `chord_m` of the curve (the bound in [`ConvexRegion::flatten_arc`]'s
+    /// docs).
+    fn split_for_chord(&self, a: Knot, b: Knot, chord_m: f64, out: &mut Vec<(Coord<f64>, f64)>) {
+        // cosh is smallest at the parameter nearest 0: 1 if the piece spans 0, else at the end
+        // with the smaller |u|.
+        let cosh_near = if a.t <= 0.0 && b.t >= 0.0 {
+            1.0
+        } else {
+            let u = a.u.abs().min(b.u.abs());
+            1.0 / ((1.0 - u) * (1.0 + u)).sqrt()
+        };
+        // |γ'|² = α² sinh² + β² cosh² = c² cosh² − α².
+        let speed = ((self.c * cosh_near).powi(2) - self.alpha * self.alpha)
+            .max(self.beta * self.beta)
+            .sqrt();
         let x = chord_m * speed / (self.alpha * self.beta);
-        if !(x > 0.0) || (h.cosh() - 1.0) <= x {
+        let h = 0.5 * (b.t - a.t);
+        // cosh h − 1 = 2 sinh²(h/2).
+        if !(x > 0.0) || 2.0 * (0.5 * h).sinh().powi(2) <= x {
             return;
         }
-        // acosh(1 + x), without the cancellation of forming 1 + x.
-        let h_max = (x + (x * (x + 2.0)).sqrt()).ln_1p();
+        // acosh(1 + x) = 2 asinh(sqrt(x/2)).
+        let h_max = 2.0 * (0.5 * x).sqrt().asinh();
         let n = (h / h_max).ceil().clamp(1.0, MAX_CHORDS);
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let n = n as usize;
-        let dt = (tb - ta) / n as f64;
+        let dt = (b.t - a.t) / n as f64;
         for k in 1..n {
-            let t = ta + dt * k as f64;
+            let t = a.t + dt * k as f64;
             out.push((self.point(t), t));
         }
     }
@@ -168,8 +202,8 @@ impl ConvexRegion for HyperbolicHalfPlane {
             return;
         }
         let ratio = self.alpha / self.beta;
-        let psi = |t: f64| (ratio * t.tanh()).atan();
-        let (psi0, psi1) = (psi(t0), psi(t1));
+        let (u0, u1) = (t0.tanh(), t1.tanh());
+        let (psi0, psi1) = ((ratio * u0).atan(), (ratio * u1).atan());
         let turn = tol.max_turn_rad;
         let pieces = if turn > 0.0 && psi1 > psi0 {
             ((psi1 - psi0) / turn).ceil().clamp(1.0, MAX_CHORDS)
@@ -179,22 +213,44 @@ impl ConvexRegion for HyperbolicHalfPlane {
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let pieces = pieces as usize;
         let dpsi = (psi1 - psi0) / pieces as f64;
-        let mut ta = t0;
+        // Every piece turns by `dpsi`, so its chord is within `(L/2) tan(dpsi/2)` of the arc (the
+        // arc lies in the triangle of the chord and the end tangents): the exact bound of
+        // `split_for_chord` is needed only where that is above the tolerance.
+        let tan_half = (0.5 * dpsi).tan();
+        // The knots' angles by rotation, one multiplication each: `(cos ψ_k, sin ψ_k)`.
+        let (step_sin, step_cos) = dpsi.sin_cos();
+        let (mut sin, mut cos) = psi0.sin_cos();
+        let mut prev = self.knot_at_tanh(u0);
+        prev.t = t0;
         for k in 1..=pieces {
-            let tb = if k == pieces {
-                t1
-            } else {
-                let t = ((psi0 + dpsi * k as f64).tan() / ratio).atanh();
-                // Rounding near the asymptotes can push the knot out of order; keep it in range.
-                if t.is_finite() { t.clamp(ta, t1) } else { ta }
-            };
-            if tb > ta {
-                self.split_for_chord(ta, tb, tol.chord_m, out);
-                if k < pieces {
-                    out.push((self.point(tb), tb));
+            let mut next = if k == pieces {
+                Knot {
+                    t: t1,
+                    ..self.knot_at_tanh(u1)
                 }
-                ta = tb;
+            } else {
+                (sin, cos) = (
+                    sin * step_cos + cos * step_sin,
+                    cos * step_cos - sin * step_sin,
+                );
+                self.knot_at_tanh((sin / cos / ratio).clamp(-1.0, 1.0))
+            };
+            // Rounding near the asymptotes can push a knot out of order; keep it in range.
+            if !(next.t.is_finite() && next.p.x.is_finite() && next.p.y.is_finite()) {
+                continue;
             }
+            next.t = next.t.min(t1);
+            if next.t <= prev.t {
+                continue;
+            }
+            let chord = fast_hypot(next.p.x - prev.p.x, next.p.y - prev.p.y);
+            if !(0.5 * chord * tan_half <= tol.chord_m) {
+                self.split_for_chord(prev, next, tol.chord_m, out);
+            }
+            if k < pieces {
+                out.push((next.p, next.t));
+            }
+            prev = next;
         }
     }
 

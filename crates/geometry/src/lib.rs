@@ -21,7 +21,9 @@ pub use hyperbola::HyperbolicHalfPlane;
 pub mod halfplane;
 pub use halfplane::HalfPlane;
 pub mod clip;
-pub use clip::{CurveId, CurvedPolygon, EdgeTag, clip_convex, point_in_convex, signed_area};
+pub use clip::{
+    CurveId, CurvedPolygon, EdgeTag, clip_convex, clip_convex_if_cut, point_in_convex, signed_area,
+};
 
 // Predicates.
 pub mod predicates;

@@ -323,7 +323,10 @@ pub(crate) fn crossings_from_candidates(
             Some((r0, r1)) if r0 > 0.0 && r1 < 1.0 && r0 < r1 => {
                 let mid = 0.5 * (r0 + r1);
                 if g(mid) < 0.0 {
-                    Crossings::two(bisect_root(&g, mid, 0.0), bisect_root(&g, mid, 1.0))
+                    Crossings::two(
+                        polish(&g, candidates, mid, 0.0),
+                        polish(&g, candidates, mid, 1.0),
+                    )
                 } else {
                     Crossings::NONE
                 }
@@ -339,12 +342,31 @@ fn polish(
     inside: f64,
     outside: f64,
 ) -> f64 {
-    // Narrow the bracket with the closed-form candidate when it lies inside it, then bisect the
-    // few remaining bits; the result is consistent with `g` whatever the candidate's rounding.
+    // Narrow the bracket with the closed-form candidate when it lies inside it: accept the
+    // candidate when `g` changes sign within a few ulps of it (the usual case: one pair of
+    // evaluations), else bisect the few remaining bits of a bracket 1e-9 wide; either way the
+    // result is consistent with `g` whatever the candidate's rounding.
     let (lo, hi) = (inside.min(outside), inside.max(outside));
     if let Some((r0, r1)) = candidates {
         for r in [r0, r1] {
             if r.is_finite() && r > lo && r < hi {
+                let ulps = 8.0 * f64::EPSILON;
+                let toward_inside = if inside < outside { -1.0 } else { 1.0 };
+                let (si, so) = (
+                    (r + toward_inside * ulps).clamp(lo, hi),
+                    (r - toward_inside * ulps).clamp(lo, hi),
+                );
+                if g(si) <= 0.0 && g(so) > 0.0 {
+                    return r;
+                }
+                // Then a bracket 1e-12 wide (a dozen bisection steps), then 1e-9 wide.
+                let (si, so) = (
+                    (r + toward_inside * 1e-12).clamp(lo, hi),
+                    (r - toward_inside * 1e-12).clamp(lo, hi),
+                );
+                if g(si) <= 0.0 && g(so) > 0.0 {
+                    return bisect_root(g, si, so);
+                }
                 let w = 1e-9_f64.max(4.0 * f64::EPSILON);
                 let a = (r - w).max(lo);
                 let b = (r + w).min(hi);

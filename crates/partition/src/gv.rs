@@ -11,9 +11,10 @@
 //! once `d_ij ≥ 2R + r_i + r_j`. Candidates come in increasing distance from an R*-tree, so the
 //! scan stops at the first `j` with `d_ij ≥ 2R + r_i + r_max`.
 
+use gvcover_geometry::region::fast_hypot;
 use gvcover_geometry::{
     ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon, Region,
-    Tolerance, clip_convex,
+    Tolerance, clip_convex_if_cut,
 };
 use gvcover_sensing::DiskAgent;
 use rayon::prelude::*;
@@ -144,14 +145,16 @@ fn cell_of(
     tol: &Tolerance,
 ) -> CurvedPolygon {
     let qi = agents[i].q;
-    let (Some((fmin, fmax)), Some(first)) = (
-        frame.bounds(),
-        tree.nearest_neighbor_iter([qi.x, qi.y])
-            .nth(WINDOW_NEIGHBOUR),
-    ) else {
-        return clipped_cell(i, agents, radii, r_max, tree, frame.clone(), tol);
+    // The nearest agents, found once for every window (an R-tree query costs far more per agent
+    // than the clipping test that dismisses most of them).
+    let near: Vec<(f64, usize)> = tree
+        .nearest_neighbor_iter([qi.x, qi.y])
+        .take(NEAR)
+        .map(|e| (fast_hypot(e.geom()[0] - qi.x, e.geom()[1] - qi.y), e.data))
+        .collect();
+    let (Some((fmin, fmax)), Some(&(d, _))) = (frame.bounds(), near.get(WINDOW_NEIGHBOUR)) else {
+        return clipped_cell(i, agents, radii, r_max, tree, &near, frame.clone(), tol);
     };
-    let d = (first.geom()[0] - qi.x).hypot(first.geom()[1] - qi.y);
     let mut half = d.max(tol.merge_m);
     loop {
         let wmin = Coord {
@@ -168,7 +171,7 @@ fn cell_of(
         } else {
             CurvedPolygon::rectangle(wmin, wmax)
         };
-        let cell = clipped_cell(i, agents, radii, r_max, tree, window, tol);
+        let cell = clipped_cell(i, agents, radii, r_max, tree, &near, window, tol);
         // Sides of the window inside the frame; a vertex exactly on one means the cell was cut
         // by the window (clipping keeps points on straight edges exactly on them).
         let artificial = |p: &Coord<f64>| {
@@ -184,14 +187,21 @@ fn cell_of(
     }
 }
 
+/// How many nearest agents [`cell_of`] fetches at once; the scan goes on in the tree past them
+/// when the pruning bound asks for more.
+const NEAR: usize = 16;
+
 /// Clips `start` by the GV half-planes of agent `i`'s neighbours, nearest first, with the safe
-/// pruning bound of the module docs.
+/// pruning bound of the module docs. `near` holds the first neighbours by distance (with their
+/// distances), as the tree returns them.
+#[allow(clippy::too_many_arguments)]
 fn clipped_cell(
     i: usize,
     agents: &[DiskAgent],
     radii: &[f64],
     r_max: f64,
     tree: &RTree<GeomWithData<[f64; 2], usize>>,
+    near: &[(f64, usize)],
     start: CurvedPolygon,
     tol: &Tolerance,
 ) -> CurvedPolygon {
@@ -199,17 +209,22 @@ fn clipped_cell(
     let ri = radii[i];
     let mut cell = start;
     let mut reach = max_distance(&cell, qi);
-    for entry in tree.nearest_neighbor_iter([qi.x, qi.y]) {
-        let j = entry.data;
+    let mut corners = box_corners(&cell);
+    let mut levels = Vec::new();
+    // The rest of the tree, in the same order, only if the scan gets past `near`.
+    let rest = std::iter::once(()).flat_map(|()| {
+        tree.nearest_neighbor_iter([qi.x, qi.y])
+            .skip(near.len())
+            .map(|e| (fast_hypot(e.geom()[0] - qi.x, e.geom()[1] - qi.y), e.data))
+    });
+    for (d, j) in near.iter().copied().chain(rest) {
         if j == i {
             continue;
         }
-        let qj = agents[j].q;
-        let d = gvcover_geometry::region::fast_hypot((qj - qi).x, (qj - qi).y);
         if d >= 2.0 * reach + ri + r_max {
             break;
         }
-        let rj = radii[j];
+        let (qj, rj) = (agents[j].q, radii[j]);
         if d == 0.0 && ri + rj == 0.0 {
             // Coincident agents without uncertainty: the lower index keeps the shared cell.
             if j < i {
@@ -221,13 +236,33 @@ fn clipped_cell(
         if h.is_empty() {
             return CurvedPolygon::empty();
         }
-        cell = clip_convex(&cell, &h, CurveId(j as u32), tol);
-        if cell.is_empty() {
-            return cell;
+        // The half-plane is convex: holding the bounding box's corners, it holds the cell, and
+        // four level values replace one per vertex for most neighbours.
+        if corners.iter().all(|&p| h.level(p) <= 0.0) {
+            continue;
         }
-        reach = max_distance(&cell, qi);
+        if let Some(cut) = clip_convex_if_cut(&cell, &h, CurveId(j as u32), tol, &mut levels) {
+            cell = cut;
+            if cell.is_empty() {
+                return cell;
+            }
+            reach = max_distance(&cell, qi);
+            corners = box_corners(&cell);
+        }
     }
     cell
+}
+
+/// The corners of the polygon's bounding box (all four at the origin for an empty polygon, which
+/// is never clipped).
+fn box_corners(poly: &CurvedPolygon) -> [Coord<f64>; 4] {
+    let (min, max) = poly.bounds().unwrap_or_default();
+    [
+        min,
+        Coord { x: max.x, y: min.y },
+        max,
+        Coord { x: min.x, y: max.y },
+    ]
 }
 
 /// The largest distance from `p` to the (convex) polygon: attained at a vertex.
