@@ -236,3 +236,33 @@ fn centroid_direction_matches_brute_force() {
         (0.0, 0.0, 0.0, 0.0)
     );
 }
+
+/// The gradient law reuses the cells of the evaluation it is handed: the same velocities as
+/// partitioning afresh, for GV and Voronoi cells, in a convex and a concave region.
+#[test]
+fn the_law_reuses_the_evaluations_cells_with_the_same_result() {
+    use gvcover_control::{ControlLaw, GradientLaw, Swarm, Velocities};
+    for region in [square(3.0), concave()] {
+        let tol = Tolerance::for_extent(region.extent());
+        for kind in [DiskPartitionKind::Gv, DiskPartitionKind::Voronoi] {
+            let swarm = Swarm::Disk {
+                partition: kind,
+                agents: agents(),
+            };
+            let evaluation =
+                gvcover_control::evaluate(&region, &Density::Uniform, &swarm, &tol).unwrap();
+            assert_eq!(evaluation.gv_cells.len(), agents().len());
+            let reused = GradientLaw
+                .velocities_evaluated(&region, &Density::Uniform, &swarm, &evaluation, &tol)
+                .unwrap();
+            let fresh = GradientLaw
+                .velocities(&region, &Density::Uniform, &swarm, &tol)
+                .unwrap();
+            let (Velocities::Disk(a), Velocities::Disk(b)) = (&reused, &fresh) else {
+                panic!("disk velocities expected");
+            };
+            assert!(a.iter().any(|v| v.x != 0.0 || v.y != 0.0));
+            assert_eq!(a, b, "{kind:?}");
+        }
+    }
+}

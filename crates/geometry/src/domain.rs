@@ -261,6 +261,19 @@ impl Region {
             return MultiPolygon::new(vec![]);
         }
         if self.convex {
+            // A convex Ω that holds the polygon's bounding box holds the polygon: no clipping.
+            if let Some((min, max)) = poly.bounds()
+                && [
+                    min,
+                    Coord { x: max.x, y: min.y },
+                    max,
+                    Coord { x: min.x, y: max.y },
+                ]
+                .into_iter()
+                .all(|p| crate::point_in_convex(self.outer(), p))
+            {
+                return MultiPolygon::new(vec![poly.to_polygon()]);
+            }
             let clipped = self.clip_convex(poly, tol);
             return if clipped.is_empty() {
                 MultiPolygon::new(vec![])

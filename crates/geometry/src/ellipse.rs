@@ -175,9 +175,27 @@ impl ConvexRegion for Ellipse {
         let n = n as usize;
         let dt = span / n as f64;
         out.reserve(n.saturating_sub(1));
+        // `(cos t, sin t)` by rotation through `dt`, four multiplications a knot, restarted from
+        // `sin_cos` every `RESTART` knots so that the rounding of the recurrence (a few ulps per
+        // step) stays far below the coordinates' own.
+        const RESTART: usize = 8;
+        let (step_sin, step_cos) = dt.sin_cos();
+        let (mut sin, mut cos) = (0.0, 1.0);
         for k in 1..n {
             let t = t0 + dt * k as f64;
-            out.push((self.point(t), t));
+            if (k - 1) % RESTART == 0 {
+                (sin, cos) = t.sin_cos();
+            } else {
+                (sin, cos) = (
+                    sin * step_cos + cos * step_sin,
+                    cos * step_cos - sin * step_sin,
+                );
+            }
+            let p = self.to_world(Coord {
+                x: self.a * cos,
+                y: self.b * sin,
+            });
+            out.push((p, t));
         }
     }
 

@@ -213,6 +213,7 @@ impl ConvexRegion for HyperbolicHalfPlane {
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let pieces = pieces as usize;
         let dpsi = (psi1 - psi0) / pieces as f64;
+        out.reserve(pieces);
         // Every piece turns by `dpsi`, so its chord is within `(L/2) tan(dpsi/2)` of the arc (the
         // arc lies in the triangle of the chord and the end tangents): the exact bound of
         // `split_for_chord` is needed only where that is above the tolerance.

@@ -75,6 +75,23 @@ fn flattened_ellipse_stays_within_the_chord_tolerance() {
 }
 
 #[test]
+fn flattened_ellipse_vertices_lie_on_the_curve_at_their_parameters() {
+    // The knots come from a rotation recurrence; at any scale each stays within a few ulps of the
+    // exact point of its tagged parameter.
+    for (a, b, extent) in [(2.0, 0.3, 6.0), (1e4, 3e3, 1e5), (1e-3, 5e-4, 1e-2)] {
+        let tol = Tolerance::for_extent(extent);
+        let e = Ellipse::new(c(0.5 * a, -0.25 * a), a, b, 0.4);
+        let poly = CurvedPolygon::from_region(&e, CurveId(1), &tol);
+        assert!(poly.points.len() > 100);
+        for (p, tag) in poly.points.iter().zip(&poly.edges) {
+            let q = e.point(tag.t0);
+            let err = (q - *p).x.hypot((q - *p).y);
+            assert!(err <= 1e-14 * a, "a = {a}: vertex {err} from its point");
+        }
+    }
+}
+
+#[test]
 fn lens_of_two_equal_disks() {
     let tol = Tolerance::for_extent(6.0);
     let (r, d) = (1.0, 1.2);

@@ -75,6 +75,10 @@ pub struct Evaluation {
     pub ties: Vec<Tie>,
     /// One report per agent, in input order.
     pub agents: Vec<AgentReport>,
+    /// Disk swarms: each agent's cell before the intersection with `Ω`, with its edge tags
+    /// ([`crate::GvCells::convex`]), which the gradient of the same swarm reuses instead of
+    /// partitioning again. Empty for PTZ swarms.
+    pub gv_cells: Vec<CurvedPolygon>,
 }
 
 /// Evaluates a PTZ swarm with the quality partition.
@@ -150,6 +154,7 @@ pub fn evaluate_ptz(
         neutral_measure: density.integrate(&uncovered),
         ties: partition.ties,
         agents: reports,
+        gv_cells: Vec::new(),
     })
 }
 
@@ -234,6 +239,7 @@ pub fn evaluate_disk(
         neutral_measure: (region_measure - in_cells).max(0.0),
         ties: Vec::new(),
         agents: reports,
+        gv_cells: cells.convex,
     })
 }
 

@@ -12,6 +12,7 @@
 
 use gvcover_geometry::{
     Coord, CurveId, CurvedPolygon, Density, Ellipse, HalfPlane, Region, Tolerance, clip_convex,
+    clip_convex_if_cut,
 };
 use rayon::prelude::*;
 use rstar::RTree;
@@ -53,7 +54,20 @@ pub fn disk_union_measure(
             if !valid(&(qi, ri)) {
                 return 0.0;
             }
-            let mut piece = CurvedPolygon::from_region(&Ellipse::circle(qi, ri), CurveId(0), tol);
+            // The power cell within the disk's bounding box first (straight cuts of a polygon of
+            // a few vertices), then the disk: its boundary is flattened only where the cell is.
+            let disk = Ellipse::circle(qi, ri);
+            let mut piece = CurvedPolygon::rectangle(
+                Coord {
+                    x: qi.x - ri,
+                    y: qi.y - ri,
+                },
+                Coord {
+                    x: qi.x + ri,
+                    y: qi.y + ri,
+                },
+            );
+            let mut levels = Vec::new();
             let reach = ri + r_max;
             for entry in tree.locate_within_distance([qi.x, qi.y], reach * reach) {
                 let j = entry.data;
@@ -85,7 +99,12 @@ pub fn disk_union_measure(
                     },
                     offset: c / len,
                 };
-                piece = clip_convex(&piece, &h, RADICAL_AXIS, tol);
+                if let Some(cut) = clip_convex_if_cut(&piece, &h, RADICAL_AXIS, tol, &mut levels) {
+                    piece = cut;
+                }
+            }
+            if !piece.is_empty() {
+                piece = clip_convex(&piece, &disk, CurveId(0), tol);
             }
             if piece.is_empty() {
                 0.0
