@@ -3,10 +3,15 @@
 //! - [`SplitMix64`] and [`uniform_disk_swarm`]: `n` disk agents placed uniformly at random in the
 //!   square `[0, √n]²` (one agent per square metre on average), reproducible from a seed;
 //! - [`fit_power_law`] and [`median`]: the growth exponent `k` of `time ≈ C · n^k` fitted to
-//!   measured medians.
+//!   measured medians; [`per_agent_ratio`]: the time per agent at each size relative to that at
+//!   a reference size (the scale issue's "within 1.5× of the time per agent at 1,000");
+//! - [`large_sizes`]: whether `GVCOVER_BENCH_LARGE=1` asks for the slow sizes;
+//!   [`criterion_filter`] and [`wants_group`]: which groups a command line asks for;
+//!   [`rayon_threads`]: the size of rayon's global pool (`RAYON_NUM_THREADS`).
 //!
 //! Nothing here times anything; the timing lives in the bench targets (`benches/eval.rs`,
-//! `benches/gv_partition.rs`), and `docs/performance.md` reports what they measured.
+//! `benches/gv_partition.rs`, `benches/control.rs`), and `docs/performance.md` reports what they
+//! measured. `benches/README.md` says how to run them.
 
 use gvcover_geometry::{Coord, Region};
 use gvcover_sensing::DiskAgent;
@@ -154,6 +159,96 @@ pub fn median(samples: &[f64]) -> Option<f64> {
     } else {
         0.5 * (s[mid - 1] + s[mid])
     })
+}
+
+/// Whether the environment variable `GVCOVER_BENCH_LARGE` is `1`: the benches then add the sizes
+/// whose single run takes seconds (and so whose criterion group takes minutes).
+pub fn large_sizes() -> bool {
+    std::env::var("GVCOVER_BENCH_LARGE").is_ok_and(|v| v == "1")
+}
+
+/// The number of threads of rayon's global pool, which the per-agent parallel maps of
+/// `partition` and `control` use: the machine's cores unless `RAYON_NUM_THREADS` says otherwise.
+pub fn rayon_threads() -> usize {
+    rayon::current_num_threads()
+}
+
+/// The name filter of a criterion command line (the first argument that is neither an option nor
+/// an option's value), if any: `cargo bench --bench control -- gv_step --quick` gives `gv_step`.
+/// The benches' own timing loops use it to skip groups that were not asked for.
+///
+/// ```
+/// let args = ["--bench", "--sample-size", "10", "gv_step/1000", "--quick"];
+/// assert_eq!(gvcover_benches::criterion_filter(args), Some("gv_step/1000".to_owned()));
+/// ```
+pub fn criterion_filter<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Option<String> {
+    /// Criterion 0.8's options that take a value as the next argument.
+    const WITH_VALUE: [&str; 19] = [
+        "-c",
+        "--color",
+        "-s",
+        "--save-baseline",
+        "-b",
+        "--baseline",
+        "--baseline-lenient",
+        "--load-baseline",
+        "--sample-size",
+        "--warm-up-time",
+        "--measurement-time",
+        "--nresamples",
+        "--noise-threshold",
+        "--confidence-level",
+        "--significance-level",
+        "--profile-time",
+        "--plotting-backend",
+        "--output-format",
+        "--format",
+    ];
+    let mut args = args.into_iter();
+    while let Some(a) = args.next() {
+        let a = a.as_ref();
+        if WITH_VALUE.contains(&a) {
+            args.next();
+        } else if !a.starts_with('-') {
+            return Some(a.to_owned());
+        }
+    }
+    None
+}
+
+/// Whether a bench's timing loop for `group` should run under the criterion `filter` (the
+/// filter names the group, or a benchmark of it such as `gv_step/1000`, or is absent).
+///
+/// ```
+/// use gvcover_benches::wants_group;
+/// assert!(wants_group(None, "gv_step"));
+/// assert!(wants_group(Some("gv_step/1000"), "gv_step"));
+/// assert!(wants_group(Some("step"), "gv_step"));
+/// assert!(!wants_group(Some("ptz_step"), "gv_step"));
+/// ```
+pub fn wants_group(filter: Option<&str>, group: &str) -> bool {
+    filter.is_none_or(|f| group.contains(f) || f.starts_with(&format!("{group}/")))
+}
+
+/// For every point `(n, t)`, `(n, (t / n) / (t_ref / n_ref))`: the time per agent relative to the
+/// time per agent at `reference_n`. A local algorithm keeps the ratio near 1; the scale issue asks
+/// for at most 1.5 at 100,000 agents against 1,000.
+///
+/// `None` when no point has `n == reference_n`, or when that point's `n` or `t` is not positive
+/// and finite. When several points have `n == reference_n`, the first is the reference.
+///
+/// ```
+/// use gvcover_benches::per_agent_ratio;
+/// let r = per_agent_ratio(&[(1000.0, 2.0), (10000.0, 30.0)], 1000.0).unwrap();
+/// assert_eq!(r, vec![(1000.0, 1.0), (10000.0, 1.5)]);
+/// ```
+pub fn per_agent_ratio(points: &[(f64, f64)], reference_n: f64) -> Option<Vec<(f64, f64)>> {
+    let &(n_ref, t_ref) = points.iter().find(|(n, _)| *n == reference_n)?;
+    let per_ref = t_ref / n_ref;
+    if !(per_ref > 0.0 && per_ref.is_finite()) {
+        return None;
+    }
+    Some(points.iter().map(|&(n, t)| (n, t / n / per_ref)).collect())
 }
 
 /// `n` PTZ agents at random poses over the square `[0, √n · 1.2]²` (Section 5.2's camera limits),
@@ -311,6 +406,20 @@ mod tests {
             fit_power_law(&[(10.0, 1.0), (0.0, 2.0), (20.0, f64::NAN)]),
             None
         );
+    }
+
+    #[test]
+    fn per_agent_ratio_is_relative_to_the_reference_size() {
+        let pts = [(100.0, 0.5), (1000.0, 4.0), (100_000.0, 600.0)];
+        let r = per_agent_ratio(&pts, 1000.0).expect("reference present");
+        // Per agent: 5 ms, 4 ms and 6 ms against 4 ms.
+        assert_eq!(r.len(), 3);
+        assert!((r[0].1 - 1.25).abs() < 1e-12, "{r:?}");
+        assert!((r[1].1 - 1.0).abs() < 1e-12, "{r:?}");
+        assert!((r[2].1 - 1.5).abs() < 1e-12, "{r:?}");
+        assert_eq!(per_agent_ratio(&pts, 300.0), None);
+        assert_eq!(per_agent_ratio(&[(1000.0, 0.0), (10.0, 1.0)], 1000.0), None);
+        assert_eq!(per_agent_ratio(&[(1000.0, f64::NAN)], 1000.0), None);
     }
 
     #[test]

@@ -4,19 +4,42 @@
 //! - `control_step/planning-square`: the six agents of Section 5.2 at the paper's start (the
 //!   whole 750-step paper run is 750 of these; its wall time is in `summary.json` of a run);
 //! - `ptz_step/N`: `N` PTZ agents at random poses ([`random_ptz_swarm`], seed 42), each footprint
-//!   overlapping a few neighbours', N = 100, 300, 1,000 (and 3,000, 10,000 with
-//!   `GVCOVER_BENCH_LARGE=1`; one step of 10,000 takes seconds). After criterion, a manual timing
-//!   loop prints the fitted growth exponent.
+//!   overlapping a few neighbours';
+//! - `gv_step/N`: `N` disk agents with GV cells and the gradient law on the scale issue's workload
+//!   ([`uniform_disk_swarm`]`(N, 42, 0.5, 0.05)`: uniformly at random in `[0, √N]²`, sensing
+//!   radius 0.5 m, uncertainty 0.05 m). A step is the move, `evaluate_disk` of the new state (GV
+//!   cells, `H`, coverage) and `disk_gradient` there (the cells again and every agent's gradient);
+//! - `gv_gradient/N`: `disk_gradient` alone on the same workload: the partition and the complete
+//!   gradient of every agent, without the stepper's evaluation.
+//!
+//! N = 100, 300, 1,000, and also 3,000 and 10,000 with `GVCOVER_BENCH_LARGE=1` (one PTZ step of
+//! 10,000 agents takes tens of seconds). After criterion, a manual timing loop per group (the
+//! median of three timed steps per size) prints the fitted growth exponent and the time per agent
+//! to stderr; it runs only for the groups criterion's name filter selects, and not at all with
+//! `--list` or `GVCOVER_BENCH_FIT=0`. The per-agent parallel maps use rayon's global pool, so
+//! `RAYON_NUM_THREADS=1` measures one thread.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, Throughput};
-use gvcover_benches::{fit_power_law, median, random_ptz_swarm};
-use gvcover_control::{Gains, Stepper, StepperConfig, Swarm, law_by_name};
-use gvcover_geometry::{Density, Tolerance};
+use gvcover_benches::{
+    criterion_filter, fit_power_law, large_sizes, median, random_ptz_swarm, uniform_disk_swarm,
+    wants_group,
+};
+use gvcover_control::{Gains, Stepper, StepperConfig, Swarm, disk_gradient, law_by_name};
+use gvcover_geometry::{Coord, Density, Region, Tolerance};
+use gvcover_partition::DiskPartitionKind;
 use gvcover_runner::Scenario;
+use gvcover_sensing::DiskAgent;
+
+/// Seed of every random swarm.
+const SEED: u64 = 42;
+/// Sensing radius of the disk agents, metres (the scale issue's workload).
+const RADIUS_M: f64 = 0.5;
+/// Uncertainty radius of the disk agents, metres.
+const UNCERTAINTY_M: f64 = 0.05;
 
 fn paper_stepper() -> Stepper {
     let path =
@@ -42,16 +65,9 @@ fn paper_stepper() -> Stepper {
     .unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn random_stepper(n: usize) -> Stepper {
-    let (region, camera, agents) = random_ptz_swarm(n, 42);
+/// A gradient-law stepper over `swarm` with step 0.2 s.
+fn stepper(region: Region, swarm: Swarm, gains: Gains) -> Stepper {
     let law = law_by_name("gradient").unwrap_or_else(|| panic!("no gradient law"));
-    let gains = Gains {
-        xy: 0.25,
-        z: 0.25,
-        pan: 0.0005,
-        tilt: 0.0005,
-        zoom: 0.0005,
-    };
     let config = StepperConfig {
         dt_s: 0.2,
         gains,
@@ -59,23 +75,130 @@ fn random_stepper(n: usize) -> Stepper {
         max_halvings: 10,
     };
     let tol = Tolerance::for_extent(region.extent());
-    Stepper::new(
-        region,
-        Density::Uniform,
-        Swarm::Ptz { camera, agents },
-        law,
-        config,
-        tol,
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
+    Stepper::new(region, Density::Uniform, swarm, law, config, tol)
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn ptz_stepper(n: usize) -> Stepper {
+    let (region, camera, agents) = random_ptz_swarm(n, SEED);
+    let gains = Gains {
+        xy: 0.25,
+        z: 0.25,
+        pan: 0.0005,
+        tilt: 0.0005,
+        zoom: 0.0005,
+    };
+    stepper(region, Swarm::Ptz { camera, agents }, gains)
+}
+
+fn gv_stepper(n: usize) -> Stepper {
+    let (region, agents) = uniform_disk_swarm(n, SEED, RADIUS_M, UNCERTAINTY_M);
+    let gains = Gains {
+        xy: 0.25,
+        ..Gains::default()
+    };
+    let swarm = Swarm::Disk {
+        partition: DiskPartitionKind::Gv,
+        agents,
+    };
+    stepper(region, swarm, gains)
+}
+
+/// The workload of `gv_gradient/N`.
+struct DiskLoad {
+    region: Region,
+    tol: Tolerance,
+    agents: Vec<DiskAgent>,
+}
+
+impl DiskLoad {
+    fn new(n: usize) -> Self {
+        let (region, agents) = uniform_disk_swarm(n, SEED, RADIUS_M, UNCERTAINTY_M);
+        let tol = Tolerance::for_extent(region.extent());
+        Self {
+            region,
+            tol,
+            agents,
+        }
+    }
+
+    /// The GV partition and every agent's gradient.
+    fn gradient(&self) -> Vec<Coord<f64>> {
+        disk_gradient(
+            &self.region,
+            &Density::Uniform,
+            &self.agents,
+            DiskPartitionKind::Gv,
+            &self.tol,
+        )
+        .unwrap_or_else(|e| panic!("generated agents are valid: {e}"))
+    }
 }
 
 fn sizes() -> Vec<usize> {
     let mut n = vec![100, 300, 1000];
-    if std::env::var_os("GVCOVER_BENCH_LARGE").is_some() {
+    if large_sizes() {
         n.extend([3000, 10_000]);
     }
     n
+}
+
+/// Settings for groups whose largest case takes a large fraction of a second or more per run.
+fn configure(group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>) {
+    group
+        .sample_size(10)
+        .sampling_mode(criterion::SamplingMode::Flat)
+        .measurement_time(Duration::from_secs(5));
+}
+
+/// A criterion group of one stepper step per size.
+fn bench_steps(c: &mut Criterion, name: &str, make: fn(usize) -> Stepper) {
+    let mut group = c.benchmark_group(name);
+    configure(&mut group);
+    for n in sizes() {
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_function(n.to_string(), |b| {
+            b.iter_batched(
+                || make(n),
+                |mut s| black_box(s.step()),
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    group.finish();
+}
+
+/// Growth of one group: the median of three timed runs of `run` at each size (each on a fresh
+/// `setup(n)`, untimed), fitted as time ∝ N^k; printed to stderr.
+fn fit<T, R>(label: &str, setup: impl Fn(usize) -> T, run: impl Fn(&mut T) -> R) {
+    let points: Vec<(f64, f64)> = sizes()
+        .into_iter()
+        .map(|n| {
+            let times: Vec<f64> = (0..3)
+                .map(|_| {
+                    let mut s = setup(n);
+                    let t = Instant::now();
+                    black_box(run(&mut s));
+                    t.elapsed().as_secs_f64()
+                })
+                .collect();
+            let t = median(&times).unwrap_or(f64::NAN);
+            eprintln!(
+                "{label} n={n:>5}: median of 3 {:>10.3} ms ({:>7.1} µs per agent)",
+                t * 1e3,
+                t * 1e6 / n as f64
+            );
+            (n as f64, t)
+        })
+        .collect();
+    match fit_power_law(&points) {
+        Some(fit) => eprintln!(
+            "{label} fitted exponent: {:.3} (time ∝ N^k over N = {:?})",
+            fit.exponent,
+            sizes()
+        ),
+        None => eprintln!("{label} fitted exponent: not available (degenerate timings)"),
+    }
 }
 
 fn main() {
@@ -90,44 +213,37 @@ fn main() {
         )
     });
     group.finish();
-    let mut group = c.benchmark_group("ptz_step");
-    group
-        .sample_size(10)
-        .sampling_mode(criterion::SamplingMode::Flat)
-        .measurement_time(Duration::from_secs(5));
+    bench_steps(&mut c, "ptz_step", ptz_stepper);
+    bench_steps(&mut c, "gv_step", gv_stepper);
+    let mut group = c.benchmark_group("gv_gradient");
+    configure(&mut group);
     for n in sizes() {
+        let load = DiskLoad::new(n);
         group.throughput(Throughput::Elements(n as u64));
-        group.bench_function(n.to_string(), |b| {
-            b.iter_batched(
-                || random_stepper(n),
-                |mut s| black_box(s.step()),
-                BatchSize::LargeInput,
-            )
-        });
+        group.bench_function(n.to_string(), |b| b.iter(|| black_box(load.gradient())));
     }
     group.finish();
     c.final_summary();
-    // Growth: the median of three timed steps at each size, fitted as time ∝ N^k.
-    let points: Vec<(f64, f64)> = sizes()
-        .into_iter()
-        .map(|n| {
-            let times: Vec<f64> = (0..3)
-                .map(|_| {
-                    let mut s = random_stepper(n);
-                    let t = Instant::now();
-                    let _ = black_box(s.step());
-                    t.elapsed().as_secs_f64()
-                })
-                .collect();
-            #[allow(clippy::cast_precision_loss)]
-            let n = n as f64;
-            (n, median(&times).unwrap_or(f64::NAN))
-        })
-        .collect();
-    if let Some(fit) = fit_power_law(&points) {
-        eprintln!(
-            "ptz_step fitted exponent: {:.3} (time ∝ N^k over {:?})",
-            fit.exponent, points
-        );
+
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let listing = args.iter().any(|a| a == "--list");
+    let wanted = std::env::var("GVCOVER_BENCH_FIT").map_or(true, |v| v != "0");
+    if listing || !wanted {
+        return;
+    }
+    let filter = criterion_filter(&args);
+    let filter = filter.as_deref();
+    eprintln!(
+        "timing loops on {} rayon thread(s)",
+        gvcover_benches::rayon_threads()
+    );
+    if wants_group(filter, "ptz_step") {
+        fit("ptz_step", ptz_stepper, |s| s.step());
+    }
+    if wants_group(filter, "gv_step") {
+        fit("gv_step", gv_stepper, |s| s.step());
+    }
+    if wants_group(filter, "gv_gradient") {
+        fit("gv_gradient", DiskLoad::new, |l| l.gradient());
     }
 }
