@@ -4,31 +4,43 @@
 //! uniformly at random in `[0, √n]²` ([`uniform_disk_swarm`], seed 42): one agent per square
 //! metre, so a partition whose work is local grows linearly in `n`.
 //!
-//! - group `gv_partition`: [`gv_cells`] with [`DiskPartitionKind::Gv`];
+//! - group `gv_partition`: [`gv_cells`] with [`DiskPartitionKind::Gv`]; with
+//!   `GVCOVER_BENCH_LARGE=1` also `n = 30000` and `n = 100000` (the scale issue's "100,000 agents
+//!   in at most 3 s on one thread"; one run takes seconds, so these add a few minutes);
 //! - group `evaluate_disk`: [`evaluate_disk`] (the partition, the guaranteed footprints, `H` and
-//!   the coverage, which takes a union of all footprints). One run at `n = 10000` takes several
-//!   seconds, so ten samples would take well over a minute: that size is measured only with
-//!   `GVCOVER_BENCH_LARGE=1` in the environment.
+//!   the coverage). One run at `n = 10000` takes seconds, so ten samples would take well over a
+//!   minute: that size is measured only with `GVCOVER_BENCH_LARGE=1`, and larger ones never here
+//!   (`examples/peak_memory.rs` runs one at 100,000).
 //!
 //! After the criterion groups, a short manual timing loop fits `ln t = k ln n + c` to the median
 //! wall time per `n` (one warm-up run, then a block of 3 to 25 runs lasting at least 0.3 s) and
 //! prints `gv_partition fitted exponent: k` (and the same for `evaluate_disk`) to stderr, because
-//! criterion does not hand its estimates back to the caller. The loop also reads the thread's
-//! on-CPU time over the block (Linux), which leaves out the time spent waiting for a core on a
-//! loaded machine, and prints the exponent fitted to it as well. The loop ignores criterion's
-//! name filter; pass `--list`, or set `GVCOVER_BENCH_FIT=0`, to skip it.
+//! criterion does not hand its estimates back to the caller. It also prints, for every `n`, the
+//! time per agent relative to that at `n = 1000` (the scale issue's growth criterion: at most 1.5
+//! at 100,000). The loop reads the thread's on-CPU time over the block (Linux), which leaves out
+//! the time spent waiting for a core on a loaded machine, and prints the exponent fitted to it as
+//! well. The loop runs only for the groups criterion's name filter selects; pass `--list`, or set
+//! `GVCOVER_BENCH_FIT=0`, to skip it. The partition's per-agent parallel maps use rayon's global
+//! pool: `RAYON_NUM_THREADS=1` measures one thread.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput};
-use gvcover_benches::{fit_power_law, median, uniform_disk_swarm};
+use gvcover_benches::{
+    criterion_filter, fit_power_law, large_sizes, median, per_agent_ratio, rayon_threads,
+    uniform_disk_swarm, wants_group,
+};
 use gvcover_geometry::{Density, Region, Tolerance};
 use gvcover_partition::{DiskPartitionKind, GvCells, evaluate_disk, gv_cells};
 use gvcover_sensing::DiskAgent;
 
 /// Swarm sizes.
 const SIZES: [usize; 5] = [100, 300, 1000, 3000, 10000];
+/// Further sizes of the `gv_partition` group with `GVCOVER_BENCH_LARGE=1`.
+const LARGE_SIZES: [usize; 2] = [30_000, 100_000];
+/// The size against which the fit loop compares the time per agent.
+const REFERENCE_N: usize = 1000;
 /// Seed of the placement.
 const SEED: u64 = 42;
 /// Sensing radius `r^s`, metres.
@@ -38,16 +50,15 @@ const UNCERTAINTY_M: f64 = 0.05;
 /// Sizes at or above this are left out of the `evaluate_disk` group unless
 /// `GVCOVER_BENCH_LARGE=1`.
 const LARGE_OBJECTIVE: usize = 10000;
-
-/// Whether `GVCOVER_BENCH_LARGE=1` asks for the slow `evaluate_disk` sizes.
-fn large_objective() -> bool {
-    std::env::var("GVCOVER_BENCH_LARGE").is_ok_and(|v| v == "1")
-}
+/// The largest size of the `evaluate_disk` group, whatever the environment.
+const MAX_OBJECTIVE: usize = 10000;
 
 /// The workloads of the `evaluate_disk` group and fit.
 fn objective_loads(loads: &[Workload]) -> impl Iterator<Item = &Workload> {
-    let large = large_objective();
-    loads.iter().filter(move |w| large || w.n < LARGE_OBJECTIVE)
+    let large = large_sizes();
+    loads
+        .iter()
+        .filter(move |w| w.n <= MAX_OBJECTIVE && (large || w.n < LARGE_OBJECTIVE))
 }
 
 /// One workload: the region, its tolerances and the agents.
@@ -58,9 +69,12 @@ struct Workload {
     agents: Vec<DiskAgent>,
 }
 
+/// The workloads of every size asked for (the large ones only with `GVCOVER_BENCH_LARGE=1`).
 fn workloads() -> Vec<Workload> {
+    let large: &[usize] = if large_sizes() { &LARGE_SIZES } else { &[] };
     SIZES
         .iter()
+        .chain(large)
         .map(|&n| {
             let (region, agents) = uniform_disk_swarm(n, SEED, RADIUS_M, UNCERTAINTY_M);
             let tol = Tolerance::for_extent(region.extent());
@@ -174,7 +188,8 @@ fn time_block<T>(mut f: impl FnMut() -> T) -> Timing {
     }
 }
 
-/// Times `f` at every size, prints the medians and the fitted exponents to stderr.
+/// Times `f` at every size, prints the medians, the fitted exponents and the time per agent
+/// relative to [`REFERENCE_N`] to stderr.
 fn fit<'a>(
     label: &str,
     loads: impl IntoIterator<Item = &'a Workload>,
@@ -209,6 +224,24 @@ fn fit<'a>(
     {
         eprintln!("{label} fitted exponent (on-CPU time): {:.3}", fit.exponent);
     }
+    let reference = REFERENCE_N as f64;
+    let ratios = |points: &[(f64, f64)]| {
+        per_agent_ratio(points, reference).map(|r| {
+            r.iter()
+                .map(|(n, q)| format!("{n}: {q:.2}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+    };
+    match ratios(&wall_points) {
+        Some(text) => eprintln!("{label} time per agent ÷ that at n={REFERENCE_N} (wall): {text}"),
+        None => eprintln!("{label} time per agent ratio: no timing at n={REFERENCE_N}"),
+    }
+    if cpu_points.len() == wall_points.len()
+        && let Some(text) = ratios(&cpu_points)
+    {
+        eprintln!("{label} time per agent ÷ that at n={REFERENCE_N} (on-CPU): {text}");
+    }
 }
 
 fn main() {
@@ -217,10 +250,19 @@ fn main() {
     bench(&mut c, &loads);
     c.final_summary();
 
-    let listing = std::env::args().any(|a| a == "--list");
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let listing = args.iter().any(|a| a == "--list");
     let wanted = std::env::var("GVCOVER_BENCH_FIT").map_or(true, |v| v != "0");
-    if !listing && wanted {
+    if listing || !wanted {
+        return;
+    }
+    let filter = criterion_filter(&args);
+    let filter = filter.as_deref();
+    eprintln!("timing loops on {} rayon thread(s)", rayon_threads());
+    if wants_group(filter, "gv_partition") {
         fit("gv_partition", &loads, |w| partition(w).cells.len() as f64);
+    }
+    if wants_group(filter, "evaluate_disk") {
         fit("evaluate_disk", objective_loads(&loads), objective);
     }
 }
