@@ -17,11 +17,11 @@
 //! prints `gv_partition fitted exponent: k` (and the same for `evaluate_disk`) to stderr, because
 //! criterion does not hand its estimates back to the caller. It also prints, for every `n`, the
 //! time per agent relative to that at `n = 1000` (the scale issue's growth criterion: at most 1.5
-//! at 100,000). The loop reads the thread's on-CPU time over the block (Linux), which leaves out
-//! the time spent waiting for a core on a loaded machine, and prints the exponent fitted to it as
-//! well. The loop runs only for the groups criterion's name filter selects; pass `--list`, or set
-//! `GVCOVER_BENCH_FIT=0`, to skip it. The partition's per-agent parallel maps use rayon's global
-//! pool: `RAYON_NUM_THREADS=1` measures one thread.
+//! at 100,000). The loop reads the process's on-CPU time over the block (all threads, Linux),
+//! which leaves out the time spent waiting for a core on a loaded machine, and prints the
+//! exponent and ratios fitted to it as well. The loop runs only for the groups criterion's name
+//! filter selects; pass `--list`, or set `GVCOVER_BENCH_FIT=0`, to skip it. The partition's
+//! per-agent parallel maps use rayon's global pool: `RAYON_NUM_THREADS=1` measures one thread.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -139,14 +139,26 @@ fn bench(c: &mut Criterion, loads: &[Workload]) {
     group.finish();
 }
 
-/// Nanoseconds this thread has spent on a CPU, from `/proc/thread-self/schedstat` (Linux); `None`
-/// elsewhere. Unlike wall time it leaves out the time spent waiting for a core, which matters on
-/// a machine shared with other jobs. The kernel brings the counter up to date only at scheduler
-/// ticks and context switches, so one reading can lag by a tick (a few milliseconds): read it
-/// around a block of runs that lasts much longer than that.
+/// Nanoseconds all threads of this process have spent on a CPU, the sum of
+/// `/proc/self/task/*/schedstat` (Linux); `None` elsewhere. The work runs on rayon's pool
+/// threads, not on the thread that calls the partition (which only waits), so every thread is
+/// counted: with `RAYON_NUM_THREADS=1` this is the one-thread time, with more threads the total
+/// over them (plus the little the idle workers spin). Unlike wall time it leaves out the time
+/// spent waiting for a core, which matters on a machine shared with other jobs. The kernel
+/// brings the counters up to date only at scheduler ticks and context switches, so one reading
+/// can lag by a tick (a few milliseconds): read it around a block of runs that lasts much longer
+/// than that.
 fn on_cpu_ns() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().next()?.parse().ok()
+    let mut total = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = task.ok()?.path().join("schedstat");
+        // A thread that ended between the listing and the read has nothing left to count.
+        let Ok(text) = std::fs::read_to_string(path) else {
+            continue;
+        };
+        total += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total)
 }
 
 /// Shortest block of timed runs, seconds: long against the lag of [`on_cpu_ns`].
