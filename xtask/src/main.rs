@@ -4,16 +4,21 @@
 //!   sensitivity variants, write `docs/reproduction.md`, `docs/reproduction.json` and the figures
 //!   in `docs/figures/`; with `--check`, regenerate the tables in memory and fail if the committed
 //!   ones are stale.
+//! - `perf-plot [--criterion DIR] [--out FILE] [--table] [--no-plot]`: draw the criterion medians
+//!   of the scale benchmarks against `N` on log-log axes, with the C++ reference figures, in
+//!   `docs/figures/performance-loglog.png`; `--table` also prints a markdown table of the medians.
 
 mod figures;
 mod paper;
+mod perf;
 mod reproduce;
 
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 
-const USAGE: &str = "usage: cargo xtask reproduce [--check] [--no-figures]";
+const USAGE: &str = "usage: cargo xtask reproduce [--check] [--no-figures]
+       cargo xtask perf-plot [--criterion DIR] [--out FILE] [--table] [--no-plot]";
 
 /// The workspace root: the parent of this crate's directory.
 fn root() -> PathBuf {
@@ -37,6 +42,25 @@ fn main() -> Result<()> {
                 }
             }
             reproduce::reproduce(&root(), &options)
+        }
+        Some("perf-plot") => {
+            let mut options = perf::Options::defaults(&root());
+            let mut rest = args[1..].iter();
+            while let Some(a) = rest.next() {
+                let mut value = |name: &str| {
+                    rest.next()
+                        .map(PathBuf::from)
+                        .ok_or_else(|| anyhow::anyhow!("{name} needs a path\n{USAGE}"))
+                };
+                match a.as_str() {
+                    "--criterion" => options.criterion = value("--criterion")?,
+                    "--out" => options.out = value("--out")?,
+                    "--table" => options.table = true,
+                    "--no-plot" => options.no_plot = true,
+                    other => bail!("unknown option {other:?}\n{USAGE}"),
+                }
+            }
+            perf::perf_plot(&options)
         }
         Some("-h" | "--help") => {
             eprintln!("{USAGE}");
