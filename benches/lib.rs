@@ -7,7 +7,8 @@
 //!   a reference size (the scale issue's "within 1.5× of the time per agent at 1,000");
 //! - [`large_sizes`]: whether `GVCOVER_BENCH_LARGE=1` asks for the slow sizes;
 //!   [`criterion_filter`] and [`wants_group`]: which groups a command line asks for;
-//!   [`rayon_threads`]: the size of rayon's global pool (`RAYON_NUM_THREADS`).
+//!   [`rayon_threads`]: the size of rayon's global pool (`RAYON_NUM_THREADS`);
+//!   [`process_cpu_ns`]: the process's on-CPU time, for timings on a loaded machine.
 //!
 //! Nothing here times anything; the timing lives in the bench targets (`benches/eval.rs`,
 //! `benches/gv_partition.rs`, `benches/control.rs`), and `docs/performance.md` reports what they
@@ -171,6 +172,28 @@ pub fn large_sizes() -> bool {
 /// `partition` and `control` use: the machine's cores unless `RAYON_NUM_THREADS` says otherwise.
 pub fn rayon_threads() -> usize {
     rayon::current_num_threads()
+}
+
+/// Nanoseconds all threads of this process have spent on a CPU, the sum of
+/// `/proc/self/task/*/schedstat` (Linux); `None` elsewhere. The work runs on rayon's pool
+/// threads, not on the thread that calls the partition (which only waits), so every thread is
+/// counted: with `RAYON_NUM_THREADS=1` this is the one-thread time, with more threads the total
+/// over them (plus the little the idle workers spin). Unlike wall time it leaves out the time
+/// spent waiting for a core, which matters on a machine shared with other jobs. The kernel
+/// brings the counters up to date only at scheduler ticks and context switches, so one reading
+/// can lag by a tick (a few milliseconds): read it around a block of runs that lasts much longer
+/// than that.
+pub fn process_cpu_ns() -> Option<u64> {
+    let mut total = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = task.ok()?.path().join("schedstat");
+        // A thread that ended between the listing and the read has nothing left to count.
+        let Ok(text) = std::fs::read_to_string(path) else {
+            continue;
+        };
+        total += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total)
 }
 
 /// The name filter of a criterion command line (the first argument that is neither an option nor
@@ -420,6 +443,19 @@ mod tests {
         assert_eq!(per_agent_ratio(&pts, 300.0), None);
         assert_eq!(per_agent_ratio(&[(1000.0, 0.0), (10.0, 1.0)], 1000.0), None);
         assert_eq!(per_agent_ratio(&[(1000.0, f64::NAN)], 1000.0), None);
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn process_cpu_time_advances_while_this_thread_works() {
+        let before = process_cpu_ns().expect("Linux has /proc/self/task/*/schedstat");
+        let start = std::time::Instant::now();
+        let mut x = 0u64;
+        while start.elapsed() < std::time::Duration::from_millis(50) {
+            x = std::hint::black_box(x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1));
+        }
+        let after = process_cpu_ns().expect("still there");
+        assert!(after > before, "{before} -> {after}");
     }
 
     #[test]

@@ -14,10 +14,10 @@
 //!
 //! N = 100, 300, 1,000, and also 3,000 and 10,000 with `GVCOVER_BENCH_LARGE=1` (one PTZ step of
 //! 10,000 agents takes tens of seconds). After criterion, a manual timing loop per group (the
-//! median of three timed steps per size) prints the fitted growth exponent and the time per agent
-//! to stderr; it runs only for the groups criterion's name filter selects, and not at all with
-//! `--list` or `GVCOVER_BENCH_FIT=0`. The per-agent parallel maps use rayon's global pool, so
-//! `RAYON_NUM_THREADS=1` measures one thread.
+//! median of three timed steps per size, wall and on-CPU time) prints the fitted growth exponent
+//! and the time per agent to stderr; it runs only for the groups criterion's name filter
+//! selects, and not at all with `--list` or `GVCOVER_BENCH_FIT=0`. The per-agent parallel maps
+//! use rayon's global pool, so `RAYON_NUM_THREADS=1` measures one thread.
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -25,8 +25,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, Throughput};
 use gvcover_benches::{
-    criterion_filter, fit_power_law, large_sizes, median, random_ptz_swarm, uniform_disk_swarm,
-    wants_group,
+    criterion_filter, fit_power_law, large_sizes, median, process_cpu_ns, random_ptz_swarm,
+    uniform_disk_swarm, wants_group,
 };
 use gvcover_control::{Gains, Stepper, StepperConfig, Swarm, disk_gradient, law_by_name};
 use gvcover_geometry::{Coord, Density, Region, Tolerance};
@@ -169,35 +169,49 @@ fn bench_steps(c: &mut Criterion, name: &str, make: fn(usize) -> Stepper) {
 }
 
 /// Growth of one group: the median of three timed runs of `run` at each size (each on a fresh
-/// `setup(n)`, untimed), fitted as time ∝ N^k; printed to stderr.
+/// `setup(n)`, untimed), wall time and the process's on-CPU time (all threads, which leaves out
+/// the waiting for a core on a loaded machine), each fitted as time ∝ N^k; printed to stderr.
 fn fit<T, R>(label: &str, setup: impl Fn(usize) -> T, run: impl Fn(&mut T) -> R) {
-    let points: Vec<(f64, f64)> = sizes()
-        .into_iter()
-        .map(|n| {
-            let times: Vec<f64> = (0..3)
-                .map(|_| {
-                    let mut s = setup(n);
-                    let t = Instant::now();
-                    black_box(run(&mut s));
-                    t.elapsed().as_secs_f64()
-                })
-                .collect();
-            let t = median(&times).unwrap_or(f64::NAN);
-            eprintln!(
-                "{label} n={n:>5}: median of 3 {:>10.3} ms ({:>7.1} µs per agent)",
-                t * 1e3,
-                t * 1e6 / n as f64
-            );
-            (n as f64, t)
-        })
-        .collect();
-    match fit_power_law(&points) {
+    let mut wall_points = Vec::new();
+    let mut cpu_points = Vec::new();
+    for n in sizes() {
+        let mut wall = Vec::new();
+        let mut cpu = Vec::new();
+        for _ in 0..3 {
+            let mut s = setup(n);
+            let c = process_cpu_ns();
+            let t = Instant::now();
+            black_box(run(&mut s));
+            wall.push(t.elapsed().as_secs_f64());
+            if let (Some(a), Some(b)) = (c, process_cpu_ns()) {
+                cpu.push(b.saturating_sub(a) as f64 * 1e-9);
+            }
+        }
+        let t = median(&wall).unwrap_or(f64::NAN);
+        let c = median(&cpu);
+        let cpu_text = c.map_or(String::from("n/a"), |c| format!("{:.3} ms", c * 1e3));
+        eprintln!(
+            "{label} n={n:>5}: median of 3 {:>10.3} ms wall ({:>7.1} µs per agent), on-CPU {cpu_text}",
+            t * 1e3,
+            t * 1e6 / n as f64
+        );
+        wall_points.push((n as f64, t));
+        if let Some(c) = c {
+            cpu_points.push((n as f64, c));
+        }
+    }
+    match fit_power_law(&wall_points) {
         Some(fit) => eprintln!(
             "{label} fitted exponent: {:.3} (time ∝ N^k over N = {:?})",
             fit.exponent,
             sizes()
         ),
         None => eprintln!("{label} fitted exponent: not available (degenerate timings)"),
+    }
+    if cpu_points.len() == wall_points.len()
+        && let Some(fit) = fit_power_law(&cpu_points)
+    {
+        eprintln!("{label} fitted exponent (on-CPU time): {:.3}", fit.exponent);
     }
 }
 

@@ -28,8 +28,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput};
 use gvcover_benches::{
-    criterion_filter, fit_power_law, large_sizes, median, per_agent_ratio, rayon_threads,
-    uniform_disk_swarm, wants_group,
+    criterion_filter, fit_power_law, large_sizes, median, per_agent_ratio, process_cpu_ns,
+    rayon_threads, uniform_disk_swarm, wants_group,
 };
 use gvcover_geometry::{Density, Region, Tolerance};
 use gvcover_partition::{DiskPartitionKind, GvCells, evaluate_disk, gv_cells};
@@ -139,29 +139,7 @@ fn bench(c: &mut Criterion, loads: &[Workload]) {
     group.finish();
 }
 
-/// Nanoseconds all threads of this process have spent on a CPU, the sum of
-/// `/proc/self/task/*/schedstat` (Linux); `None` elsewhere. The work runs on rayon's pool
-/// threads, not on the thread that calls the partition (which only waits), so every thread is
-/// counted: with `RAYON_NUM_THREADS=1` this is the one-thread time, with more threads the total
-/// over them (plus the little the idle workers spin). Unlike wall time it leaves out the time
-/// spent waiting for a core, which matters on a machine shared with other jobs. The kernel
-/// brings the counters up to date only at scheduler ticks and context switches, so one reading
-/// can lag by a tick (a few milliseconds): read it around a block of runs that lasts much longer
-/// than that.
-fn on_cpu_ns() -> Option<u64> {
-    let mut total = 0u64;
-    for task in std::fs::read_dir("/proc/self/task").ok()? {
-        let path = task.ok()?.path().join("schedstat");
-        // A thread that ended between the listing and the read has nothing left to count.
-        let Ok(text) = std::fs::read_to_string(path) else {
-            continue;
-        };
-        total += text.split_whitespace().next()?.parse::<u64>().ok()?;
-    }
-    Some(total)
-}
-
-/// Shortest block of timed runs, seconds: long against the lag of [`on_cpu_ns`].
+/// Shortest block of timed runs, seconds: long against the lag of [`process_cpu_ns`].
 const MIN_BLOCK_S: f64 = 0.3;
 
 /// One size's timings.
@@ -181,7 +159,7 @@ fn time_block<T>(mut f: impl FnMut() -> T) -> Timing {
     black_box(f());
     let warm_s = start.elapsed().as_secs_f64();
     let reps = ((MIN_BLOCK_S / warm_s).ceil() as usize).clamp(3, 25);
-    let cpu_start = on_cpu_ns();
+    let cpu_start = process_cpu_ns();
     let wall: Vec<f64> = (0..reps)
         .map(|_| {
             let start = Instant::now();
@@ -189,7 +167,7 @@ fn time_block<T>(mut f: impl FnMut() -> T) -> Timing {
             start.elapsed().as_secs_f64()
         })
         .collect();
-    let cpu_s = match (cpu_start, on_cpu_ns()) {
+    let cpu_s = match (cpu_start, process_cpu_ns()) {
         (Some(a), Some(b)) => Some(b.saturating_sub(a) as f64 * 1e-9 / reps as f64),
         _ => None,
     };
