@@ -6,7 +6,8 @@
 //!   measured medians; [`per_agent_ratio`]: the time per agent at each size relative to that at
 //!   a reference size (the scale issue's "within 1.5× of the time per agent at 1,000");
 //! - [`large_sizes`]: whether `GVCOVER_BENCH_LARGE=1` asks for the slow sizes;
-//!   [`criterion_filter`] and [`wants_group`]: which groups a command line asks for;
+//!   [`benchmark_mode`], [`criterion_filter`] and [`wants_group`]: whether a command line
+//!   measures, and which groups it asks for;
 //!   [`rayon_threads`]: the size of rayon's global pool (`RAYON_NUM_THREADS`);
 //!   [`process_cpu_ns`]: the process's on-CPU time, for timings on a loaded machine.
 //!
@@ -194,6 +195,30 @@ pub fn process_cpu_ns() -> Option<u64> {
         total += text.split_whitespace().next()?.parse::<u64>().ok()?;
     }
     Some(total)
+}
+
+/// Whether a criterion command line runs the benchmarks, as criterion 0.8 decides: `--bench`
+/// (which `cargo bench` passes) without `--test`, `--list` or `--profile-time`. `cargo test
+/// --benches` passes no `--bench`, and criterion then runs each benchmark once as a test; the
+/// benches' own timing loops follow the same rule, so a test run stays quick.
+///
+/// ```
+/// use gvcover_benches::benchmark_mode;
+/// assert!(benchmark_mode(["--bench", "gv_step"]));
+/// assert!(!benchmark_mode(["gv_step"]));
+/// assert!(!benchmark_mode(["--bench", "--list"]));
+/// assert!(!benchmark_mode(["--bench", "--profile-time", "5"]));
+/// ```
+pub fn benchmark_mode<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> bool {
+    let mut bench = false;
+    for a in args {
+        match a.as_ref() {
+            "--bench" => bench = true,
+            "--test" | "--list" | "--profile-time" => return false,
+            _ => {}
+        }
+    }
+    bench
 }
 
 /// The name filter of a criterion command line (the first argument that is neither an option nor

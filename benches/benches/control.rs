@@ -15,8 +15,9 @@
 //! N = 100, 300, 1,000, and also 3,000 and 10,000 with `GVCOVER_BENCH_LARGE=1` (one PTZ step of
 //! 10,000 agents takes tens of seconds). After criterion, a manual timing loop per group (the
 //! median of three timed steps per size, wall and on-CPU time) prints the fitted growth exponent
-//! and the time per agent to stderr; it runs only for the groups criterion's name filter
-//! selects, and not at all with `--list` or `GVCOVER_BENCH_FIT=0`. The per-agent parallel maps
+//! and the time per agent to stderr. It runs only for the groups criterion's name filter
+//! selects, and not at all with `GVCOVER_BENCH_FIT=0` or outside criterion's benchmark mode
+//! (`--list`, `--test`, `--profile-time`, `cargo test --benches`). The per-agent parallel maps
 //! use rayon's global pool, so `RAYON_NUM_THREADS=1` measures one thread.
 
 use std::hint::black_box;
@@ -25,8 +26,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, Throughput};
 use gvcover_benches::{
-    criterion_filter, fit_power_law, large_sizes, median, process_cpu_ns, random_ptz_swarm,
-    uniform_disk_swarm, wants_group,
+    benchmark_mode, criterion_filter, fit_power_law, large_sizes, median, process_cpu_ns,
+    random_ptz_swarm, uniform_disk_swarm, wants_group,
 };
 use gvcover_control::{Gains, Stepper, StepperConfig, Swarm, disk_gradient, law_by_name};
 use gvcover_geometry::{Coord, Density, Region, Tolerance};
@@ -240,9 +241,8 @@ fn main() {
     c.final_summary();
 
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let listing = args.iter().any(|a| a == "--list");
     let wanted = std::env::var("GVCOVER_BENCH_FIT").map_or(true, |v| v != "0");
-    if listing || !wanted {
+    if !wanted || !benchmark_mode(&args) {
         return;
     }
     let filter = criterion_filter(&args);

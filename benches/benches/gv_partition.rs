@@ -20,16 +20,17 @@
 //! at 100,000). The loop reads the process's on-CPU time over the block (all threads, Linux),
 //! which leaves out the time spent waiting for a core on a loaded machine, and prints the
 //! exponent and ratios fitted to it as well. The loop runs only for the groups criterion's name
-//! filter selects; pass `--list`, or set `GVCOVER_BENCH_FIT=0`, to skip it. The partition's
-//! per-agent parallel maps use rayon's global pool: `RAYON_NUM_THREADS=1` measures one thread.
+//! filter selects; it is skipped with `GVCOVER_BENCH_FIT=0` and outside criterion's benchmark
+//! mode (`--list`, `--test`, `--profile-time`, `cargo test --benches`). The partition's per-agent
+//! parallel maps use rayon's global pool: `RAYON_NUM_THREADS=1` measures one thread.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput};
 use gvcover_benches::{
-    criterion_filter, fit_power_law, large_sizes, median, per_agent_ratio, process_cpu_ns,
-    rayon_threads, uniform_disk_swarm, wants_group,
+    benchmark_mode, criterion_filter, fit_power_law, large_sizes, median, per_agent_ratio,
+    process_cpu_ns, rayon_threads, uniform_disk_swarm, wants_group,
 };
 use gvcover_geometry::{Density, Region, Tolerance};
 use gvcover_partition::{DiskPartitionKind, GvCells, evaluate_disk, gv_cells};
@@ -241,9 +242,8 @@ fn main() {
     c.final_summary();
 
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let listing = args.iter().any(|a| a == "--list");
     let wanted = std::env::var("GVCOVER_BENCH_FIT").map_or(true, |v| v != "0");
-    if listing || !wanted {
+    if !wanted || !benchmark_mode(&args) {
         return;
     }
     let filter = criterion_filter(&args);
