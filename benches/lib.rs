@@ -3,10 +3,17 @@
 //! - [`SplitMix64`] and [`uniform_disk_swarm`]: `n` disk agents placed uniformly at random in the
 //!   square `[0, √n]²` (one agent per square metre on average), reproducible from a seed;
 //! - [`fit_power_law`] and [`median`]: the growth exponent `k` of `time ≈ C · n^k` fitted to
-//!   measured medians.
+//!   measured medians; [`per_agent_ratio`]: the time per agent at each size relative to that at
+//!   a reference size (the scale issue's "within 1.5× of the time per agent at 1,000");
+//! - [`large_sizes`]: whether `GVCOVER_BENCH_LARGE=1` asks for the slow sizes;
+//!   [`benchmark_mode`], [`criterion_filter`] and [`wants_group`]: whether a command line
+//!   measures, and which groups it asks for;
+//!   [`rayon_threads`]: the size of rayon's global pool (`RAYON_NUM_THREADS`);
+//!   [`process_cpu_ns`]: the process's on-CPU time, for timings on a loaded machine.
 //!
 //! Nothing here times anything; the timing lives in the bench targets (`benches/eval.rs`,
-//! `benches/gv_partition.rs`), and `docs/performance.md` reports what they measured.
+//! `benches/gv_partition.rs`, `benches/control.rs`), and `docs/performance.md` reports what they
+//! measured. `benches/README.md` says how to run them.
 
 use gvcover_geometry::{Coord, Region};
 use gvcover_sensing::DiskAgent;
@@ -154,6 +161,142 @@ pub fn median(samples: &[f64]) -> Option<f64> {
     } else {
         0.5 * (s[mid - 1] + s[mid])
     })
+}
+
+/// Whether the environment variable `GVCOVER_BENCH_LARGE` is `1`: the benches then add the sizes
+/// whose single run takes seconds (and so whose criterion group takes minutes).
+pub fn large_sizes() -> bool {
+    std::env::var("GVCOVER_BENCH_LARGE").is_ok_and(|v| v == "1")
+}
+
+/// The number of threads of rayon's global pool, which the per-agent parallel maps of
+/// `partition` and `control` use: the machine's cores unless `RAYON_NUM_THREADS` says otherwise.
+pub fn rayon_threads() -> usize {
+    rayon::current_num_threads()
+}
+
+/// Nanoseconds all threads of this process have spent on a CPU, the sum of
+/// `/proc/self/task/*/schedstat` (Linux); `None` elsewhere. The work runs on rayon's pool
+/// threads, not on the thread that calls the partition (which only waits), so every thread is
+/// counted: with `RAYON_NUM_THREADS=1` this is the one-thread time, with more threads the total
+/// over them (plus the little the idle workers spin). Unlike wall time it leaves out the time
+/// spent waiting for a core, which matters on a machine shared with other jobs. The kernel
+/// brings the counters up to date only at scheduler ticks and context switches, so one reading
+/// can lag by a tick (a few milliseconds): read it around a block of runs that lasts much longer
+/// than that.
+pub fn process_cpu_ns() -> Option<u64> {
+    let mut total = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = task.ok()?.path().join("schedstat");
+        // A thread that ended between the listing and the read has nothing left to count.
+        let Ok(text) = std::fs::read_to_string(path) else {
+            continue;
+        };
+        total += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total)
+}
+
+/// Whether a criterion command line runs the benchmarks, as criterion 0.8 decides: `--bench`
+/// (which `cargo bench` passes) without `--test`, `--list` or `--profile-time`. `cargo test
+/// --benches` passes no `--bench`, and criterion then runs each benchmark once as a test; the
+/// benches' own timing loops follow the same rule, so a test run stays quick.
+///
+/// ```
+/// use gvcover_benches::benchmark_mode;
+/// assert!(benchmark_mode(["--bench", "gv_step"]));
+/// assert!(!benchmark_mode(["gv_step"]));
+/// assert!(!benchmark_mode(["--bench", "--list"]));
+/// assert!(!benchmark_mode(["--bench", "--profile-time", "5"]));
+/// ```
+pub fn benchmark_mode<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> bool {
+    let mut bench = false;
+    for a in args {
+        match a.as_ref() {
+            "--bench" => bench = true,
+            "--test" | "--list" | "--profile-time" => return false,
+            _ => {}
+        }
+    }
+    bench
+}
+
+/// The name filter of a criterion command line (the first argument that is neither an option nor
+/// an option's value), if any: `cargo bench --bench control -- gv_step --quick` gives `gv_step`.
+/// The benches' own timing loops use it to skip groups that were not asked for.
+///
+/// ```
+/// let args = ["--bench", "--sample-size", "10", "gv_step/1000", "--quick"];
+/// assert_eq!(gvcover_benches::criterion_filter(args), Some("gv_step/1000".to_owned()));
+/// ```
+pub fn criterion_filter<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Option<String> {
+    /// Criterion 0.8's options that take a value as the next argument.
+    const WITH_VALUE: [&str; 19] = [
+        "-c",
+        "--color",
+        "-s",
+        "--save-baseline",
+        "-b",
+        "--baseline",
+        "--baseline-lenient",
+        "--load-baseline",
+        "--sample-size",
+        "--warm-up-time",
+        "--measurement-time",
+        "--nresamples",
+        "--noise-threshold",
+        "--confidence-level",
+        "--significance-level",
+        "--profile-time",
+        "--plotting-backend",
+        "--output-format",
+        "--format",
+    ];
+    let mut args = args.into_iter();
+    while let Some(a) = args.next() {
+        let a = a.as_ref();
+        if WITH_VALUE.contains(&a) {
+            args.next();
+        } else if !a.starts_with('-') {
+            return Some(a.to_owned());
+        }
+    }
+    None
+}
+
+/// Whether a bench's timing loop for `group` should run under the criterion `filter` (the
+/// filter names the group, or a benchmark of it such as `gv_step/1000`, or is absent).
+///
+/// ```
+/// use gvcover_benches::wants_group;
+/// assert!(wants_group(None, "gv_step"));
+/// assert!(wants_group(Some("gv_step/1000"), "gv_step"));
+/// assert!(wants_group(Some("step"), "gv_step"));
+/// assert!(!wants_group(Some("ptz_step"), "gv_step"));
+/// ```
+pub fn wants_group(filter: Option<&str>, group: &str) -> bool {
+    filter.is_none_or(|f| group.contains(f) || f.starts_with(&format!("{group}/")))
+}
+
+/// For every point `(n, t)`, `(n, (t / n) / (t_ref / n_ref))`: the time per agent relative to the
+/// time per agent at `reference_n`. A local algorithm keeps the ratio near 1; the scale issue asks
+/// for at most 1.5 at 100,000 agents against 1,000.
+///
+/// `None` when no point has `n == reference_n`, or when that point's `n` or `t` is not positive
+/// and finite. When several points have `n == reference_n`, the first is the reference.
+///
+/// ```
+/// use gvcover_benches::per_agent_ratio;
+/// let r = per_agent_ratio(&[(1000.0, 2.0), (10000.0, 30.0)], 1000.0).unwrap();
+/// assert_eq!(r, vec![(1000.0, 1.0), (10000.0, 1.5)]);
+/// ```
+pub fn per_agent_ratio(points: &[(f64, f64)], reference_n: f64) -> Option<Vec<(f64, f64)>> {
+    let &(n_ref, t_ref) = points.iter().find(|(n, _)| *n == reference_n)?;
+    let per_ref = t_ref / n_ref;
+    if !(per_ref > 0.0 && per_ref.is_finite()) {
+        return None;
+    }
+    Some(points.iter().map(|&(n, t)| (n, t / n / per_ref)).collect())
 }
 
 /// `n` PTZ agents at random poses over the square `[0, √n · 1.2]²` (Section 5.2's camera limits),
@@ -311,6 +454,33 @@ mod tests {
             fit_power_law(&[(10.0, 1.0), (0.0, 2.0), (20.0, f64::NAN)]),
             None
         );
+    }
+
+    #[test]
+    fn per_agent_ratio_is_relative_to_the_reference_size() {
+        let pts = [(100.0, 0.5), (1000.0, 4.0), (100_000.0, 600.0)];
+        let r = per_agent_ratio(&pts, 1000.0).expect("reference present");
+        // Per agent: 5 ms, 4 ms and 6 ms against 4 ms.
+        assert_eq!(r.len(), 3);
+        assert!((r[0].1 - 1.25).abs() < 1e-12, "{r:?}");
+        assert!((r[1].1 - 1.0).abs() < 1e-12, "{r:?}");
+        assert!((r[2].1 - 1.5).abs() < 1e-12, "{r:?}");
+        assert_eq!(per_agent_ratio(&pts, 300.0), None);
+        assert_eq!(per_agent_ratio(&[(1000.0, 0.0), (10.0, 1.0)], 1000.0), None);
+        assert_eq!(per_agent_ratio(&[(1000.0, f64::NAN)], 1000.0), None);
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn process_cpu_time_advances_while_this_thread_works() {
+        let before = process_cpu_ns().expect("Linux has /proc/self/task/*/schedstat");
+        let start = std::time::Instant::now();
+        let mut x = 0u64;
+        while start.elapsed() < std::time::Duration::from_millis(50) {
+            x = std::hint::black_box(x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1));
+        }
+        let after = process_cpu_ns().expect("still there");
+        assert!(after > before, "{before} -> {after}");
     }
 
     #[test]
