@@ -5,10 +5,10 @@
 //! is constant except where `γ` crosses another boundary: another agent's guaranteed footprint,
 //! a cell boundary, an edge of `Ω`. The integral is computed in three stages:
 //!
-//! 1. **Knots.** The caller gives a subdivision of the parameter range on which every piece turns
-//!    by at most [`Tolerance::max_turn_rad`] and lies within [`Tolerance::chord_m`] of its chord
-//!    (`ellipse_knots` for the closed curves: uniform in the ellipse parameter, which costs no
-//!    curve evaluations).
+//! 1. **Knots.** The caller gives a subdivision of the parameter range on which every piece lies
+//!    within [`Tolerance::chord_m`] of its chord and turns by at most [`Tolerance::max_turn_rad`]
+//!    or, for the closed curves, `QUADRATURE_TURN_RAD` if that is coarser (`ellipse_knots`:
+//!    uniform in the ellipse parameter, which costs no curve evaluations).
 //! 2. **Separation** (`refine_knots`). On each chord the crossings with every `Cutter` are
 //!    solved (closed forms for conics and segments); where a chord crosses two or more boundaries
 //!    a knot is inserted between consecutive crossings, so that no piece holds two weight changes
@@ -21,7 +21,7 @@
 //!    the pieces of footprint and disk boundaries, five (`GAUSS5`, degree 9) on the pieces of GV
 //!    boundaries. The `n`-point rule's error on a piece of length `L` of an integrand varying on
 //!    the scale `R` is about `c_n (L/R)^(2n+1) R f`, `c_3 ≈ 5e-7`, `c_5 ≈ 4e-13`: with the
-//!    turning bound `L/R ≤ max_turn = 0.02` on closed conics, and pieces of GV boundaries cut to at
+//!    turning bound `L/R ≤ 0.1` on closed conics (`c_3 · 0.1⁷ ≈ 5e-14`), and pieces of GV boundaries cut to at
 //!    most `extent/256` (their integrand varies on the scale of the distance to the foci), it is
 //!    far below the flattening error of the objective itself.
 //!
@@ -37,6 +37,13 @@ pub(crate) const GAUSS3: [(f64, f64); 3] = [
     (0.5, 8.0 / 18.0),
     (0.887_298_334_620_741_7, 5.0 / 18.0),
 ];
+
+/// The turn of one quadrature piece of a closed curve, radians, when the tolerance's own turning
+/// bound is finer. That bound exists for the *area* of flattened small curves; a piece of the
+/// boundary integral needs only the chord bound (its sagitta is what separates crossings,
+/// [`refine_knots`]) and a turn small enough for Gauss–Legendre: three points on a piece turning
+/// by `0.1` err by about `c_3 · 0.1⁷ ≈ 5e-14` relative (module docs).
+const QUADRATURE_TURN_RAD: f64 = 0.1;
 
 /// Most pieces of one closed curve; reached only for degenerate, needle-like ellipses.
 const MAX_CURVE_PIECES: f64 = 65_536.0;
@@ -55,7 +62,7 @@ pub(crate) fn ellipse_knots(e: &Ellipse, tol: &Tolerance) -> Vec<f64> {
     let (big, small) = (e.a.abs().max(e.b.abs()), e.a.abs().min(e.b.abs()));
     let mut n = 16.0_f64;
     if small > 0.0 && big.is_finite() {
-        let by_turn = tau * (big / small) / tol.max_turn_rad;
+        let by_turn = tau * (big / small) / tol.max_turn_rad.max(QUADRATURE_TURN_RAD);
         let by_chord = tau * big / (8.0 * tol.chord_m * small).sqrt();
         n = n.max(by_turn).max(by_chord);
     }
@@ -153,8 +160,44 @@ impl Cutter {
                 }
             }
             Cutter::Hyperbola(h) => {
-                let c = h.crossings(a, b, h.level(a), h.level(b));
-                out.extend_from_slice(c.as_slice());
+                if h.is_empty() {
+                    return;
+                }
+                // Closed form in the pair frame, approximate like the ellipse's: the line meets
+                // `b² x² − a² y² = a² b²` (both branches) where a quadratic in `s` vanishes; the
+                // roots on the region's branch (`x < 0`) are kept. No level values and no
+                // polishing: the exact switch is bisected later.
+                let (pa, pb) = (h.to_local(a), h.to_local(b));
+                let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
+                let (a2, b2) = (h.alpha * h.alpha, h.beta * h.beta);
+                let (qa, qb, qc) = (
+                    b2 * dx * dx - a2 * dy * dy,
+                    2.0 * (b2 * pa.x * dx - a2 * pa.y * dy),
+                    b2 * pa.x * pa.x - a2 * pa.y * pa.y - a2 * b2,
+                );
+                let mut keep = |s: f64| {
+                    if (0.0..=1.0).contains(&s) && pa.x + s * dx <= 0.0 {
+                        out.push(s);
+                    }
+                };
+                if h.alpha == 0.0 {
+                    // The bisector `x = 0`.
+                    if dx != 0.0 {
+                        keep(-pa.x / dx);
+                    }
+                } else if qa.abs() <= 1e-12 * (b2 * dx * dx + a2 * dy * dy) {
+                    // Along an asymptote: one crossing at most.
+                    if qb != 0.0 {
+                        keep(-qc / qb);
+                    }
+                } else {
+                    let disc = qb * qb - 4.0 * qa * qc;
+                    if disc >= 0.0 {
+                        let root = disc.sqrt();
+                        keep((-qb - root) / (2.0 * qa));
+                        keep((-qb + root) / (2.0 * qa));
+                    }
+                }
             }
             Cutter::Segment(u, v) => {
                 if !Aabb::of_segment(*u, *v, 0.0).overlaps(chord) {

@@ -24,6 +24,7 @@
 //! `[γ ∈ C_i][γ ∈ Ω][γ ∈ H_ik for the other tagged k]` evaluated exactly, so the corners are where
 //! the curves cross, not where the flattened polygons do ([`crate::arcs`]).
 
+use gvcover_geometry::region::fast_hypot;
 use gvcover_geometry::{
     ConvexRegion, Coord, CurveId, CurvedPolygon, Density, HyperbolicHalfPlane, Region, Tolerance,
 };
@@ -154,6 +155,26 @@ fn agent_terms(
     let pad = 2.0 * tol.chord_m + tol.merge_m;
     let disk_box = Aabb::of_ellipse(&disk, pad);
     let disk_in = |p: Coord<f64>| disk.level(p) <= 0.0;
+    // The weights below ask about Ω only at points of the (closed) guaranteed disk, so within its
+    // box: when a convex Ω holds the box's corners it holds them all, and the point-in-polygon
+    // test per weight evaluation is skipped.
+    let in_region = |p: Coord<f64>| region.contains(p);
+    let box_in_region = region.is_convex()
+        && [
+            disk_box.min,
+            Coord {
+                x: disk_box.max.x,
+                y: disk_box.min.y,
+            },
+            disk_box.max,
+            Coord {
+                x: disk_box.min.x,
+                y: disk_box.max.y,
+            },
+        ]
+        .into_iter()
+        .all(in_region);
+    let in_omega = |p: Coord<f64>| box_in_region || in_region(p);
 
     // The guaranteed disk's own boundary.
     {
@@ -163,7 +184,7 @@ fn agent_terms(
         let knots = refine_knots(|t| disk.point(t), &knots, &cutters, pad);
         let weight = |t: f64| {
             let p = disk.point(t);
-            f64::from(u8::from(in_cell(p, usize::MAX) && region.contains(p)))
+            f64::from(u8::from(in_cell(p, usize::MAX) && in_omega(p)))
         };
         let [gx, gy] = integrate_weighted(&knots, &GAUSS3, weight, |t| {
             let p = disk.point(t);
@@ -220,14 +241,14 @@ fn agent_terms(
         let qi = agents[i].q;
         let weight = |t: f64| {
             let p = h.point(t);
-            f64::from(u8::from(disk_in(p) && in_cell(p, i) && region.contains(p)))
+            f64::from(u8::from(disk_in(p) && in_cell(p, i) && in_omega(p)))
         };
         let v = integrate_weighted(&knots, &GAUSS5, weight, |t| {
             let p = h.point(t);
             let d = h.tangent(t);
-            let speed = d.x.hypot(d.y);
+            let speed = fast_hypot(d.x, d.y);
             let (uj, ui) = (unit(p - qj), unit(p - qi));
-            let den = (uj - ui).x.hypot((uj - ui).y);
+            let den = fast_hypot((uj - ui).x, (uj - ui).y);
             if !(den > 0.0) || !den.is_finite() {
                 return [0.0; 4];
             }
@@ -241,7 +262,7 @@ fn agent_terms(
 }
 
 fn unit(v: Coord<f64>) -> Coord<f64> {
-    let n = v.x.hypot(v.y);
+    let n = fast_hypot(v.x, v.y);
     if n > 0.0 {
         Coord {
             x: v.x / n,

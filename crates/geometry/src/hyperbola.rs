@@ -90,6 +90,15 @@ impl HyperbolicHalfPlane {
     }
 }
 
+/// `(cosh t, sinh t)` from one exponential. `sinh` near `0` is then accurate to about `1e-16`
+/// absolutely rather than relatively, which is all a point's coordinates need (they are sums with
+/// the focus and the vertex, far larger).
+fn cosh_sinh(t: f64) -> (f64, f64) {
+    let e = t.exp();
+    let inv = 1.0 / e;
+    (0.5 * (e + inv), 0.5 * (e - inv))
+}
+
 /// Most chords one arc is cut into (as for the bisection default, `2^24`).
 const MAX_CHORDS: f64 = 16_777_216.0;
 
@@ -165,14 +174,16 @@ impl ConvexRegion for HyperbolicHalfPlane {
     }
 
     fn point(&self, t: f64) -> Coord<f64> {
+        let (cosh, sinh) = cosh_sinh(t);
         self.to_world(Coord {
-            x: -self.alpha * t.cosh(),
-            y: self.beta * t.sinh(),
+            x: -self.alpha * cosh,
+            y: self.beta * sinh,
         })
     }
 
     fn tangent(&self, t: f64) -> Coord<f64> {
-        let (dx, dy) = (-self.alpha * t.sinh(), self.beta * t.cosh());
+        let (cosh, sinh) = cosh_sinh(t);
+        let (dx, dy) = (-self.alpha * sinh, self.beta * cosh);
         Coord {
             x: dx * self.ex.x - dy * self.ex.y,
             y: dx * self.ex.y + dy * self.ex.x,
