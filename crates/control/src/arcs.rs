@@ -316,6 +316,22 @@ pub(crate) fn integrate_weighted<const K: usize>(
     knots: &[f64],
     rule: &[(f64, f64)],
     weight: impl Fn(f64) -> f64,
+    integrand: impl FnMut(f64) -> [f64; K],
+) -> [f64; K] {
+    integrate_weighted_located(knots, rule, weight, |_, _| None, integrand)
+}
+
+/// [`integrate_weighted`] with a guess of where the weight switches: `locate(a, b)` may return a
+/// parameter in `(a, b)` where it believes the first switch after `a` is (for example the root of
+/// the one boundary function that changes sign between `a` and `b`, by [`illinois_root`]). The
+/// guess is used only if the weight is `w(a)` just before it and differs just after it (a few
+/// ulps either side); otherwise, or on `None`, the switch is bisected as usual. Either way the
+/// switch is located on the exact weight.
+pub(crate) fn integrate_weighted_located<const K: usize>(
+    knots: &[f64],
+    rule: &[(f64, f64)],
+    weight: impl Fn(f64) -> f64,
+    locate: impl Fn(f64, f64) -> Option<f64>,
     mut integrand: impl FnMut(f64) -> [f64; K],
 ) -> [f64; K] {
     let mut total = [0.0; K];
@@ -343,7 +359,12 @@ pub(crate) fn integrate_weighted<const K: usize>(
             if wl == wb {
                 break;
             }
-            let (lo, hi) = bisect_switch(&weight, left, tb, wl);
+            let guessed = locate(left, tb).and_then(|r| {
+                let w = 4.0 * f64::EPSILON * r.abs().max(f64::MIN_POSITIVE);
+                let (lo, hi) = (r - w, r + w);
+                (lo > left && hi < tb && weight(lo) == wl && weight(hi) != wl).then_some((lo, hi))
+            });
+            let (lo, hi) = guessed.unwrap_or_else(|| bisect_switch(&weight, left, tb, wl));
             gauss(left, lo, wl, &mut total);
             left = hi;
             wl = weight(hi);
@@ -352,6 +373,45 @@ pub(crate) fn integrate_weighted<const K: usize>(
         w_prev = wb;
     }
     total
+}
+
+/// The root in `[a, b]` of a continuous `f` with `f(a) = fa`, `f(b) = fb` on opposite sides of
+/// `0` (inside `≤ 0`, outside `> 0`), by the Illinois variant of regula falsi: superlinear on the
+/// smooth boundary functions of the gradients, a few evaluations where bisection takes fifty.
+/// Returns the middle of the final bracket (a few ulps wide, or after 64 steps).
+pub(crate) fn illinois_root(f: impl Fn(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64) -> f64 {
+    let (mut lo, mut hi, mut flo, mut fhi) = (a, b, fa, fb);
+    // `side` remembers which end moved last, to halve the other end's value when it repeats.
+    let mut side = 0;
+    for _ in 0..64 {
+        if (hi - lo).abs() <= 4.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE) {
+            break;
+        }
+        let mut t = (lo * fhi - hi * flo) / (fhi - flo);
+        if !(t > lo.min(hi) && t < lo.max(hi)) {
+            t = 0.5 * (lo + hi);
+        }
+        let ft = f(t);
+        if !ft.is_finite() {
+            break;
+        }
+        if (ft <= 0.0) == (flo <= 0.0) {
+            lo = t;
+            flo = ft;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = t;
+            fhi = ft;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// Adjacent parameters `lo < hi` in `[left, right]` with `weight(lo) = w_left ≠ weight(hi)`
@@ -409,6 +469,32 @@ mod tests {
         };
         let [v] = integrate_weighted(&[0.0, 1.0], &GAUSS3, w, |_| [1.0]);
         assert!((v - (0.25 + 0.75 + 1.0)).abs() < 1e-14, "{v}");
+    }
+
+    #[test]
+    fn illinois_finds_roots_to_a_few_ulps() {
+        let f = |t: f64| t.cos() - 0.3; // root acos(0.3), inside (≤ 0) beyond it
+        let (a, b) = (0.0, 2.0);
+        let r = illinois_root(f, a, b, f(a), f(b));
+        assert!((r - 0.3_f64.acos()).abs() < 1e-15, "{r}");
+        // Either orientation of the bracket.
+        let r = illinois_root(f, b, a, f(b), f(a));
+        assert!((r - 0.3_f64.acos()).abs() < 1e-15, "{r}");
+    }
+
+    #[test]
+    fn a_located_switch_matches_the_bisected_one_and_a_wrong_guess_is_ignored() {
+        let w = |t: f64| if t < 0.3 { 1.0 } else { 0.0 };
+        let f = |t: f64| t * t * t;
+        let [exact] = integrate_weighted(&[0.0, 1.0], &GAUSS3, w, |t| [f(t)]);
+        let [good] =
+            integrate_weighted_located(&[0.0, 1.0], &GAUSS3, w, |_, _| Some(0.3), |t| [f(t)]);
+        let [wrong] =
+            integrate_weighted_located(&[0.0, 1.0], &GAUSS3, w, |_, _| Some(0.6), |t| [f(t)]);
+        let truth = 0.3_f64.powi(4) / 4.0;
+        for v in [exact, good, wrong] {
+            assert!((v - truth).abs() < 1e-15, "{v} vs {truth}");
+        }
     }
 
     #[test]

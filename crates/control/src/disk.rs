@@ -35,8 +35,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, integrate_weighted, refine_knots, region_cutters,
-    subdivide_long,
+    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, illinois_root, integrate_weighted_located,
+    refine_knots, region_cutters, subdivide_long,
 };
 
 /// Longest quadrature piece along a GV or Voronoi boundary, as a fraction of the region's extent
@@ -186,7 +186,23 @@ fn agent_terms(
             let p = disk.point(t);
             f64::from(u8::from(in_cell(p, usize::MAX) && in_omega(p)))
         };
-        let [gx, gy] = integrate_weighted(&knots, &GAUSS3, weight, |t| {
+        // The weight switches where a hyperbola that changes side between the piece's ends
+        // crosses the circle (Ω is not in play when it holds the disk's box).
+        let locate = |a: f64, b: f64| {
+            if !box_in_region {
+                return None;
+            }
+            let (pa, pb) = (disk.point(a), disk.point(b));
+            halves
+                .iter()
+                .filter_map(|(_, h)| {
+                    let (la, lb) = (h.level(pa), h.level(pb));
+                    ((la <= 0.0) != (lb <= 0.0))
+                        .then(|| illinois_root(|t| h.level(disk.point(t)), a, b, la, lb))
+                })
+                .reduce(f64::min)
+        };
+        let [gx, gy] = integrate_weighted_located(&knots, &GAUSS3, weight, locate, |t| {
             let p = disk.point(t);
             let d = disk.tangent(t);
             let phi = density.value(p);
@@ -243,7 +259,27 @@ fn agent_terms(
             let p = h.point(t);
             f64::from(u8::from(disk_in(p) && in_cell(p, i) && in_omega(p)))
         };
-        let v = integrate_weighted(&knots, &GAUSS5, weight, |t| {
+        // Along the hyperbola the weight switches at the disk's circle or at another hyperbola.
+        let locate = |a: f64, b: f64| {
+            if !box_in_region {
+                return None;
+            }
+            let (pa, pb) = (h.point(a), h.point(b));
+            let (da, db) = (disk.level(pa), disk.level(pb));
+            let disk_root = ((da <= 0.0) != (db <= 0.0))
+                .then(|| illinois_root(|t| disk.level(h.point(t)), a, b, da, db));
+            halves
+                .iter()
+                .filter(|(k, _)| *k != i)
+                .filter_map(|(_, g)| {
+                    let (la, lb) = (g.level(pa), g.level(pb));
+                    ((la <= 0.0) != (lb <= 0.0))
+                        .then(|| illinois_root(|t| g.level(h.point(t)), a, b, la, lb))
+                })
+                .chain(disk_root)
+                .reduce(f64::min)
+        };
+        let v = integrate_weighted_located(&knots, &GAUSS5, weight, locate, |t| {
             let p = h.point(t);
             let d = h.tangent(t);
             let speed = fast_hypot(d.x, d.y);
