@@ -169,7 +169,7 @@ impl Cutter {
                 // polishing: the exact switch is bisected later.
                 let (pa, pb) = (h.to_local(a), h.to_local(b));
                 let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
-                let (a2, b2) = (h.alpha * h.alpha, h.beta * h.beta);
+                let (a2, b2) = (h.alpha().powi(2), h.beta().powi(2));
                 let (qa, qb, qc) = (
                     b2 * dx * dx - a2 * dy * dy,
                     2.0 * (b2 * pa.x * dx - a2 * pa.y * dy),
@@ -180,7 +180,7 @@ impl Cutter {
                         out.push(s);
                     }
                 };
-                if h.alpha == 0.0 {
+                if h.alpha() == 0.0 {
                     // The bisector `x = 0`.
                     if dx != 0.0 {
                         keep(-pa.x / dx);

@@ -377,6 +377,8 @@ impl Builder {
         }
         let mut arc = Vec::new();
         region.flatten_arc(t_exit, t_end, tol, &mut arc);
+        self.points.reserve(arc.len());
+        self.edges.reserve(arc.len());
         let mut t_prev = t_exit;
         let mut at = idx;
         for (p, t) in arc {
@@ -430,6 +432,17 @@ fn first_entry_point(b: &Builder) -> Coord<f64> {
 fn merge_close(poly: &mut CurvedPolygon, eps: f64) {
     let n = poly.points.len();
     if n < 2 {
+        return;
+    }
+    // Usually nothing is close: one read-only pass decides.
+    let eps2 = eps * eps;
+    let close = |p: Coord<f64>, q: Coord<f64>| {
+        let d = q - p;
+        d.x * d.x + d.y * d.y <= eps2
+    };
+    if !poly.points.windows(2).any(|w| close(w[0], w[1]))
+        && !close(poly.points[n - 1], poly.points[0])
+    {
         return;
     }
     // In place: vertex `k` is compared with its original successor, which is still in place

@@ -27,12 +27,13 @@ use crate::region::{
 pub struct HyperbolicHalfPlane {
     mid: Coord<f64>,
     ex: Coord<f64>,
-    /// Half the sum of the two uncertainty radii.
-    pub alpha: f64,
-    /// The semi-minor parameter `sqrt(c² − α²)`.
-    pub beta: f64,
-    /// Half the distance between the foci.
-    pub c: f64,
+    alpha: f64,
+    beta: f64,
+    c: f64,
+    /// `α²` and `(α/β)²`, for the level function without a division.
+    alpha2: f64,
+    slope2: f64,
+    empty: bool,
 }
 
 impl HyperbolicHalfPlane {
@@ -55,6 +56,7 @@ impl HyperbolicHalfPlane {
         } else {
             0.0
         };
+        let empty = !(c > alpha && beta > 0.0 && beta.is_finite());
         Self {
             mid: Coord {
                 x: 0.5 * (qi.x + qj.x),
@@ -64,7 +66,25 @@ impl HyperbolicHalfPlane {
             alpha,
             beta,
             c,
+            alpha2: alpha * alpha,
+            slope2: if empty { 0.0 } else { (alpha / beta).powi(2) },
+            empty,
         }
+    }
+
+    /// Half the sum of the two uncertainty radii: the branch's vertex is `α` from the centre.
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+
+    /// The semi-minor parameter `sqrt(c² − α²)`.
+    pub fn beta(&self) -> f64 {
+        self.beta
+    }
+
+    /// Half the distance between the foci.
+    pub fn c(&self) -> f64 {
+        self.c
     }
 
     /// Coordinates of `p` in the pair frame.
@@ -163,14 +183,12 @@ impl HyperbolicHalfPlane {
 impl ConvexRegion for HyperbolicHalfPlane {
     /// `x + α sqrt(1 + y²/β²)` in the pair frame: convex, and `≤ 0` exactly on `H_ij^g`.
     fn level(&self, p: Coord<f64>) -> f64 {
-        if self.is_empty() {
+        if self.empty {
             return f64::INFINITY;
         }
         let l = self.to_local(p);
-        if self.alpha == 0.0 {
-            return l.x;
-        }
-        l.x + self.alpha * crate::region::fast_hypot(l.y / self.beta, 1.0)
+        // `α sqrt(1 + y²/β²) = sqrt(α² + (α/β)² y²)`; zero for the Voronoi bisector (`α = 0`).
+        l.x + (self.alpha2 + self.slope2 * l.y * l.y).sqrt()
     }
 
     fn point(&self, t: f64) -> Coord<f64> {
@@ -271,7 +289,7 @@ impl ConvexRegion for HyperbolicHalfPlane {
     }
 
     fn is_empty(&self) -> bool {
-        !(self.c > self.alpha && self.beta > 0.0 && self.beta.is_finite())
+        self.empty
     }
 
     fn is_straight(&self) -> bool {
