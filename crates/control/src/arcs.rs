@@ -29,6 +29,7 @@
 //! [`Tolerance::chord_m`]: gvcover_geometry::Tolerance::chord_m
 
 pub(crate) use gvcover_geometry::density::GAUSS5;
+use gvcover_geometry::region::fast_hypot;
 use gvcover_geometry::{ConvexRegion, Coord, Ellipse, HyperbolicHalfPlane, Region, Tolerance};
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, three points (exact for degree 5).
@@ -243,6 +244,24 @@ pub(crate) fn refine_knots(
     let mut out = Vec::with_capacity(knots.len() + 8);
     let mut cross = Vec::new();
     let mut prev = knots.first().map(|&t| point(t));
+    // Hyperbolas: the level at each knot, shared by the two chords that meet there, and the
+    // level's Lipschitz bound. A chord with both ends inside cannot cross (the region is convex);
+    // one with both ends farther outside than the bound allows over half its length cannot
+    // either. Only the rest need the closed form.
+    let lipschitz: Vec<f64> = cutters
+        .iter()
+        .map(|c| match c {
+            Cutter::Hyperbola(h) => h.level_lipschitz(),
+            _ => 0.0,
+        })
+        .collect();
+    let mut level_prev: Vec<f64> = cutters
+        .iter()
+        .map(|c| match (c, prev) {
+            (Cutter::Hyperbola(h), Some(a)) => h.level(a),
+            _ => 0.0,
+        })
+        .collect();
     for w in knots.windows(2) {
         let (t0, t1) = (w[0], w[1]);
         out.push(t0);
@@ -254,8 +273,16 @@ pub(crate) fn refine_knots(
             continue;
         }
         let chord = Aabb::of_segment(a, b, pad);
+        let half_len = 0.5 * fast_hypot((b - a).x, (b - a).y);
         cross.clear();
-        for c in cutters {
+        for (k, c) in cutters.iter().enumerate() {
+            if let Cutter::Hyperbola(h) = c {
+                let (la, lb) = (level_prev[k], h.level(b));
+                level_prev[k] = lb;
+                if (la <= 0.0 && lb <= 0.0) || la.min(lb) > lipschitz[k] * half_len {
+                    continue;
+                }
+            }
             c.crossings(a, b, &chord, &mut cross);
         }
         if cross.len() >= 2 {
@@ -286,7 +313,7 @@ pub(crate) fn subdivide_long(
     let mut out = Vec::with_capacity(knots.len());
     for w in knots.windows(2) {
         let (a, b) = (point(w[0]), point(w[1]));
-        let len = (b - a).x.hypot((b - a).y);
+        let len = fast_hypot((b - a).x, (b - a).y);
         out.push(w[0]);
         if max_len > 0.0 && len > max_len && len.is_finite() {
             // At most a few thousand pieces; the bound keeps a huge segment cheap.
@@ -469,6 +496,28 @@ mod tests {
         };
         let [v] = integrate_weighted(&[0.0, 1.0], &GAUSS3, w, |_| [1.0]);
         assert!((v - (0.25 + 0.75 + 1.0)).abs() < 1e-14, "{v}");
+    }
+
+    #[test]
+    fn a_hyperbola_crossing_one_chord_twice_still_separates_its_crossings() {
+        // The GV boundary of q_i = (0, 0) against q_j = (2, 0), radii 0.4: vertex at x = 0.6,
+        // the region `x ≤ 1 − 0.4 sqrt(1 + y²/β²)` (β² = 0.84) on q_i's side. The vertical chord
+        // x = 0.55 from y = −1 to 1 has both ends outside and crosses the branch twice
+        // (y = ±0.472); a chord at x = −3 lies inside and one at x = 5 far outside: neither
+        // crosses.
+        let h =
+            HyperbolicHalfPlane::new(Coord { x: 0.0, y: 0.0 }, 0.4, Coord { x: 2.0, y: 0.0 }, 0.4);
+        let cutters = [Cutter::Hyperbola(h)];
+        let vertical = |x: f64| move |t: f64| Coord { x, y: t };
+        let knots = refine_knots(vertical(0.55), &[-1.0, 1.0], &cutters, 0.0);
+        assert_eq!(knots.len(), 3, "{knots:?}");
+        assert!(knots[1].abs() < 0.05, "{knots:?}");
+        for x in [-3.0, 5.0] {
+            assert_eq!(
+                refine_knots(vertical(x), &[-1.0, 1.0], &cutters, 0.0),
+                vec![-1.0, 1.0]
+            );
+        }
     }
 
     #[test]

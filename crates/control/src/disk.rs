@@ -180,7 +180,13 @@ fn agent_terms(
     {
         let knots = ellipse_knots(&disk, tol);
         let mut cutters = region_cutters(region, &disk_box);
-        cutters.extend(halves.iter().map(|(_, h)| Cutter::Hyperbola(*h)));
+        // Only the hyperbolas that can meet the disk (its chords lie in it).
+        cutters.extend(
+            halves
+                .iter()
+                .filter(|(_, h)| may_meet(h, disk.center, disk.a + pad))
+                .map(|(_, h)| Cutter::Hyperbola(*h)),
+        );
         let knots = refine_knots(|t| disk.point(t), &knots, &cutters, pad);
         let weight = |t: f64| {
             let p = disk.point(t);
@@ -203,8 +209,7 @@ fn agent_terms(
                 .reduce(f64::min)
         };
         let [gx, gy] = integrate_weighted_located(&knots, &GAUSS3, weight, locate, |t| {
-            let p = disk.point(t);
-            let d = disk.tangent(t);
+            let (p, d) = disk.point_and_tangent(t);
             let phi = density.value(p);
             [phi * d.y, -phi * d.x]
         });
@@ -247,10 +252,22 @@ fn agent_terms(
         params = subdivide_long(|t| h.point(t), &params, max_len);
         let mut cutters = region_cutters(region, &near);
         cutters.push(Cutter::Ellipse(disk, disk_box));
+        // The chords between the knots lie in the knots' box; a hyperbola that misses the box's
+        // circumscribed disk cannot cross them.
+        let knot_box = run_box(&params.iter().map(|&t| h.point(t)).collect::<Vec<_>>(), pad);
+        let centre = Coord {
+            x: 0.5 * (knot_box.min.x + knot_box.max.x),
+            y: 0.5 * (knot_box.min.y + knot_box.max.y),
+        };
+        let half_diagonal = 0.5
+            * fast_hypot(
+                knot_box.max.x - knot_box.min.x,
+                knot_box.max.y - knot_box.min.y,
+            );
         cutters.extend(
             halves
                 .iter()
-                .filter(|(k, _)| *k != i)
+                .filter(|(k, g)| *k != i && may_meet(g, centre, half_diagonal))
                 .map(|(_, g)| Cutter::Hyperbola(*g)),
         );
         let knots = refine_knots(|t| h.point(t), &params, &cutters, pad);
@@ -280,8 +297,7 @@ fn agent_terms(
                 .reduce(f64::min)
         };
         let v = integrate_weighted_located(&knots, &GAUSS5, weight, locate, |t| {
-            let p = h.point(t);
-            let d = h.tangent(t);
+            let (p, d) = h.point_and_tangent(t);
             let speed = fast_hypot(d.x, d.y);
             let (uj, ui) = (unit(p - qj), unit(p - qi));
             let den = fast_hypot((uj - ui).x, (uj - ui).y);
@@ -295,6 +311,12 @@ fn agent_terms(
         terms.pushes.push((i, Coord { x: -v[2], y: -v[3] }));
     }
     terms
+}
+
+/// Whether the boundary of `h` can meet the closed disk of radius `r` about `centre`: not when the
+/// level there exceeds its Lipschitz bound times `r` in magnitude.
+fn may_meet(h: &HyperbolicHalfPlane, centre: Coord<f64>, r: f64) -> bool {
+    !(h.level(centre).abs() > h.level_lipschitz() * r)
 }
 
 fn unit(v: Coord<f64>) -> Coord<f64> {

@@ -78,6 +78,23 @@ impl Ellipse {
         }
     }
 
+    /// The boundary point and `dγ/dt` at `t` from one `sin_cos` (the trait's
+    /// [`point`](ConvexRegion::point) and [`tangent`](ConvexRegion::tangent) each take one).
+    pub fn point_and_tangent(&self, t: f64) -> (Coord<f64>, Coord<f64>) {
+        let (s, c) = t.sin_cos();
+        let (dx, dy) = (-self.a * s, self.b * c);
+        (
+            self.to_world(Coord {
+                x: self.a * c,
+                y: self.b * s,
+            }),
+            Coord {
+                x: self.cos * dx - self.sin * dy,
+                y: self.sin * dx + self.cos * dy,
+            },
+        )
+    }
+
     /// The unit outward normal at parameter `t`.
     pub fn normal(&self, t: f64) -> Coord<f64> {
         let (s, c) = t.sin_cos();

@@ -72,6 +72,30 @@ impl HyperbolicHalfPlane {
         }
     }
 
+    /// The boundary point and `dγ/dt` at `t` from one exponential (the trait's
+    /// [`point`](ConvexRegion::point) and [`tangent`](ConvexRegion::tangent) each take one).
+    pub fn point_and_tangent(&self, t: f64) -> (Coord<f64>, Coord<f64>) {
+        let (cosh, sinh) = cosh_sinh(t);
+        let (dx, dy) = (-self.alpha * sinh, self.beta * cosh);
+        (
+            self.to_world(Coord {
+                x: -self.alpha * cosh,
+                y: self.beta * sinh,
+            }),
+            Coord {
+                x: dx * self.ex.x - dy * self.ex.y,
+                y: dx * self.ex.y + dy * self.ex.x,
+            },
+        )
+    }
+
+    /// An upper bound of the level function's gradient norm, `sqrt(1 + (α/β)²)`: its value at a
+    /// point `p` with `|level(p)| > K r` has the same sign over the disk of radius `r` about `p`,
+    /// which the boundary then misses.
+    pub fn level_lipschitz(&self) -> f64 {
+        (1.0 + self.slope2).sqrt()
+    }
+
     /// Half the sum of the two uncertainty radii: the branch's vertex is `α` from the centre.
     pub fn alpha(&self) -> f64 {
         self.alpha
