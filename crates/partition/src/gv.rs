@@ -97,7 +97,12 @@ pub fn convex_cells(
         .enumerate()
         .map(|(i, a)| {
             if finite(a) {
-                cell_of(i, agents, &radii, r_max, &tree, &frame, tol)
+                // The clipping leaves room for arcs that were cut away; a swarm's cells are kept
+                // (and, at 100,000 agents, are most of the memory), so without the slack.
+                let mut cell = cell_of(i, agents, &radii, r_max, &tree, &frame, tol);
+                cell.points.shrink_to_fit();
+                cell.edges.shrink_to_fit();
+                cell
             } else {
                 CurvedPolygon::empty()
             }
