@@ -109,21 +109,9 @@ impl CurvedPolygon {
     ///
     /// Unbounded or empty regions give the empty polygon.
     pub fn from_region<R: ConvexRegion + ?Sized>(region: &R, id: CurveId, tol: &Tolerance) -> Self {
-        let Some(period) = region.period() else {
+        let Some((arc, period)) = boundary_knots(region, tol) else {
             return Self::empty();
         };
-        if region.is_empty() {
-            return Self::empty();
-        }
-        let mut arc = vec![(region.point(0.0), 0.0)];
-        // At least four pieces, so that the turning bound sees arcs shorter than half a turn.
-        for k in 0..4 {
-            let (t0, t1) = (period * k as f64 / 4.0, period * (k + 1) as f64 / 4.0);
-            region.flatten_arc(t0, t1, tol, &mut arc);
-            if k < 3 {
-                arc.push((region.point(t1), t1));
-            }
-        }
         let n = arc.len();
         let mut poly = Self {
             points: Vec::with_capacity(n),
@@ -170,6 +158,37 @@ impl CurvedPolygon {
         }
         Some((min, max))
     }
+}
+
+/// The vertices of [`CurvedPolygon::from_region`] without its edge tags: the flattened boundary
+/// of a bounded region as a counter-clockwise ring without a closing vertex (empty for an
+/// unbounded or empty region).
+pub fn flattened_ring<R: ConvexRegion + ?Sized>(region: &R, tol: &Tolerance) -> Vec<Coord<f64>> {
+    boundary_knots(region, tol).map_or_else(Vec::new, |(arc, _)| {
+        arc.into_iter().map(|(p, _)| p).collect()
+    })
+}
+
+/// The knots (point, parameter) of a bounded region's whole flattened boundary from parameter
+/// `0`, and the period; `None` for an unbounded or empty region.
+fn boundary_knots<R: ConvexRegion + ?Sized>(
+    region: &R,
+    tol: &Tolerance,
+) -> Option<(Vec<(Coord<f64>, f64)>, f64)> {
+    let period = region.period()?;
+    if region.is_empty() {
+        return None;
+    }
+    let mut arc = vec![(region.point(0.0), 0.0)];
+    // At least four pieces, so that the turning bound sees arcs shorter than half a turn.
+    for k in 0..4 {
+        let (t0, t1) = (period * k as f64 / 4.0, period * (k + 1) as f64 / 4.0);
+        region.flatten_arc(t0, t1, tol, &mut arc);
+        if k < 3 {
+            arc.push((region.point(t1), t1));
+        }
+    }
+    Some((arc, period))
 }
 
 /// Twice-signed shoelace area of a ring given without its closing vertex, halved.

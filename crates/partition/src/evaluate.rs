@@ -3,7 +3,7 @@
 use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
     Coord, CurveId, CurvedPolygon, Density, Ellipse, LineString, MultiPolygon, Polygon, Region,
-    Tolerance, clip_convex,
+    Tolerance, clip_convex, flattened_ring,
 };
 use gvcover_sensing::{
     DiskAgent, PtzCamera, PtzPose, SensingError, Uncertainty, footprint, guaranteed_footprint,
@@ -182,12 +182,7 @@ pub fn evaluate_disk(
         .enumerate()
         .map(|(i, agent)| {
             let sensing = if agent.radius_m > 0.0 {
-                CurvedPolygon::from_region(
-                    &Ellipse::circle(agent.q, agent.radius_m),
-                    CurveId(0),
-                    tol,
-                )
-                .points
+                flattened_ring(&Ellipse::circle(agent.q, agent.radius_m), tol)
             } else {
                 Vec::new()
             };
