@@ -44,7 +44,7 @@ pub(crate) const GAUSS3: [(f64, f64); 3] = [
 /// boundary integral needs only the chord bound (its sagitta is what separates crossings,
 /// [`refine_knots`]) and a turn small enough for Gauss–Legendre: three points on a piece turning
 /// by `0.1` err by about `c_3 · 0.1⁷ ≈ 5e-14` relative (module docs).
-const QUADRATURE_TURN_RAD: f64 = 0.1;
+pub(crate) const QUADRATURE_TURN_RAD: f64 = 0.1;
 
 /// Most pieces of one closed curve; reached only for degenerate, needle-like ellipses.
 const MAX_CURVE_PIECES: f64 = 65_536.0;

@@ -35,8 +35,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, illinois_root, integrate_weighted_located,
-    refine_knots, region_cutters, subdivide_long,
+    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, illinois_root,
+    integrate_weighted_located, refine_knots, region_cutters, subdivide_long,
 };
 
 /// Longest quadrature piece along a GV or Voronoi boundary, as a fraction of the region's extent
@@ -244,8 +244,20 @@ fn agent_terms(
         }
         let (first, second) = (params[0], params[1]);
         let (last, before) = (params[params.len() - 1], params[params.len() - 2]);
-        params.insert(0, first - (second - first));
-        params.push(last + (last - before));
+        let (lo, hi) = (first - (second - first), last + (last - before));
+        // Quadrature knots over the run, widened by one piece each way: the flattening's chord
+        // bound, but turns of up to `QUADRATURE_TURN_RAD` (all Gauss-Legendre needs), so a few
+        // pieces where the cell has a vertex every 0.015 rad.
+        let quadrature = Tolerance {
+            max_turn_rad: tol.max_turn_rad.max(QUADRATURE_TURN_RAD),
+            ..*tol
+        };
+        let mut arc = Vec::new();
+        h.flatten_arc(lo, hi, &quadrature, &mut arc);
+        params = std::iter::once(lo)
+            .chain(arc.iter().map(|&(_, t)| t))
+            .chain(std::iter::once(hi))
+            .collect();
         // Nearly straight parts of a hyperbola have long flattening pieces, and straight
         // (Voronoi) boundaries none at all; the integrand varies on the scale of the distance to
         // the foci, so pieces are kept short.
