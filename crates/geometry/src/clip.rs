@@ -169,12 +169,15 @@ pub fn flattened_ring<R: ConvexRegion + ?Sized>(region: &R, tol: &Tolerance) -> 
     })
 }
 
+/// Flattening knots: points with their curve parameters.
+type Knots = Vec<(Coord<f64>, f64)>;
+
 /// The knots (point, parameter) of a bounded region's whole flattened boundary from parameter
 /// `0`, and the period; `None` for an unbounded or empty region.
 fn boundary_knots<R: ConvexRegion + ?Sized>(
     region: &R,
     tol: &Tolerance,
-) -> Option<(Vec<(Coord<f64>, f64)>, f64)> {
+) -> Option<(Knots, f64)> {
     let period = region.period()?;
     if region.is_empty() {
         return None;
