@@ -174,10 +174,7 @@ type Knots = Vec<(Coord<f64>, f64)>;
 
 /// The knots (point, parameter) of a bounded region's whole flattened boundary from parameter
 /// `0`, and the period; `None` for an unbounded or empty region.
-fn boundary_knots<R: ConvexRegion + ?Sized>(
-    region: &R,
-    tol: &Tolerance,
-) -> Option<(Knots, f64)> {
+fn boundary_knots<R: ConvexRegion + ?Sized>(region: &R, tol: &Tolerance) -> Option<(Knots, f64)> {
     let period = region.period()?;
     if region.is_empty() {
         return None;

@@ -12,7 +12,7 @@ use gvcover_sensing::{
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::{DiskPartitionKind, Tie, gv_cells, quality_partition};
+use crate::{DiskPartitionKind, GvCells, Tie, gv_cells, quality_partition};
 
 /// Why a swarm cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -173,14 +173,16 @@ pub fn evaluate_disk(
             .check()
             .map_err(|source| PartitionError::Agent { index, source })?;
     }
-    let cells = gv_cells(region, agents, kind, tol);
+    let GvCells { convex, cells } = gv_cells(region, agents, kind, tol);
     let region_measure = density.integrate_polygon(region.polygon());
     // Per agent and independent: in parallel, collected in index order; the sums below run in
-    // that order, so the result does not depend on the number of threads.
-    let per_agent: Vec<PerAgent> = agents
-        .par_iter()
+    // that order, so the result does not depend on the number of threads. Each cell moves into
+    // its report.
+    let per_agent: Vec<PerAgent> = cells
+        .into_par_iter()
+        .zip(agents.par_iter())
         .enumerate()
-        .map(|(i, agent)| {
+        .map(|(i, (cell, agent))| {
             let sensing = if agent.radius_m > 0.0 {
                 flattened_ring(&Ellipse::circle(agent.q, agent.radius_m), tol)
             } else {
@@ -190,7 +192,7 @@ pub fn evaluate_disk(
                 Some(disk) => {
                     let g = CurvedPolygon::from_region(&disk, SENSING_CURVE, tol);
                     let footprint = density.integrate_polygon(&g.to_polygon());
-                    let seen = clip_convex(&cells.convex[i], &disk, SENSING_CURVE, tol);
+                    let seen = clip_convex(&convex[i], &disk, SENSING_CURVE, tol);
                     (
                         g.points,
                         region.intersect_convex(&seen, tol),
@@ -201,7 +203,6 @@ pub fn evaluate_disk(
                 None => (Vec::new(), MultiPolygon::new(vec![]), 0.0, None),
             };
             let covered_measure = density.integrate(&covered);
-            let cell = cells.cells[i].clone();
             let report = AgentReport {
                 quality: None,
                 footprint: sensing,
@@ -234,7 +235,7 @@ pub fn evaluate_disk(
         neutral_measure: (region_measure - in_cells).max(0.0),
         ties: Vec::new(),
         agents: reports,
-        gv_cells: cells.convex,
+        gv_cells: convex,
     })
 }
 
