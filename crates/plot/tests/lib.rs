@@ -5,5 +5,6 @@ mod animation;
 mod chart;
 mod common;
 mod hyperbola;
+mod loglog;
 mod partition;
 mod view3d;
