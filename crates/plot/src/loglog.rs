@@ -136,7 +136,7 @@ pub(crate) fn tick_label(v: f64) -> String {
 }
 
 /// The size of a legend entry's swatch, pixels: the line is this long, the marker centred on it.
-const SWATCH: i32 = 28;
+const SWATCH: i32 = 32;
 
 /// A legend entry's picture: a short solid or dashed line, with the series' marker on it.
 struct Swatch {
@@ -166,10 +166,10 @@ impl<DB: DrawingBackend> Drawable<DB> for Swatch {
         };
         let line = stroke(self.colour, 2);
         if self.dashed {
-            // Three dashes, as on the chart (6 px on, 5 px off).
+            // Three dashes, about as on the chart.
             for k in 0..3 {
-                let x0 = x + 11 * k;
-                backend.draw_line((x0, y), (x0 + 6, y), &line)?;
+                let x0 = x + 12 * k;
+                backend.draw_line((x0, y), (x0 + 8, y), &line)?;
             }
         } else {
             backend.draw_line((x, y), (x + SWATCH, y), &line)?;
@@ -185,6 +185,11 @@ impl<DB: DrawingBackend> Drawable<DB> for Swatch {
         Ok(())
     }
 }
+
+/// The dashes of a dashed series: this many pixels drawn, ...
+const DASH: i32 = 9;
+/// ... then this many left out.
+const GAP: i32 = 5;
 
 /// Half the size of a cross marker, pixels.
 const CROSS: i32 = 5;
@@ -283,8 +288,9 @@ impl Figure for Chart<'_> {
             .y_labels(6)
             .x_label_formatter(&label)
             .y_label_formatter(&label)
-            .label_style(font::text(13.0))
-            .axis_desc_style(font::text(15.0))
+            // Larger than in line charts: the exponents are superscripts.
+            .label_style(font::text(15.0))
+            .axis_desc_style(font::text(16.0))
             .light_line_style(INK.mix(0.06))
             .bold_line_style(INK.mix(0.15))
             .draw()?;
@@ -294,7 +300,12 @@ impl Figure for Chart<'_> {
             let mut first = true;
             for piece in pieces {
                 let annotation = if s.dashed {
-                    chart.draw_series(DashedLineSeries::new(piece.iter().copied(), 6, 5, line))?
+                    chart.draw_series(DashedLineSeries::new(
+                        piece.iter().copied(),
+                        DASH,
+                        GAP,
+                        line,
+                    ))?
                 } else {
                     chart.draw_series(LineSeries::new(piece.iter().copied(), line))?
                 };
@@ -336,8 +347,8 @@ impl Figure for Chart<'_> {
                 width = width.max(w);
             }
             let (area_w, area_h) = chart.plotting_area().dim_in_pixel();
-            let w = (f64::from(width) + 36.0 + 30.0) / f64::from(area_w.max(1));
-            let h = (names.len() as f64 * LEGEND_TEXT * 1.25 + 30.0) / f64::from(area_h.max(1));
+            let w = (f64::from(width) + f64::from(SWATCH + 8) + 25.0) / f64::from(area_w.max(1));
+            let h = (names.len() as f64 * LEGEND_TEXT * 1.25 + 25.0) / f64::from(area_h.max(1));
             let all: Pieces = drawn.iter().flat_map(|(_, p)| p.iter().cloned()).collect();
             let position = emptiest_corner(&samples(&all, (x0, x1), (y0, y1)), w, h);
             chart
