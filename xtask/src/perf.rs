@@ -10,20 +10,17 @@
 //! A group or size without results is reported on stderr and left out; no results at all is an
 //! error naming the directory and the command that makes them.
 //!
-//! The chart is [`gvcover_plot::line_chart`] (its embedded font, its atomic write) of the
-//! base-10 logarithms of `n` and of the time in milliseconds: that chart has linear axes only,
-//! so the axes are labelled as logarithms. Measured groups are solid lines with square markers;
-//! the C++ references are dashed lines with cross markers, in the colour of the group they
-//! compare with (series `k` of a line chart takes palette colour `k`, so the series list is
-//! padded with empty series to place each one).
+//! The chart is [`gvcover_plot::log_log_chart`] (its embedded font, its atomic write): the swarm
+//! size `N` against the median time in milliseconds, both on logarithmic axes. Measured groups
+//! are solid lines with circle markers, each in its own palette colour; each C++ reference is a
+//! dashed line with cross markers in the colour of the group it compares with.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
 use anyhow::{Context, Result, bail};
-use gvcover_plot::palette::AGENT_COLOURS;
-use gvcover_plot::{Series, Style, line_chart};
+use gvcover_plot::{LogSeries, Style, log_log_chart};
 use serde::Deserialize;
 
 /// The criterion groups read, in plot (and colour) order, with their legend names.
@@ -37,7 +34,7 @@ pub(crate) const GROUPS: [(&str, &str); 5] = [
 
 /// One reference curve from the scale issue (a C++ implementation on the same workload).
 pub(crate) struct Reference {
-    /// Legend name.
+    /// What was measured; the legend reads "`name` (C++ reference, issue)".
     pub(crate) name: &'static str,
     /// Palette colour: that of the group of [`GROUPS`] it compares with, or a free one.
     pub(crate) colour: usize,
@@ -48,18 +45,18 @@ pub(crate) struct Reference {
 /// The C++ figures quoted in the scale issue.
 pub(crate) const REFERENCES: [Reference; 3] = [
     Reference {
-        name: "C++ GV partition, all pairs",
+        name: "GV partition, all pairs",
         // Palette colour 5 (reddish purple): no measured group is all-pairs.
         colour: 5,
         points: &[(100.0, 0.298), (1000.0, 28.6)],
     },
     Reference {
-        name: "C++ per-agent cell, neighbour rule",
+        name: "per-agent cell, neighbour rule",
         colour: 0, // gv_partition
         points: &[(100.0, 0.0145), (1000.0, 0.150), (3000.0, 0.493)],
     },
     Reference {
-        name: "C++ full control step",
+        name: "full control step",
         colour: 1, // gv_step
         points: &[(100.0, 0.029), (1000.0, 0.323), (3000.0, 1.0)],
     },
@@ -271,120 +268,37 @@ fn thousands(n: usize) -> String {
     out
 }
 
-/// A point that breaks a line of a [`line_chart`].
-const BREAK: (f64, f64) = (f64::NAN, f64::NAN);
-
-/// Dashes along the polyline `pts` (in data units), `dash` long with `gap` between them, lengths
-/// measured after dividing `x` by `scale.0` and `y` by `scale.1`; the dashes are separated by
-/// [`BREAK`] points.
-fn dashed(pts: &[(f64, f64)], scale: (f64, f64), dash: f64, gap: f64) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    for w in pts.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let len = ((b.0 - a.0) / scale.0).hypot((b.1 - a.1) / scale.1);
-        if !(len > 0.0 && len.is_finite()) {
-            continue;
-        }
-        let at = |s: f64| {
-            let u = (s / len).min(1.0);
-            (a.0 + u * (b.0 - a.0), a.1 + u * (b.1 - a.1))
-        };
-        let mut s = 0.0;
-        while s < len {
-            out.push(at(s));
-            out.push(at(s + dash));
-            out.push(BREAK);
-            s += dash + gap;
-        }
-    }
-    out
-}
-
-/// Marker outlines around each point, `half` (in the units of `scale`, as in [`dashed`]) from the
-/// centre: a cross (×) or a square.
-fn markers(pts: &[(f64, f64)], scale: (f64, f64), half: f64, cross: bool) -> Vec<(f64, f64)> {
-    let (hx, hy) = (half * scale.0, half * scale.1);
-    let mut out = Vec::new();
-    for &(x, y) in pts {
-        if cross {
-            out.extend([(x - hx, y - hy), (x + hx, y + hy), BREAK]);
-            out.extend([(x - hx, y + hy), (x + hx, y - hy), BREAK]);
-        } else {
-            out.extend([
-                (x - hx, y - hy),
-                (x + hx, y - hy),
-                (x + hx, y + hy),
-                (x - hx, y + hy),
-                (x - hx, y - hy),
-                BREAK,
-            ]);
-        }
-    }
-    out
-}
-
-/// `(log10 n, log10 milliseconds)`.
-fn log_point(n: f64, seconds: f64) -> (f64, f64) {
-    (n.log10(), (seconds * 1e3).log10())
-}
-
-/// The series of the chart: the measured groups first (series `k` in palette colour `k`), then
-/// the references, each at position `palette length + colour`, with empty series between.
-pub(crate) fn chart_series(results: &[(&str, GroupResults)]) -> Vec<Series> {
-    let measured: Vec<(String, Vec<(f64, f64)>)> = GROUPS
-        .iter()
-        .map(|(group, name)| {
-            let pts = results
-                .iter()
-                .find(|(g, _)| g == group)
-                .map(|(_, r)| {
-                    r.medians
-                        .iter()
-                        .map(|m| log_point(m.n as f64, m.median_ns * 1e-9))
-                        .collect()
-                })
-                .unwrap_or_default();
-            ((*name).to_owned(), pts)
-        })
-        .collect();
-    let references: Vec<Vec<(f64, f64)>> = REFERENCES
-        .iter()
-        .map(|r| r.points.iter().map(|&(n, t)| log_point(n, t)).collect())
-        .collect();
-    // Marker and dash sizes relative to the spans of the data, so they look alike on both axes.
-    let all = measured
-        .iter()
-        .flat_map(|(_, p)| p.iter())
-        .chain(references.iter().flatten());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for &(x, y) in all {
-        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-    }
-    let span = |lo: f64, hi: f64| if hi > lo { hi - lo } else { 1.0 };
-    let scale = (span(x0, x1), span(y0, y1));
-
-    let mut series: Vec<Series> = measured
-        .into_iter()
-        .map(|(name, pts)| {
-            let mut points = pts.clone();
-            points.push(BREAK);
-            points.extend(markers(&pts, scale, 0.006, false));
-            Series { name, points }
-        })
-        .collect();
-    for (r, pts) in REFERENCES.iter().zip(references) {
-        let at = AGENT_COLOURS.len() + r.colour;
-        if series.len() <= at {
-            series.resize_with(at + 1, Series::default);
-        }
-        let mut points = dashed(&pts, scale, 0.018, 0.012);
-        points.extend(markers(&pts, scale, 0.009, true));
-        series[at] = Series {
-            name: format!("{} (issue)", r.name),
+/// The series of the chart, `(N, milliseconds)`: the measured groups first, in the order and
+/// colours of [`GROUPS`] (solid, circles), then the references of [`REFERENCES`] (dashed,
+/// crosses). A group without results has no points, hence no line and no legend entry.
+pub(crate) fn chart_series(results: &[(&str, GroupResults)]) -> Vec<LogSeries> {
+    let measured = GROUPS.iter().enumerate().map(|(k, (group, name))| {
+        let points = results
+            .iter()
+            .find(|(g, _)| g == group)
+            .map(|(_, r)| {
+                r.medians
+                    .iter()
+                    .map(|m| (m.n as f64, m.median_ns * 1e-6))
+                    .collect()
+            })
+            .unwrap_or_default();
+        LogSeries {
+            name: (*name).to_owned(),
             points,
-        };
-    }
-    series
+            colour: k,
+            dashed: false,
+            markers: true,
+        }
+    });
+    let references = REFERENCES.iter().map(|r| LogSeries {
+        name: format!("{} (C++ reference, issue)", r.name),
+        points: r.points.iter().map(|&(n, s)| (n, s * 1e3)).collect(),
+        colour: r.colour,
+        dashed: true,
+        markers: true,
+    });
+    measured.chain(references).collect()
 }
 
 /// Runs the command.
@@ -416,11 +330,11 @@ pub(crate) fn perf_plot(options: &Options) -> Result<()> {
         if let Some(dir) = options.out.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         }
-        line_chart(
+        log_log_chart(
             &options.out,
-            "Median time against swarm size (log-log)",
-            "log₁₀ N (agents)",
-            "log₁₀ median time (ms)",
+            "Median time against swarm size",
+            "agents N",
+            "median time (ms)",
             &chart_series(&results),
             &Style {
                 width: 1000,
@@ -555,28 +469,49 @@ mod tests {
     #[test]
     fn references_take_the_colour_of_the_group_they_compare_with() {
         let series = chart_series(&[]);
-        let k = AGENT_COLOURS.len();
+        assert_eq!(series.len(), GROUPS.len() + REFERENCES.len());
+        let k = GROUPS.len();
         assert_eq!(series[0].name, "GV partition");
-        assert_eq!(series[k].name, "C++ per-agent cell, neighbour rule (issue)");
-        assert_eq!(series[k + 1].name, "C++ full control step (issue)");
-        assert_eq!(series[k + 5].name, "C++ GV partition, all pairs (issue)");
-        // Placeholders draw nothing and have no legend entry.
-        assert!(series[k + 2].name.is_empty() && series[k + 2].points.is_empty());
-        // Measured groups without results draw nothing either.
-        assert!(series[0].points.iter().all(|p| p.0.is_nan()));
+        assert!(series[..k].iter().all(|s| !s.dashed && s.markers));
+        assert!(series[k..].iter().all(|s| s.dashed && s.markers));
+        let colour_of = |name: &str| {
+            series
+                .iter()
+                .find(|s| s.name == name)
+                .map(|s| s.colour)
+                .unwrap()
+        };
+        assert_eq!(
+            colour_of("per-agent cell, neighbour rule (C++ reference, issue)"),
+            colour_of("GV partition")
+        );
+        assert_eq!(
+            colour_of("full control step (C++ reference, issue)"),
+            colour_of("GV control step (disk, gradient)")
+        );
+        // The all-pairs reference compares with no measured group: a colour of its own.
+        let all_pairs = colour_of("GV partition, all pairs (C++ reference, issue)");
+        assert!(series[..k].iter().all(|s| s.colour != all_pairs));
+        // Measured groups without results draw nothing.
+        assert!(series[..k].iter().all(|s| s.points.is_empty()));
     }
 
     #[test]
-    fn dashes_cover_the_segment_with_breaks_between() {
-        let d = dashed(&[(0.0, 0.0), (1.0, 0.0)], (1.0, 1.0), 0.2, 0.1);
-        // Dashes start at 0, 0.3, 0.6 and 0.9 (the last one cut at the end).
-        let starts: Vec<f64> = d.chunks(3).map(|c| c[0].0).collect();
-        assert_eq!(starts.len(), 4);
-        for (s, want) in starts.iter().zip([0.0, 0.3, 0.6, 0.9]) {
-            assert!((s - want).abs() < 1e-12, "{starts:?}");
-        }
-        assert_eq!(d[d.len() - 2], (1.0, 0.0));
-        assert!(d.chunks(3).all(|c| c[2].0.is_nan()));
+    fn points_are_agents_and_milliseconds() {
+        let dir = scratch("units");
+        write_estimate(&dir, "gv_step", 1000, 1.56e8);
+        let results = vec![("gv_step", read_group(&dir, "gv_step").unwrap())];
+        let series = chart_series(&results);
+        let step = series
+            .iter()
+            .find(|s| s.name.starts_with("GV control step"))
+            .unwrap();
+        assert_eq!(step.points, vec![(1000.0, 156.0)]);
+        let reference = series
+            .iter()
+            .find(|s| s.name.starts_with("full control step"))
+            .unwrap();
+        assert_eq!(reference.points[1], (1000.0, 323.0));
     }
 
     #[test]
