@@ -1,6 +1,5 @@
 //! The objective `H` and the reported coverage figures.
 
-use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
     Coord, CurveId, CurvedPolygon, Density, Ellipse, LineString, MultiPolygon, Polygon, Region,
     Tolerance, clip_convex,
@@ -88,16 +87,31 @@ pub fn evaluate_ptz(
     agents: &[PtzAgent],
     tol: &Tolerance,
 ) -> Result<Evaluation, PartitionError> {
+    // Per agent and independent: in parallel, collected in index order; the first error in index
+    // order is the one reported, whatever the number of threads.
+    let per_agent: Vec<Result<PtzFootprints, PartitionError>> = agents
+        .par_iter()
+        .enumerate()
+        .map(|(index, agent)| {
+            let wrap = |source| PartitionError::Agent { index, source };
+            let fp = footprint(&agent.pose, camera.footprint).map_err(wrap)?;
+            let g =
+                guaranteed_footprint(camera, &agent.pose, &agent.uncertainty, tol).map_err(wrap)?;
+            Ok((
+                CurvedPolygon::from_region(&fp, CurveId(0), tol).points,
+                g.polygon,
+                quality(&camera.limits, &agent.pose, &agent.uncertainty),
+            ))
+        })
+        .collect();
     let mut nominal = Vec::with_capacity(agents.len());
     let mut guaranteed = Vec::with_capacity(agents.len());
     let mut qualities = Vec::with_capacity(agents.len());
-    for (index, agent) in agents.iter().enumerate() {
-        let wrap = |source| PartitionError::Agent { index, source };
-        let fp = footprint(&agent.pose, camera.footprint).map_err(wrap)?;
-        let g = guaranteed_footprint(camera, &agent.pose, &agent.uncertainty, tol).map_err(wrap)?;
-        nominal.push(CurvedPolygon::from_region(&fp, CurveId(0), tol).points);
-        guaranteed.push(g.polygon);
-        qualities.push(quality(&camera.limits, &agent.pose, &agent.uncertainty));
+    for r in per_agent {
+        let (fp, g, f) = r?;
+        nominal.push(fp);
+        guaranteed.push(g);
+        qualities.push(f);
     }
     let polygons: Vec<Polygon<f64>> = guaranteed
         .iter()
@@ -132,22 +146,13 @@ pub fn evaluate_ptz(
         h += tie.quality * tie.measure;
         covered += tie.measure;
     }
-    // Clipped to a frame around Ω (exactly) before the union: a footprint far away or much larger
-    // than Ω would widen the boolean operation's snapping grid and blur the neutral zone.
-    let near: Vec<Polygon<f64>> = guaranteed
-        .iter()
-        .map(|g| region.frame_clip(g, tol))
-        .filter(|c| !c.is_empty())
-        .map(|c| c.to_polygon())
-        .collect();
-    let uncovered = difference(region.multi_polygon(), &union_all(near.iter()));
     Ok(Evaluation {
         region_area: region.area(),
         region_measure,
         h,
         coverage: ratio(covered, region_measure),
         quality_ratio: ratio(h, region_measure),
-        neutral_measure: density.integrate(&uncovered),
+        neutral_measure: partition.neutral_measure,
         ties: partition.ties,
         agents: reports,
     })
@@ -236,6 +241,9 @@ pub fn evaluate_disk(
         agents: reports,
     })
 }
+
+/// One PTZ agent's nominal footprint ring, guaranteed footprint and quality.
+type PtzFootprints = (Vec<Coord<f64>>, CurvedPolygon, f64);
 
 /// One disk agent's share of an evaluation: its report, `∫ φ` over its guaranteed disk, and the
 /// disk (centre, radius) if it is not empty.

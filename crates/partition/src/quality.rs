@@ -6,11 +6,22 @@
 //! exceeds the tolerance), and points covered by two or more agents of the best class present form
 //! the tie regions `W_c^l` (Eqs. 23-24), one per connected group of overlapping tied agents. Every
 //! point of `Ω` is then in exactly one of: some `W_i`, some tie region, the neutral zone.
+//!
+//! **Cost.** All work is local: a footprint meets only the few footprints that overlap it, and
+//! those are found by exact convex intersection, not by bounding boxes alone. Boolean operations
+//! (geo's i_overlay) remain only where the result is not convex: `W_i` of an agent with a better
+//! or tied overlapping neighbour, the tie regions, and `C_i ∩ Ω` for a non-convex `Ω`. The
+//! neutral zone is never built: its measure is `∫_Ω φ` minus the covered measure, which is summed
+//! per agent over `(C_i ∩ Ω) \ ∪_{j < i} C_j` by inclusion–exclusion of exact convex
+//! intersections (no boolean union of all footprints, which grew faster than linearly with the
+//! swarm and dominated its cost).
 
-use gvcover_geometry::boolean::{difference, intersection, union_all};
+use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
     CurvedPolygon, Density, LineString, MultiPolygon, Polygon, Region, Tolerance,
+    convex_intersection, union_measure_convex,
 };
+use rayon::prelude::*;
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
 
@@ -36,10 +47,29 @@ pub struct QualityPartition {
     pub ties: Vec<Tie>,
     /// The quality class of each agent: `0` is the best; agents of one class have equal quality.
     pub class: Vec<usize>,
+    /// `∫ φ` over the neutral zone `Ω \ ∪ C_i^gs`, computed independently of the cells and ties
+    /// (module docs), so that `Σ cells + Σ ties + neutral = ∫_Ω φ` is a check, not an identity.
+    pub neutral_measure: f64,
 }
+
+/// Most inclusion–exclusion terms for the covered measure of one agent before the boolean union
+/// takes over (reached only where very many footprints overlap one another).
+const MAX_UNION_TERMS: usize = 4096;
 
 /// The quality partition for guaranteed footprints `footprints` (convex polygons, possibly empty)
 /// with qualities `qualities`.
+///
+/// Local work per agent, in parallel and collected in index order (the result does not depend on
+/// the number of threads):
+///
+/// - `C_i ∩ Ω` by exact convex clipping ([`Region::intersect_convex`]; a boolean operation only
+///   for non-convex `Ω`);
+/// - the overlapping pairs by exact convex intersection ([`convex_intersection`]) of the
+///   candidates whose bounding boxes meet; the lens `C_i ∩ C_j` is kept;
+/// - `W_i = (C_i ∩ Ω) \ ∪ C_j` over the overlapping `j` of a class at least as good: no boolean
+///   operation when there is none, one difference otherwise;
+/// - the neutral measure from the covered one, `Σ_i ∫ (C_i ∩ Ω) \ ∪_{j < i} C_j`, each term by
+///   inclusion–exclusion of exact convex intersections of the lenses, measured within `Ω`.
 pub fn quality_partition(
     region: &Region,
     density: &Density,
@@ -49,11 +79,20 @@ pub fn quality_partition(
 ) -> QualityPartition {
     // Clipped to a frame around Ω first (exactly; every result lies in Ω): a footprint much larger
     // than Ω would otherwise coarsen the boolean operations' snapping grid.
-    let clipped: Vec<Polygon<f64>> = footprints
-        .iter()
+    let convex: Vec<CurvedPolygon> = footprints
+        .par_iter()
         .map(|p| {
-            let convex = CurvedPolygon::from_convex_ring(&p.exterior().0);
-            let c = region.frame_clip(&convex, tol);
+            let c = region.frame_clip(&CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
+            if c.is_empty() {
+                CurvedPolygon::empty()
+            } else {
+                c
+            }
+        })
+        .collect();
+    let polygons: Vec<Polygon<f64>> = convex
+        .iter()
+        .map(|c| {
             if c.is_empty() {
                 Polygon::new(LineString::new(vec![]), vec![])
             } else {
@@ -61,71 +100,82 @@ pub fn quality_partition(
             }
         })
         .collect();
-    let footprints = &clipped[..];
-    let n = footprints.len();
+    let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
-    let boxes: Vec<Option<AABB<[f64; 2]>>> = footprints.iter().map(bounding_box).collect();
-    let tree = RTree::bulk_load(
-        boxes
-            .iter()
-            .enumerate()
-            .filter_map(|(i, b)| b.map(|b| GeomWithData::new(Rectangle::from_aabb(b), i)))
-            .collect(),
-    );
-    let overlapping = |i: usize| -> Vec<usize> {
-        let Some(b) = boxes[i] else { return vec![] };
-        let mut v: Vec<usize> = tree
-            .locate_in_envelope_intersecting(b)
-            .map(|e| e.data)
-            .filter(|&j| j != i)
-            .collect();
-        v.sort_unstable();
-        v
-    };
-    let neighbours: Vec<Vec<usize>> = (0..n).map(overlapping).collect();
-    let in_region: Vec<MultiPolygon<f64>> = footprints
-        .iter()
-        .zip(&boxes)
-        .map(|(p, b)| {
-            if b.is_some() {
-                region.intersect(p)
-            } else {
-                MultiPolygon::new(vec![])
-            }
-        })
+    let overlaps = overlapping_pairs(&convex, tol);
+    let in_region: Vec<MultiPolygon<f64>> = convex
+        .par_iter()
+        .map(|c| region.intersect_convex(c, tol))
         .collect();
 
-    let cells = (0..n)
+    let cells: Vec<MultiPolygon<f64>> = (0..n)
+        .into_par_iter()
         .map(|i| {
             if in_region[i].0.is_empty() {
                 return MultiPolygon::new(vec![]);
             }
-            let blockers = neighbours[i]
+            let blockers: Vec<&Polygon<f64>> = overlaps[i]
                 .iter()
-                .filter(|&&j| class[j] <= class[i])
-                .map(|&j| &footprints[j]);
-            difference(&in_region[i], &union_all(blockers))
+                .filter(|o| class[o.other] <= class[i])
+                .map(|o| &polygons[o.other])
+                .collect();
+            match blockers.as_slice() {
+                [] => in_region[i].clone(),
+                [one] => difference(&in_region[i], &MultiPolygon::new(vec![(*one).clone()])),
+                _ => difference(&in_region[i], &union_all(blockers)),
+            }
         })
         .collect();
 
-    let ties = tie_groups(&class, &neighbours, footprints)
-        .into_iter()
-        .filter_map(|group| {
+    let measure_in_region = |p: &CurvedPolygon| density.integrate(&region.intersect_convex(p, tol));
+    let covered: Vec<f64> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            if in_region[i].0.is_empty() {
+                return 0.0;
+            }
+            let earlier: Vec<&CurvedPolygon> = overlaps[i]
+                .iter()
+                .filter(|o| o.other < i)
+                .map(|o| &o.lens)
+                .collect();
+            let own = density.integrate(&in_region[i]);
+            if earlier.is_empty() {
+                return own;
+            }
+            let taken = union_measure_convex(&earlier, &measure_in_region, MAX_UNION_TERMS, tol)
+                .unwrap_or_else(|| {
+                    let lenses: Vec<Polygon<f64>> =
+                        earlier.iter().map(|l| l.to_polygon()).collect();
+                    let union = union_all(lenses.iter());
+                    density.integrate(&gvcover_geometry::boolean::intersection(
+                        region.multi_polygon(),
+                        &union,
+                    ))
+                });
+            (own - taken).max(0.0)
+        })
+        .collect();
+    let region_measure = density.integrate_polygon(region.polygon());
+    let neutral_measure = (region_measure - covered.iter().sum::<f64>()).max(0.0);
+
+    let groups = tie_groups(&class, &overlaps);
+    let ties = groups
+        .into_par_iter()
+        .map(|group| {
             let mut pairs = Vec::new();
-            for (k, &i) in group.iter().enumerate() {
-                for &j in &group[k + 1..] {
-                    let both = intersection(
-                        &in_region[i],
-                        &MultiPolygon::new(vec![footprints[j].clone()]),
-                    );
-                    pairs.extend(both.0);
+            for &i in &group {
+                for o in &overlaps[i] {
+                    if o.other > i && group.binary_search(&o.other).is_ok() {
+                        pairs.extend(region.intersect_convex(&o.lens, tol).0);
+                    }
                 }
             }
             let c = class[group[0]];
             let higher: Vec<usize> = {
                 let mut h: Vec<usize> = group
                     .iter()
-                    .flat_map(|&i| neighbours[i].iter().copied())
+                    .flat_map(|&i| overlaps[i].iter().map(|o| o.other))
                     .filter(|&j| class[j] < c)
                     .collect();
                 h.sort_unstable();
@@ -133,8 +183,11 @@ pub fn quality_partition(
                 h
             };
             let covered = union_all(pairs.iter());
-            let tie_region =
-                difference(&covered, &union_all(higher.iter().map(|&j| &footprints[j])));
+            let tie_region = if higher.is_empty() {
+                covered
+            } else {
+                difference(&covered, &union_all(higher.iter().map(|&j| &polygons[j])))
+            };
             if tie_region.0.is_empty() {
                 return None;
             }
@@ -147,9 +200,73 @@ pub fn quality_partition(
                 region: tie_region,
             })
         })
+        .collect::<Vec<Option<Tie>>>()
+        .into_iter()
+        .flatten()
         .collect();
 
-    QualityPartition { cells, ties, class }
+    QualityPartition {
+        cells,
+        ties,
+        class,
+        neutral_measure,
+    }
+}
+
+/// Another agent whose guaranteed footprint overlaps this one's (with positive area).
+#[derive(Debug, Clone)]
+struct Overlap {
+    /// Its index.
+    other: usize,
+    /// The lens `C_i ∩ C_j` (the same set for both agents of the pair).
+    lens: CurvedPolygon,
+}
+
+/// For every agent, the agents whose footprints overlap its own, increasing, with the lens:
+/// candidates from an R-tree of bounding boxes, confirmed by exact convex intersection (each pair
+/// once).
+fn overlapping_pairs(convex: &[CurvedPolygon], tol: &Tolerance) -> Vec<Vec<Overlap>> {
+    let n = convex.len();
+    let boxes: Vec<Option<AABB<[f64; 2]>>> = convex.iter().map(bounding_box).collect();
+    let tree = RTree::bulk_load(
+        boxes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, b)| b.map(|b| GeomWithData::new(Rectangle::from_aabb(b), i)))
+            .collect(),
+    );
+    let later: Vec<Vec<Overlap>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let Some(b) = boxes[i] else { return vec![] };
+            let mut js: Vec<usize> = tree
+                .locate_in_envelope_intersecting(b)
+                .map(|e| e.data)
+                .filter(|&j| j > i)
+                .collect();
+            js.sort_unstable();
+            js.into_iter()
+                .filter_map(|j| {
+                    let lens = convex_intersection(&convex[i].points, &convex[j].points, tol);
+                    (!lens.is_empty()).then_some(Overlap { other: j, lens })
+                })
+                .collect()
+        })
+        .collect();
+    let mut all: Vec<Vec<Overlap>> = vec![Vec::new(); n];
+    for (i, list) in later.iter().enumerate() {
+        for o in list {
+            all[o.other].push(Overlap {
+                other: i,
+                lens: o.lens.clone(),
+            });
+        }
+    }
+    for (i, list) in later.into_iter().enumerate() {
+        // The entries from lower indices came first, in increasing order; these are all higher.
+        all[i].extend(list);
+    }
+    all
 }
 
 /// Quality classes: sorted by decreasing quality, a new class wherever the gap to the previous
@@ -175,12 +292,8 @@ pub fn quality_classes(qualities: &[f64], tol: f64) -> Vec<usize> {
     class
 }
 
-/// Connected groups (two or more agents) of the same class whose footprints overlap.
-fn tie_groups(
-    class: &[usize],
-    neighbours: &[Vec<usize>],
-    footprints: &[Polygon<f64>],
-) -> Vec<Vec<usize>> {
+/// Connected groups (two or more agents, increasing) of the same class whose footprints overlap.
+fn tie_groups(class: &[usize], overlaps: &[Vec<Overlap>]) -> Vec<Vec<usize>> {
     let n = class.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -191,16 +304,11 @@ fn tie_groups(
         i
     }
     for i in 0..n {
-        for &j in &neighbours[i] {
+        for o in &overlaps[i] {
+            let j = o.other;
             if j > i && class[j] == class[i] {
-                let inter = intersection(
-                    &MultiPolygon::new(vec![footprints[i].clone()]),
-                    &MultiPolygon::new(vec![footprints[j].clone()]),
-                );
-                if !inter.0.is_empty() {
-                    let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-                    parent[a.max(b)] = a.min(b);
-                }
+                let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+                parent[a.max(b)] = a.min(b);
             }
         }
     }
@@ -212,17 +320,11 @@ fn tie_groups(
     groups.into_iter().filter(|g| g.len() >= 2).collect()
 }
 
-fn bounding_box(p: &Polygon<f64>) -> Option<AABB<[f64; 2]>> {
-    let ring = &p.exterior().0;
-    if ring.len() < 4 {
+fn bounding_box(p: &CurvedPolygon) -> Option<AABB<[f64; 2]>> {
+    if p.is_empty() {
         return None;
     }
-    let mut min = [f64::INFINITY; 2];
-    let mut max = [f64::NEG_INFINITY; 2];
-    for c in ring {
-        min = [min[0].min(c.x), min[1].min(c.y)];
-        max = [max[0].max(c.x), max[1].max(c.y)];
-    }
-    (min[0].is_finite() && max[0].is_finite() && min[1].is_finite() && max[1].is_finite())
-        .then(|| AABB::from_corners(min, max))
+    let (min, max) = p.bounds()?;
+    (min.x.is_finite() && max.x.is_finite() && min.y.is_finite() && max.y.is_finite())
+        .then(|| AABB::from_corners([min.x, min.y], [max.x, max.y]))
 }

@@ -5,5 +5,6 @@
 mod common;
 mod degenerate;
 mod disk;
+mod local;
 mod pruning;
 mod ptz;
