@@ -197,37 +197,49 @@ pub(crate) fn refine_knots(
     cutters: &[Cutter],
     pad: f64,
 ) -> Vec<f64> {
+    refine_knots_with_points(point, knots, cutters, pad)
+        .into_iter()
+        .map(|(t, _)| t)
+        .collect()
+}
+
+/// [`refine_knots`], with the curve point at every knot (`point(t)`, evaluated once), so that the
+/// weights at the knots need no second evaluation of the curve.
+pub(crate) fn refine_knots_with_points(
+    point: impl Fn(f64) -> Coord<f64>,
+    knots: &[f64],
+    cutters: &[Cutter],
+    pad: f64,
+) -> Vec<(f64, Coord<f64>)> {
     let mut out = Vec::with_capacity(knots.len() + 8);
     let mut cross = Vec::new();
-    let mut prev = knots.first().map(|&t| point(t));
+    let Some(&first) = knots.first() else {
+        return out;
+    };
+    let mut prev = point(first);
+    out.push((first, prev));
     for w in knots.windows(2) {
         let (t0, t1) = (w[0], w[1]);
-        out.push(t0);
-        let (Some(a), b) = (prev, point(t1)) else {
-            break;
-        };
-        prev = Some(b);
-        if cutters.is_empty() {
-            continue;
-        }
-        let chord = Aabb::of_segment(a, b, pad);
-        cross.clear();
-        for c in cutters {
-            c.crossings(a, b, &chord, &mut cross);
-        }
-        if cross.len() >= 2 {
-            cross.sort_by(f64::total_cmp);
-            for pair in cross.windows(2) {
-                let s = 0.5 * (pair[0] + pair[1]);
-                let t = t0 + s * (t1 - t0);
-                if t > t0 && t < t1 && out.last().is_some_and(|&l| t > l) {
-                    out.push(t);
+        let (a, b) = (prev, point(t1));
+        prev = b;
+        if !cutters.is_empty() {
+            let chord = Aabb::of_segment(a, b, pad);
+            cross.clear();
+            for c in cutters {
+                c.crossings(a, b, &chord, &mut cross);
+            }
+            if cross.len() >= 2 {
+                cross.sort_by(f64::total_cmp);
+                for pair in cross.windows(2) {
+                    let s = 0.5 * (pair[0] + pair[1]);
+                    let t = t0 + s * (t1 - t0);
+                    if t > t0 && t < t1 && out.last().is_some_and(|&(l, _)| t > l) {
+                        out.push((t, point(t)));
+                    }
                 }
             }
         }
-    }
-    if let Some(&last) = knots.last() {
-        out.push(last);
+        out.push((t1, b));
     }
     out
 }
@@ -273,6 +285,19 @@ pub(crate) fn integrate_weighted<const K: usize>(
     knots: &[f64],
     rule: &[(f64, f64)],
     weight: impl Fn(f64) -> f64,
+    integrand: impl FnMut(f64) -> [f64; K],
+) -> [f64; K] {
+    let knot_weights: Vec<f64> = knots.iter().map(|&t| weight(t)).collect();
+    integrate_weighted_with(knots, &knot_weights, rule, weight, integrand)
+}
+
+/// [`integrate_weighted`] with the weights at the knots given (`knot_weights[k]` must equal
+/// `weight(knots[k])`).
+pub(crate) fn integrate_weighted_with<const K: usize>(
+    knots: &[f64],
+    knot_weights: &[f64],
+    rule: &[(f64, f64)],
+    weight: impl Fn(f64) -> f64,
     mut integrand: impl FnMut(f64) -> [f64; K],
 ) -> [f64; K] {
     let mut total = [0.0; K];
@@ -288,13 +313,12 @@ pub(crate) fn integrate_weighted<const K: usize>(
             }
         }
     };
-    let Some(&first) = knots.first() else {
+    let Some(&w_first) = knot_weights.first() else {
         return total;
     };
-    let mut w_prev = weight(first);
-    for pair in knots.windows(2) {
+    let mut w_prev = w_first;
+    for (pair, &wb) in knots.windows(2).zip(&knot_weights[1..]) {
         let (ta, tb) = (pair[0], pair[1]);
-        let wb = weight(tb);
         let (mut left, mut wl) = (ta, w_prev);
         for _ in 0..MAX_SWITCHES_PER_PIECE {
             if wl == wb {

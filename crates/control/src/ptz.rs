@@ -51,7 +51,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, ellipse_knots, integrate_weighted, refine_knots, region_cutters,
+    Aabb, Cutter, GAUSS3, ellipse_knots, integrate_weighted_with, refine_knots_with_points,
+    region_cutters,
 };
 use crate::jacobian::{FootprintJacobian, STATE_DIM};
 
@@ -478,6 +479,24 @@ fn boundary_term(
         .map(|(_, g)| g)
         .collect();
     let mut cutters = region_cutters(region, &bbox);
+    // The weight tests membership in Ω only at points of `∂C_i` (inside both extreme footprints),
+    // which lie in the padded box; when Ω is convex (no holes) and holds the box's corners, it
+    // holds the box, and the test can be skipped.
+    let inside_region = region.is_convex()
+        && [
+            bbox.min,
+            bbox.max,
+            Coord {
+                x: bbox.min.x,
+                y: bbox.max.y,
+            },
+            Coord {
+                x: bbox.max.x,
+                y: bbox.min.y,
+            },
+        ]
+        .into_iter()
+        .all(|p| region.contains(p));
     for g in &others {
         if let Some(s) = &g.shapes {
             for sh in s {
@@ -506,14 +525,14 @@ fn boundary_term(
         let (curve, other) = (&shapes[k], &shapes[1 - k]);
         let mut own_cutters = cutters.clone();
         own_cutters.push(Cutter::Ellipse(other.outer, other.outer_box));
-        let weight = |t: f64| {
-            let p = curve.point(t);
-            if !(coincident || other.contains(p)) || !region.contains(p) {
+        let weight_at = |p: Coord<f64>| {
+            if !(coincident || other.contains(p)) || !(inside_region || region.contains(p)) {
                 return 0.0;
             }
             let g = covered_by_better(p);
             if g >= fi - tol.quality { 0.0 } else { fi - g }
         };
+        let weight = |t: f64| weight_at(curve.point(t));
         let integrand = |t: f64| {
             let b = curve.at(t);
             let v = curve
@@ -531,8 +550,11 @@ fn boundary_term(
         // ellipses nearly coincide (small `r^z`) the flattened polygon's tags are unreliable, while
         // the exact weight decides membership at every point.
         let knots = ellipse_knots(&curve.drawn, tol);
-        let knots = refine_knots(|t| curve.point(t), &knots, &own_cutters, 2.0 * tol.chord_m);
-        let part = integrate_weighted(&knots, &GAUSS3, weight, integrand);
+        let knots =
+            refine_knots_with_points(|t| curve.point(t), &knots, &own_cutters, 2.0 * tol.chord_m);
+        let knot_weights: Vec<f64> = knots.iter().map(|&(_, p)| weight_at(p)).collect();
+        let knots: Vec<f64> = knots.into_iter().map(|(t, _)| t).collect();
+        let part = integrate_weighted_with(&knots, &knot_weights, &GAUSS3, weight, integrand);
         for (t, p) in total.iter_mut().zip(part) {
             *t += p;
         }
