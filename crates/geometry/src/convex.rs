@@ -1,8 +1,9 @@
-//! The exact intersection of two convex polygons, and the measure of a union of convex polygons by
+//! The exact intersection of two convex polygons, the exact difference of a convex polygon and
+//! convex blockers whose pieces are disjoint, and the measure of a union of convex polygons by
 //! inclusion–exclusion.
 //!
 //! Written by hand: geo's boolean operations (i_overlay) would do the intersection, but they snap
-//! to an integer grid and cost a sweep over both rings, and [`clip_convex`] by each of the second
+//! to an integer grid and cost a sweep over both rings, and [`clip_convex`](crate::clip_convex) by each of the second
 //! polygon's edges costs a pass over the first polygon per edge: about `n · m` for two flattened
 //! footprints of several hundred vertices, which dominated the quality partition. The convex case
 //! needs neither. Here the second polygon's edges are taken in order; their outward normals turn
@@ -10,10 +11,13 @@
 //! around it (rotating calipers) and is found by walking on from the previous one. An edge whose
 //! half-plane holds that vertex holds the whole polygon and costs nothing; an edge that cuts it
 //! removes the run of vertices outside (contiguous, by convexity) and puts in the two crossings,
-//! solved on the edges themselves as [`clip_convex`] solves them. The work is about `n + m` plus
-//! a copy of the ring per cut.
+//! solved on the edges themselves as [`clip_convex`](crate::clip_convex) solves them. The work is about `n + m`. The
+//! difference ([`convex_difference`]) is assembled from the pieces' boundaries and the polygon's
+//! own, so it needs no boolean operation either.
 
-use geo::Coord;
+use std::collections::VecDeque;
+
+use geo::{Coord, LineString, MultiPolygon, Polygon};
 
 use crate::{CurvedPolygon, EdgeTag, HalfPlane, Tolerance, signed_area};
 
@@ -33,9 +37,32 @@ use crate::{CurvedPolygon, EdgeTag, HalfPlane, Tolerance, signed_area};
 /// assert!((both.area() - 0.5).abs() < 1e-15);
 /// ```
 pub fn convex_intersection(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) -> CurvedPolygon {
-    let (Some((pmin, pmax)), Some((qmin, qmax))) = (ring_bounds(p), ring_bounds(q)) else {
-        return CurvedPolygon::empty();
-    };
+    match intersect_labelled(p, q, tol) {
+        Some((points, _)) => {
+            let edges = vec![EdgeTag::STRAIGHT; points.len()];
+            CurvedPolygon { points, edges }
+        }
+        None => CurvedPolygon::empty(),
+    }
+}
+
+/// Which boundary the edge from a vertex of `p ∩ q` to the next lies on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Side {
+    /// On edge `i` of `p` (from `p[i]` to `p[i + 1]`).
+    P(usize),
+    /// On an edge of `q`.
+    Q,
+}
+
+/// [`convex_intersection`] with, for every vertex, the boundary its outgoing edge lies on; `None`
+/// when empty.
+fn intersect_labelled(
+    p: &[Coord<f64>],
+    q: &[Coord<f64>],
+    tol: &Tolerance,
+) -> Option<(Vec<Coord<f64>>, Vec<Side>)> {
+    let ((pmin, pmax), (qmin, qmax)) = (ring_bounds(p)?, ring_bounds(q)?);
     if p.len() < 3
         || q.len() < 3
         || pmax.x < qmin.x
@@ -43,15 +70,18 @@ pub fn convex_intersection(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) 
         || pmax.y < qmin.y
         || qmax.y < pmin.y
     {
-        return CurvedPolygon::empty();
+        return None;
     }
     let merge2 = tol.merge_m * tol.merge_m;
     let close = |a: Coord<f64>, b: Coord<f64>| {
         let d = b - a;
         d.x * d.x + d.y * d.y <= merge2
     };
-    let mut ring: Vec<Coord<f64>> = p.to_vec();
-    let mut next: Vec<Coord<f64>> = Vec::with_capacity(p.len() + 2);
+    // A double-ended ring: a cut removes a run of vertices and appends the two crossings at the
+    // back, and the next cut is near the back (or wraps to the front), so rotating the run to the
+    // front costs little.
+    let mut ring: VecDeque<Coord<f64>> = p.iter().copied().collect();
+    let mut side: VecDeque<Side> = (0..p.len()).map(Side::P).collect();
     let m = q.len();
     // Index of the vertex farthest along the current normal; `None` until the first edge.
     let mut far: Option<usize> = None;
@@ -78,7 +108,7 @@ pub fn convex_intersection(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) 
         far = Some(f);
         if !(level(ring[f]) > 0.0) {
             if level(ring[f]).is_nan() {
-                return CurvedPolygon::empty();
+                return None;
             }
             continue;
         }
@@ -93,7 +123,7 @@ pub fn convex_intersection(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) 
             run += 1;
         }
         if run == n {
-            return CurvedPolygon::empty();
+            return None;
         }
         let (before, after) = (ring[(s + n - 1) % n], ring[(e + 1) % n]);
         let crossing = |a: Coord<f64>, b: Coord<f64>| {
@@ -106,37 +136,258 @@ pub fn convex_intersection(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) 
         };
         let entry_out = crossing(before, ring[s]);
         let exit_out = crossing(ring[e], after);
-        // The inside vertices from `after` to `before`, then the two crossings.
-        next.clear();
-        let kept = n - run;
-        let start = (e + 1) % n;
-        if start + kept <= n {
-            next.extend_from_slice(&ring[start..start + kept]);
+        let exit_side = side[e];
+        // The inside vertices from `after` to `before`, then the two crossings: the edge from the
+        // entry runs along `q`'s edge `k`, the edge from the exit on along the edge it cut.
+        if s <= n - s {
+            ring.rotate_left(s);
+            side.rotate_left(s);
         } else {
-            next.extend_from_slice(&ring[start..]);
-            next.extend_from_slice(&ring[..kept - (n - start)]);
+            ring.rotate_right(n - s);
+            side.rotate_right(n - s);
         }
-        if next.last().is_none_or(|&l| !close(l, entry_out)) {
-            next.push(entry_out);
+        ring.drain(..run);
+        side.drain(..run);
+        match ring.back() {
+            Some(&l) if close(l, entry_out) => {
+                if let Some(last) = side.back_mut() {
+                    *last = Side::Q;
+                }
+            }
+            _ => {
+                ring.push_back(entry_out);
+                side.push_back(Side::Q);
+            }
         }
-        if next.last().is_none_or(|&l| !close(l, exit_out)) && !close(next[0], exit_out) {
-            next.push(exit_out);
+        match ring.back() {
+            Some(&l) if close(l, exit_out) => {
+                if let Some(last) = side.back_mut() {
+                    *last = exit_side;
+                }
+            }
+            _ if ring.front().is_some_and(|&f| close(f, exit_out)) => {}
+            _ => {
+                ring.push_back(exit_out);
+                side.push_back(exit_side);
+            }
         }
-        std::mem::swap(&mut ring, &mut next);
         if ring.len() < 3 {
-            return CurvedPolygon::empty();
+            return None;
         }
         // The farthest vertex along the next normal is the exit crossing or after it.
         far = Some(ring.len() - 1);
     }
+    let ring: Vec<Coord<f64>> = ring.into();
     if ring.len() < 3 || signed_area(&ring) <= tol.sliver_m2 {
-        return CurvedPolygon::empty();
+        return None;
     }
-    let edges = vec![EdgeTag::STRAIGHT; ring.len()];
-    CurvedPolygon {
-        points: ring,
-        edges,
+    Some((ring, side.into()))
+}
+
+/// `c \ ∪_j b_j` for a convex counter-clockwise ring `c` and convex counter-clockwise rings `b_j`,
+/// exactly, when the pieces `c ∩ b_j` are pairwise disjoint; `None` otherwise (and in the few
+/// configurations the construction does not handle, such as a blocker inside `c` together with
+/// others, or a result whose area disagrees with `|c| − Σ |c ∩ b_j|`), for the caller to use a
+/// boolean operation instead.
+///
+/// Each piece `L = c ∩ b` is [`convex_intersection`], with every edge labelled by the boundary it
+/// lies on. A maximal chain of `L`'s edges on `∂b` runs inside `c` from a point `u` to a point `v`
+/// of `∂c`; walking `∂c` counter-clockwise from `u` one meets next the end `v'` of some chain (the
+/// pieces being disjoint), follows that chain backwards to its start, and walks on, until the
+/// walk is back at `u`: that loop bounds one component of the difference. The crossings are the
+/// ones [`convex_intersection`] solved, so no new rounding enters and nothing is snapped.
+///
+/// ```
+/// use gvcover_geometry::{CurvedPolygon, Tolerance, convex_difference};
+/// use geo::Coord;
+/// let c = CurvedPolygon::rectangle(Coord { x: 0.0, y: 0.0 }, Coord { x: 3.0, y: 1.0 });
+/// let b = CurvedPolygon::rectangle(Coord { x: 1.0, y: -1.0 }, Coord { x: 2.0, y: 2.0 });
+/// let rest = convex_difference(&c.points, &[&b.points], &Tolerance::for_extent(3.0)).unwrap();
+/// assert_eq!(rest.0.len(), 2);
+/// assert!((gvcover_geometry::boolean::multi_area(&rest) - 2.0).abs() < 1e-15);
+/// ```
+pub fn convex_difference(
+    c: &[Coord<f64>],
+    blockers: &[&[Coord<f64>]],
+    tol: &Tolerance,
+) -> Option<MultiPolygon<f64>> {
+    let n = c.len();
+    let c_area = signed_area(c);
+    if n < 3 || !(c_area > tol.sliver_m2) {
+        return Some(MultiPolygon::new(vec![]));
     }
+    let lenses: Vec<(Vec<Coord<f64>>, Vec<Side>)> = blockers
+        .iter()
+        .filter_map(|b| intersect_labelled(c, b, tol))
+        .collect();
+    let whole = || Polygon::new(LineString::new(closed(c.to_vec())), vec![]);
+    if lenses.is_empty() {
+        return Some(MultiPolygon::new(vec![whole()]));
+    }
+    for (a, la) in lenses.iter().enumerate() {
+        for lb in &lenses[a + 1..] {
+            if intersect_labelled(&la.0, &lb.0, tol).is_some() {
+                return None;
+            }
+        }
+    }
+    let lens_area: f64 = lenses.iter().map(|l| signed_area(&l.0)).sum();
+    let expected = c_area - lens_area;
+    if expected <= 1e-12 * c_area {
+        // The pieces fill `c` to rounding (a blocker that equals `c`, whose crossings are
+        // rounding noise): what is left is below any accuracy the result is used at.
+        return Some(MultiPolygon::new(vec![]));
+    }
+    let mut chains: Vec<Chain> = Vec::new();
+    for (points, side) in &lenses {
+        let on_c = side.iter().filter(|s| **s != Side::Q).count();
+        if on_c == side.len() {
+            // `c ⊂ b`: nothing is left.
+            return Some(MultiPolygon::new(vec![]));
+        }
+        if on_c == 0 {
+            // `b` inside `c`: a hole, handled only when it is the only piece.
+            if lenses.len() > 1 {
+                return None;
+            }
+            let mut hole = points.clone();
+            hole.reverse();
+            return Some(MultiPolygon::new(vec![Polygon::new(
+                LineString::new(closed(c.to_vec())),
+                vec![LineString::new(closed(hole))],
+            )]));
+        }
+        let m = points.len();
+        for s in 0..m {
+            let prev = side[(s + m - 1) % m];
+            let Side::P(edge_u) = prev else { continue };
+            if side[s] != Side::Q {
+                continue;
+            }
+            // The chain starts at `s` and runs while the edges are on `b`.
+            let mut path = vec![points[s]];
+            let mut k = s;
+            while side[k] == Side::Q {
+                k = (k + 1) % m;
+                path.push(points[k]);
+                if path.len() > m + 1 {
+                    return None;
+                }
+            }
+            let Side::P(edge_v) = side[k] else {
+                return None;
+            };
+            let u = position(c, edge_u, points[s]);
+            let v = position(c, edge_v, points[k]);
+            chains.push(Chain { u, v, path });
+        }
+    }
+    let nf = n as f64;
+    let ahead = |from: f64, to: f64| (to - from).rem_euclid(nf);
+    let mut visited = vec![false; chains.len()];
+    let mut parts = Vec::new();
+    for first in 0..chains.len() {
+        if visited[first] {
+            continue;
+        }
+        let mut ring: Vec<Coord<f64>> = Vec::new();
+        let mut cur = first;
+        loop {
+            visited[cur] = true;
+            let from = chains[cur].u;
+            // The next chain end along `∂c`; no chain may start before it.
+            let (b, dist) = chains
+                .iter()
+                .enumerate()
+                .map(|(j, ch)| (j, ahead(from, ch.v)))
+                .min_by(|x, y| x.1.total_cmp(&y.1))?;
+            if chains
+                .iter()
+                .enumerate()
+                .any(|(j, ch)| j != cur && ahead(from, ch.u) > 0.0 && ahead(from, ch.u) < dist)
+            {
+                return None;
+            }
+            ring.push(chains[cur].path[0]);
+            // The vertices of `c` strictly after `from` and up to `from + dist`.
+            let first_vertex = from.floor() + 1.0;
+            let mut k = first_vertex;
+            while k <= from + dist {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let idx = (k as usize) % n;
+                ring.push(c[idx]);
+                k += 1.0;
+            }
+            // The chain's end, then the chain backwards to its start (excluded: it starts the next
+            // stretch of `∂c`).
+            let path = &chains[b].path;
+            ring.extend(path[1..].iter().rev());
+            if b == first {
+                break;
+            }
+            if visited[b] || ring.len() > 4 * (n + lenses.iter().map(|l| l.0.len()).sum::<usize>())
+            {
+                return None;
+            }
+            cur = b;
+        }
+        ring.dedup();
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() < 3 {
+            continue;
+        }
+        let area = signed_area(&ring);
+        if !(area >= 0.0) {
+            return None;
+        }
+        if area > tol.sliver_m2 {
+            parts.push((area, ring));
+        }
+    }
+    let got: f64 = parts.iter().map(|(a, _)| a).sum();
+    if !((got - expected).abs() <= 1e-9 * c_area + tol.sliver_m2 * (parts.len() + 1) as f64) {
+        return None;
+    }
+    Some(MultiPolygon::new(
+        parts
+            .into_iter()
+            .map(|(_, r)| Polygon::new(LineString::new(closed(r)), vec![]))
+            .collect(),
+    ))
+}
+
+/// A chain of a piece's boundary on a blocker's boundary, from `u` to `v` on `∂c`, with `u` and
+/// `v` as positions along `∂c` (edge index plus the fraction along the edge).
+struct Chain {
+    u: f64,
+    v: f64,
+    path: Vec<Coord<f64>>,
+}
+
+/// The position along the ring `c` of a point on its edge `edge`: `edge + t`, `t ∈ [0, 1]`.
+fn position(c: &[Coord<f64>], edge: usize, p: Coord<f64>) -> f64 {
+    let n = c.len();
+    let (a, b) = (c[edge % n], c[(edge + 1) % n]);
+    let d = b - a;
+    let len2 = d.x * d.x + d.y * d.y;
+    let t = if len2 > 0.0 {
+        (((p - a).x * d.x + (p - a).y * d.y) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    #[allow(clippy::cast_precision_loss)]
+    let e = edge as f64;
+    e + t
+}
+
+/// The ring with its first point repeated at the end.
+fn closed(mut ring: Vec<Coord<f64>>) -> Vec<Coord<f64>> {
+    if let Some(&first) = ring.first() {
+        ring.push(first);
+    }
+    ring
 }
 
 /// `∫ φ` over the union of convex polygons, by inclusion–exclusion: `Σ μ(P_a) − Σ μ(P_a ∩ P_b) +
@@ -331,6 +582,100 @@ mod tests {
                 assert!(signed_area(&got.points) >= 0.0, "case {case}: clockwise");
             }
         }
+    }
+
+    /// The exact difference against the boolean one, on random convex polygons and one to four
+    /// random blockers (ellipses crossing `c` in two or four points, nested ones, rectangles, a
+    /// copy of `c`): whenever it answers, the symmetric difference is below the boolean
+    /// operations' snapping, and it answers whenever there is a single blocker.
+    #[test]
+    fn difference_matches_the_boolean_difference() {
+        use crate::boolean::difference;
+        let tol = Tolerance::for_extent(4.0);
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut answered, mut multi) = (0, 0);
+        for case in 0..300 {
+            let (ca, cb) = (u(0.3, 1.0), u(0.2, 1.0));
+            let c = ellipse(0.0, 0.0, ca, cb, 0.0, &tol);
+            let count = 1 + case % 4;
+            let spread = case % 3 == 0;
+            let blockers: Vec<CurvedPolygon> = (0..count)
+                .map(|k| match (case / 4 + k) % 5 {
+                    // Small blockers astride `∂c` at separate angles: disjoint pieces.
+                    _ if spread => {
+                        let t = std::f64::consts::TAU * (k as f64 + u(0.0, 0.3)) / count as f64;
+                        let r = 0.15 * cb;
+                        ellipse(
+                            ca * t.cos(),
+                            cb * t.sin(),
+                            u(0.5, 1.0) * r,
+                            u(0.5, 1.0) * r,
+                            u(0.0, 3.2),
+                            &tol,
+                        )
+                    }
+                    0 => c.clone(),
+                    1 => ellipse(
+                        u(-0.3, 0.3),
+                        u(-0.3, 0.3),
+                        u(0.02, 0.2),
+                        u(0.02, 0.2),
+                        u(0.0, 3.2),
+                        &tol,
+                    ),
+                    2 => ellipse(0.0, 0.0, u(0.05, 1.5), u(0.05, 1.5), u(0.0, 3.2), &tol),
+                    3 => CurvedPolygon::rectangle(
+                        Coord {
+                            x: u(-1.5, 0.5),
+                            y: u(-1.5, 0.5),
+                        },
+                        Coord {
+                            x: u(0.5, 1.5),
+                            y: u(0.5, 1.5),
+                        },
+                    ),
+                    _ => ellipse(
+                        u(-1.2, 1.2),
+                        u(-1.2, 1.2),
+                        u(0.1, 0.8),
+                        u(0.05, 0.6),
+                        u(0.0, 3.2),
+                        &tol,
+                    ),
+                })
+                .collect();
+            let rings: Vec<&[Coord<f64>]> = blockers.iter().map(|b| &b.points[..]).collect();
+            let got = convex_difference(&c.points, &rings, &tol);
+            if count == 1 {
+                assert!(got.is_some(), "case {case}: no answer for one blocker");
+            }
+            let Some(got) = got else { continue };
+            answered += 1;
+            multi += usize::from(count > 1);
+            let polys: Vec<_> = blockers.iter().map(CurvedPolygon::to_polygon).collect();
+            let reference = difference(
+                &MultiPolygon::new(vec![c.to_polygon()]),
+                &union_all(polys.iter()),
+            );
+            let apart = multi_area(&difference(&got, &reference))
+                + multi_area(&difference(&reference, &got));
+            assert!(
+                apart <= 1e-8 * c.area(),
+                "case {case}: {} vs {} (apart {apart})",
+                multi_area(&got),
+                multi_area(&reference)
+            );
+        }
+        assert!(
+            answered > 140 && multi > 70,
+            "{answered} answered, {multi} with several blockers"
+        );
     }
 
     /// Inclusion–exclusion agrees with the boolean union, and gives up beyond its term budget.

@@ -8,9 +8,11 @@
 //! point of `Ω` is then in exactly one of: some `W_i`, some tie region, the neutral zone.
 //!
 //! **Cost.** All work is local: a footprint meets only the few footprints that overlap it, and
-//! those are found by exact convex intersection, not by bounding boxes alone. Boolean operations
-//! (geo's i_overlay) remain only where the result is not convex: `W_i` of an agent with a better
-//! or tied overlapping neighbour, the tie regions, and `C_i ∩ Ω` for a non-convex `Ω`. The
+//! those are found by exact convex intersection, not by bounding boxes alone. For a convex `Ω`,
+//! `W_i` of an agent whose better or tied neighbours overlap `C_i ∩ Ω` in disjoint pieces is
+//! built exactly from the pieces' boundaries ([`convex_difference`]). Boolean operations (geo's
+//! i_overlay) remain for the rest: `W_i` where those pieces overlap one another, the tie regions,
+//! and everything that meets a non-convex `Ω`. The
 //! neutral zone is never built: its measure is `∫_Ω φ` minus the covered measure, which is summed
 //! per agent over `(C_i ∩ Ω) \ ∪_{j < i} C_j` by inclusion–exclusion of exact convex
 //! intersections (no boolean union of all footprints, which grew faster than linearly with the
@@ -18,8 +20,8 @@
 
 use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
-    CurvedPolygon, Density, LineString, MultiPolygon, Polygon, Region, Tolerance,
-    convex_intersection, union_measure_convex,
+    Coord, CurvedPolygon, Density, LineString, MultiPolygon, Polygon, Region, Tolerance,
+    convex_difference, convex_intersection, union_measure_convex,
 };
 use rayon::prelude::*;
 use rstar::primitives::{GeomWithData, Rectangle};
@@ -66,8 +68,9 @@ const MAX_UNION_TERMS: usize = 4096;
 ///   for non-convex `Ω`);
 /// - the overlapping pairs by exact convex intersection ([`convex_intersection`]) of the
 ///   candidates whose bounding boxes meet; the lens `C_i ∩ C_j` is kept;
-/// - `W_i = (C_i ∩ Ω) \ ∪ C_j` over the overlapping `j` of a class at least as good: no boolean
-///   operation when there is none, one difference otherwise;
+/// - `W_i = (C_i ∩ Ω) \ ∪ C_j` over the overlapping `j` of a class at least as good: nothing to
+///   do when there is none, an exact difference when their pieces of `C_i ∩ Ω` are disjoint and
+///   `Ω` is convex, one boolean difference otherwise;
 /// - the neutral measure from the covered one, `Σ_i ∫ (C_i ∩ Ω) \ ∪_{j < i} C_j`, each term by
 ///   inclusion–exclusion of exact convex intersections of the lenses, measured within `Ω`.
 pub fn quality_partition(
@@ -103,26 +106,48 @@ pub fn quality_partition(
     let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
     let overlaps = overlapping_pairs(&convex, tol);
-    let in_region: Vec<MultiPolygon<f64>> = convex
+    // For a convex Ω, `C_i ∩ Ω` is convex and kept as a ring for the exact differences below.
+    let in_region: Vec<InRegion> = convex
         .par_iter()
-        .map(|c| region.intersect_convex(c, tol))
+        .map(|c| {
+            if region.is_convex() {
+                let a = region.clip_convex(c, tol);
+                if a.is_empty() {
+                    (MultiPolygon::new(vec![]), None)
+                } else {
+                    (MultiPolygon::new(vec![a.to_polygon()]), Some(a.points))
+                }
+            } else {
+                (region.intersect_convex(c, tol), None)
+            }
+        })
         .collect();
 
     let cells: Vec<MultiPolygon<f64>> = (0..n)
         .into_par_iter()
         .map(|i| {
-            if in_region[i].0.is_empty() {
+            let (own, ring) = &in_region[i];
+            if own.0.is_empty() {
                 return MultiPolygon::new(vec![]);
             }
-            let blockers: Vec<&Polygon<f64>> = overlaps[i]
+            let blockers: Vec<usize> = overlaps[i]
                 .iter()
                 .filter(|o| class[o.other] <= class[i])
-                .map(|o| &polygons[o.other])
+                .map(|o| o.other)
                 .collect();
+            if blockers.is_empty() {
+                return own.clone();
+            }
+            if let Some(ring) = ring {
+                let rings: Vec<&[Coord<f64>]> =
+                    blockers.iter().map(|&j| &convex[j].points[..]).collect();
+                if let Some(cell) = convex_difference(ring, &rings, tol) {
+                    return cell;
+                }
+            }
             match blockers.as_slice() {
-                [] => in_region[i].clone(),
-                [one] => difference(&in_region[i], &MultiPolygon::new(vec![(*one).clone()])),
-                _ => difference(&in_region[i], &union_all(blockers)),
+                [one] => difference(own, &MultiPolygon::new(vec![polygons[*one].clone()])),
+                _ => difference(own, &union_all(blockers.iter().map(|&j| &polygons[j]))),
             }
         })
         .collect();
@@ -131,7 +156,8 @@ pub fn quality_partition(
     let covered: Vec<f64> = (0..n)
         .into_par_iter()
         .map(|i| {
-            if in_region[i].0.is_empty() {
+            let own = &in_region[i].0;
+            if own.0.is_empty() {
                 return 0.0;
             }
             let earlier: Vec<&CurvedPolygon> = overlaps[i]
@@ -139,7 +165,7 @@ pub fn quality_partition(
                 .filter(|o| o.other < i)
                 .map(|o| &o.lens)
                 .collect();
-            let own = density.integrate(&in_region[i]);
+            let own = density.integrate(own);
             if earlier.is_empty() {
                 return own;
             }
@@ -212,6 +238,9 @@ pub fn quality_partition(
         neutral_measure,
     }
 }
+
+/// `C_i ∩ Ω`, with its ring when it is convex (for a convex `Ω`).
+type InRegion = (MultiPolygon<f64>, Option<Vec<Coord<f64>>>);
 
 /// Another agent whose guaranteed footprint overlaps this one's (with positive area).
 #[derive(Debug, Clone)]
