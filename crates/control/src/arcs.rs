@@ -13,7 +13,11 @@
 //!    solved (closed forms for conics and segments); where a chord crosses two or more boundaries
 //!    a knot is inserted between consecutive crossings, so that no piece holds two weight changes
 //!    that would cancel at its ends. Only a boundary that crosses the arc twice within one
-//!    chord's sagitta of it (a near-tangency) can still be missed.
+//!    chord's sagitta of it (a near-tangency) can still be missed. `weighted_knots` does the
+//!    same, but first tests runs of several pieces against every boundary's box (and, for an
+//!    ellipse, whether the run's box is strictly inside or outside it); a run no boundary can
+//!    meet keeps its knots unrefined with one weight, and is a single piece when that weight is
+//!    zero.
 //! 3. **Splitting and quadrature** (`integrate_weighted`). Where the weight differs at the two
 //!    ends of a piece, the switch is found by bisection on the exact weight (to adjacent floating
 //!    point numbers, so crossings are exact whatever the flattening), and every piece of constant
@@ -244,6 +248,166 @@ pub(crate) fn refine_knots_with_points(
     out
 }
 
+/// Safety margin, relative to the normalised radius `1`, by which a box must clear an ellipse for
+/// [`Cutter::may_meet`] to rule the ellipse out; it only has to exceed the rounding of the
+/// normalised coordinates (about `1e-16`), and a larger one only makes the test more cautious.
+const CLEARANCE: f64 = 1e-9;
+
+impl Cutter {
+    /// Whether this boundary may pass through the closed box `b`: `false` only when it provably
+    /// does not (for an ellipse: the box lies strictly inside it or strictly outside it).
+    fn may_meet(&self, b: &Aabb) -> bool {
+        match self {
+            Cutter::Ellipse(e, bbox) => bbox.overlaps(b) && !ellipse_clears_box(e, b),
+            Cutter::Hyperbola(_) => true,
+            Cutter::Segment(u, v) => Aabb::of_segment(*u, *v, 0.0).overlaps(b),
+        }
+    }
+}
+
+/// Whether the box lies strictly inside or strictly outside the ellipse (by [`CLEARANCE`] in the
+/// ellipse's normalised frame, where it is the unit disk and the box a parallelogram).
+fn ellipse_clears_box(e: &Ellipse, b: &Aabb) -> bool {
+    if !(e.a > 0.0 && e.b > 0.0) || e.is_empty() {
+        return false;
+    }
+    let corners = [
+        b.min,
+        Coord {
+            x: b.max.x,
+            y: b.min.y,
+        },
+        b.max,
+        Coord {
+            x: b.min.x,
+            y: b.max.y,
+        },
+    ]
+    .map(|c| {
+        let l = e.to_local(c);
+        Coord {
+            x: l.x / e.a,
+            y: l.y / e.b,
+        }
+    });
+    let r2 = |p: Coord<f64>| p.x * p.x + p.y * p.y;
+    let inner = (1.0 - CLEARANCE) * (1.0 - CLEARANCE);
+    if corners.iter().all(|&c| r2(c) < inner) {
+        // The disk is convex and the parallelogram is the hull of its corners.
+        return true;
+    }
+    let outer = (1.0 + CLEARANCE) * (1.0 + CLEARANCE);
+    let mut origin_inside = true;
+    for k in 0..4 {
+        let (p, q) = (corners[k], corners[(k + 1) % 4]);
+        let d = q - p;
+        // The map to the normalised frame keeps the orientation: the corners run
+        // counter-clockwise, and the origin is inside when it is left of every edge.
+        if d.x * (-p.y) - d.y * (-p.x) < 0.0 {
+            origin_inside = false;
+        }
+        let len2 = r2(d);
+        let t = if len2 > 0.0 {
+            (-(p.x * d.x + p.y * d.y) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let nearest = Coord {
+            x: p.x + t * d.x,
+            y: p.y + t * d.y,
+        };
+        if !(r2(nearest) > outer) {
+            return false;
+        }
+    }
+    !origin_inside
+}
+
+/// The knots of stage 2 ([`refine_knots`]) with the weight at every knot, `weight_at` applied to
+/// the curve point there, skipping the work that cannot matter.
+///
+/// The uniform `knots` are taken `group` pieces at a time; `arc_pad` bounds how far the curve
+/// strays from the chord of such a group of pieces. When no cutter can meet the box of that
+/// chord grown by `arc_pad + pad` ([`Cutter::may_meet`]), the curve crosses no boundary there,
+/// so the weight is the same at every point of those pieces and refinement would insert no knot:
+/// with weight zero the group becomes one piece (which integrates to nothing, as its pieces
+/// would), otherwise its knots are kept with that weight and no curve point is evaluated at them.
+/// Other groups are refined knot by knot as [`refine_knots`] does. The knots, weights and hence
+/// the integral are the same as without the skipping; `group = 1` skips nothing.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn weighted_knots(
+    point: impl Fn(f64) -> Coord<f64>,
+    knots: &[f64],
+    group: usize,
+    arc_pad: f64,
+    cutters: &[Cutter],
+    pad: f64,
+    weight_at: impl Fn(Coord<f64>) -> f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut ts = Vec::with_capacity(knots.len() + 8);
+    let mut ws = Vec::with_capacity(knots.len() + 8);
+    let mut cross = Vec::new();
+    let Some(&first) = knots.first() else {
+        return (ts, ws);
+    };
+    let group = group.max(1);
+    let mut pa = point(first);
+    let mut wa = weight_at(pa);
+    ts.push(first);
+    ws.push(wa);
+    let mut k0 = 0;
+    while k0 + 1 < knots.len() {
+        let k1 = (k0 + group).min(knots.len() - 1);
+        let pb = point(knots[k1]);
+        let clean = group > 1 && {
+            let arc = Aabb::of_segment(pa, pb, arc_pad + pad);
+            !cutters.iter().any(|c| c.may_meet(&arc))
+        };
+        if clean {
+            if wa == 0.0 {
+                ts.push(knots[k1]);
+                ws.push(0.0);
+            } else {
+                for &t in &knots[k0 + 1..=k1] {
+                    ts.push(t);
+                    ws.push(wa);
+                }
+            }
+        } else {
+            let mut prev = pa;
+            for k in k0..k1 {
+                let (t0, t1) = (knots[k], knots[k + 1]);
+                let b = if k + 1 == k1 { pb } else { point(t1) };
+                if !cutters.is_empty() {
+                    let chord = Aabb::of_segment(prev, b, pad);
+                    cross.clear();
+                    for c in cutters {
+                        c.crossings(prev, b, &chord, &mut cross);
+                    }
+                    if cross.len() >= 2 {
+                        cross.sort_by(f64::total_cmp);
+                        for pair in cross.windows(2) {
+                            let s = 0.5 * (pair[0] + pair[1]);
+                            let t = t0 + s * (t1 - t0);
+                            if t > t0 && t < t1 && ts.last().is_some_and(|&l| t > l) {
+                                ts.push(t);
+                                ws.push(weight_at(point(t)));
+                            }
+                        }
+                    }
+                }
+                ts.push(t1);
+                ws.push(weight_at(b));
+                prev = b;
+            }
+            wa = ws.last().copied().unwrap_or(0.0);
+        }
+        pa = pb;
+        k0 = k1;
+    }
+    (ts, ws)
+}
+
 /// Splits every piece of `[t0, t1]` longer than `max_len` (measured by the chord between the
 /// knots' points) into equal parameter steps, for curves whose flattening has no interior points
 /// (straight GV boundaries), so that the quadrature sees short pieces.
@@ -390,6 +554,105 @@ mod tests {
         };
         let [v] = integrate_weighted(&[0.0, 1.0], &GAUSS3, w, |_| [1.0]);
         assert!((v - (0.25 + 0.75 + 1.0)).abs() < 1e-14, "{v}");
+    }
+
+    /// Grouped knots skip work but not knots or weights: on random ellipse arcs among random
+    /// ellipses and the edges of a square, with a weight that depends on membership in each of
+    /// them, `weighted_knots` with groups of 8 gives exactly the knots and weights of groups of 1
+    /// (a box test that missed a crossing would change a weight), and skips some groups.
+    #[test]
+    fn grouping_keeps_every_knot_and_weight() {
+        use gvcover_geometry::Region;
+        let tol = Tolerance::for_extent(4.0);
+        let region = Region::new(
+            vec![
+                Coord { x: 0.0, y: 0.0 },
+                Coord { x: 3.0, y: 0.0 },
+                Coord { x: 3.0, y: 3.0 },
+                Coord { x: 0.0, y: 3.0 },
+            ],
+            vec![],
+        )
+        .unwrap_or_else(|_| unreachable!());
+        let mut state = 0x1234_5678_9abc_def1_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut skipped = 0;
+        for case in 0..60 {
+            let e = Ellipse::new(
+                Coord {
+                    x: u(0.2, 2.8),
+                    y: u(0.2, 2.8),
+                },
+                u(0.2, 0.6),
+                u(0.1, 0.6),
+                u(0.0, 3.2),
+            );
+            // Four ellipses of the footprints' sizes, and two tiny ones on the curve, which a
+            // group's box can hold whole.
+            let mut others: Vec<Ellipse> = (0..2)
+                .map(|_| {
+                    let t = u(0.0, 6.3);
+                    let r = u(0.002, 0.02);
+                    Ellipse::new(e.point(t), r, 0.5 * r, u(0.0, 3.2))
+                })
+                .collect();
+            others.extend((0..4).map(|_| {
+                Ellipse::new(
+                    Coord {
+                        x: e.center.x + u(-0.8, 0.8),
+                        y: e.center.y + u(-0.8, 0.8),
+                    },
+                    u(0.1, 0.7),
+                    u(0.1, 0.7),
+                    u(0.0, 3.2),
+                )
+            }));
+            let pad = 2.0 * tol.chord_m;
+            let mut cutters: Vec<Cutter> = others
+                .iter()
+                .map(|o| Cutter::Ellipse(*o, Aabb::of_ellipse(o, pad)))
+                .collect();
+            cutters.extend(region_cutters(&region, &Aabb::of_ellipse(&e, pad)));
+            let weight_at = |p: Coord<f64>| {
+                let mut w = if region.contains(p) { 1.0 } else { 0.0 };
+                for (k, o) in others.iter().enumerate() {
+                    let l = o.to_local(p);
+                    if (l.x / o.a).powi(2) + (l.y / o.b).powi(2) <= 1.0 {
+                        w *= 0.5 + k as f64;
+                    }
+                }
+                w
+            };
+            let knots = ellipse_knots(&e, &tol);
+            let dt = 8.0 * (knots[1] - knots[0]);
+            let arc_pad = e.a.max(e.b) * dt * dt / 8.0;
+            let point = |t: f64| e.point(t);
+            let fine = weighted_knots(point, &knots, 1, 0.0, &cutters, pad, weight_at);
+            let grouped = weighted_knots(point, &knots, 8, arc_pad, &cutters, pad, weight_at);
+            let integral = |(t, w): &(Vec<f64>, Vec<f64>)| {
+                integrate_weighted_with(t, w, &GAUSS3, |s| weight_at(point(s)), |s| [s.sin() + 2.0])
+            };
+            assert_eq!(integral(&grouped), integral(&fine), "case {case}");
+            // Every knot of the grouped list is a fine knot with the fine weight, and the fine knots
+            // it leaves out have weight zero (a collapsed group).
+            let mut j = 0;
+            for (t, w) in grouped.0.iter().zip(&grouped.1) {
+                while j < fine.0.len() && fine.0[j] < *t {
+                    assert_eq!(fine.1[j], 0.0, "case {case}: a skipped knot had weight");
+                    j += 1;
+                }
+                assert_eq!(fine.0.get(j), Some(t), "case {case}");
+                assert_eq!(fine.1.get(j), Some(w), "case {case} at {t}");
+                j += 1;
+            }
+            skipped += fine.0.len() - grouped.0.len();
+        }
+        assert!(skipped > 1000, "only {skipped} knots skipped");
     }
 
     #[test]

@@ -36,7 +36,10 @@
 //!
 //! **Cost.** With an evaluation at hand ([`ptz_gradient_with`]), the gradient needs no boolean
 //! operation and no flattening: the eroded footprints are rebuilt in closed form
-//! ([`eroded_footprints`]) and each curve costs a few `sin_cos` per piece.
+//! ([`eroded_footprints`]) and each curve costs a few `sin_cos` per piece. Runs of pieces that
+//! provably meet no other boundary are not refined, and runs of weight zero (outside `C_i^gs`,
+//! or where a better camera sees) are not visited at all; the knots, weights and integrals are
+//! the same as with every piece refined.
 
 use gvcover_geometry::boolean::intersection;
 use gvcover_geometry::{
@@ -51,8 +54,7 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, ellipse_knots, integrate_weighted_with, refine_knots_with_points,
-    region_cutters,
+    Aabb, Cutter, GAUSS3, ellipse_knots, integrate_weighted_with, region_cutters, weighted_knots,
 };
 use crate::jacobian::{FootprintJacobian, STATE_DIM};
 
@@ -178,6 +180,8 @@ struct Shape {
     /// The ellipse whose parameter drives the boundary: the shape itself (paper erosion) or the
     /// base ellipse (exact erosion, boundary `γ(t) − r n(t)`).
     drawn: Ellipse,
+    /// `(sin, cos)` of `drawn`'s angle, once rather than at every boundary point.
+    drawn_rotation: (f64, f64),
     /// The inner offset `r` of the boundary from `drawn`: `0` (paper) or `r^q` (exact).
     offset_m: f64,
     /// The shrink of the semi-axes in the Jacobian: `r^q` (paper) or `0` (exact, base ellipse).
@@ -229,7 +233,7 @@ impl Shape {
         let (sin, cos) = t.sin_cos();
         let e = &self.drawn;
         let (a, b) = (e.a, e.b);
-        let (es, ec) = e.angle_rad.sin_cos();
+        let (es, ec) = self.drawn_rotation;
         let rot = |u: f64, v: f64| Coord {
             x: ec * u - es * v,
             y: es * u + ec * v,
@@ -340,6 +344,7 @@ fn prepare(
                             outer_box: Aabb::of_ellipse(&outer, pad),
                             inner,
                             drawn,
+                            drawn_rotation: drawn.angle_rad.sin_cos(),
                             offset_m,
                             shrink_m,
                         }
@@ -459,6 +464,10 @@ fn assemble(
         .collect()
 }
 
+/// Pieces of a footprint curve taken together when testing whether a run of them meets another
+/// boundary ([`weighted_knots`]).
+const GROUP: usize = 8;
+
 /// `∮_{∂C_i ∩ Ω} max(0, f_i − g_i) φ (∂γ/∂ξ · n) ds` for the six components.
 fn boundary_term(
     region: &Region,
@@ -550,10 +559,28 @@ fn boundary_term(
         // ellipses nearly coincide (small `r^z`) the flattened polygon's tags are unreliable, while
         // the exact weight decides membership at every point.
         let knots = ellipse_knots(&curve.drawn, tol);
-        let knots =
-            refine_knots_with_points(|t| curve.point(t), &knots, &own_cutters, 2.0 * tol.chord_m);
-        let knot_weights: Vec<f64> = knots.iter().map(|&(_, p)| weight_at(p)).collect();
-        let knots: Vec<f64> = knots.into_iter().map(|(t, _)| t).collect();
+        // For the paper's erosion the boundary is the ellipse `drawn` itself, whose second
+        // derivative in its parameter is at most its larger semi-axis: a run of `GROUP` pieces
+        // strays from its chord by at most `max(a, b) Δt² / 8`, which lets the runs that meet no
+        // other boundary skip the refinement (`weighted_knots`). The exact erosion's offset curve
+        // is refined knot by knot.
+        let (group, arc_pad) = match (&curve.shape, knots.get(1)) {
+            (FootprintShape::Ellipse(_), Some(&t1)) => {
+                let dt = GROUP as f64 * (t1 - knots[0]);
+                let big = curve.drawn.a.max(curve.drawn.b);
+                (GROUP, big * dt * dt / 8.0)
+            }
+            _ => (1, 0.0),
+        };
+        let (knots, knot_weights) = weighted_knots(
+            |t| curve.point(t),
+            &knots,
+            group,
+            arc_pad,
+            &own_cutters,
+            2.0 * tol.chord_m,
+            weight_at,
+        );
         let part = integrate_weighted_with(&knots, &knot_weights, &GAUSS3, weight, integrand);
         for (t, p) in total.iter_mut().zip(part) {
             *t += p;
