@@ -19,7 +19,7 @@ use std::collections::VecDeque;
 
 use geo::{Coord, LineString, MultiPolygon, Polygon};
 
-use crate::{CurvedPolygon, EdgeTag, HalfPlane, Tolerance, signed_area};
+use crate::{CurvedPolygon, EdgeTag, Tolerance, signed_area};
 
 /// `p ∩ q` for two convex counter-clockwise rings (no repeated closing vertex), as a polygon with
 /// straight edges (no curve tags).
@@ -79,53 +79,75 @@ fn intersect_labelled(
     };
     // A double-ended ring: a cut removes a run of vertices and appends the two crossings at the
     // back, and the next cut is near the back (or wraps to the front), so rotating the run to the
-    // front costs little.
-    let mut ring: VecDeque<Coord<f64>> = p.iter().copied().collect();
-    let mut side: VecDeque<Side> = (0..p.len()).map(Side::P).collect();
+    // front costs little. It is made at the first cut; until then `p` itself is read.
+    let mut ring: VecDeque<Coord<f64>> = VecDeque::new();
+    let mut side: VecDeque<Side> = VecDeque::new();
+    let mut cut = false;
     let m = q.len();
     // Index of the vertex farthest along the current normal; `None` until the first edge.
     let mut far: Option<usize> = None;
     for k in 0..m {
-        let Some(h) = HalfPlane::left_of(q[k], q[(k + 1) % m]) else {
-            continue;
+        // The half-plane left of the edge, `ν · x ≤ ν · a` with the edge's right normal `ν`, not
+        // normalised: only the signs of the levels and their ratios (the crossings) are used.
+        let (a, b) = (q[k], q[if k + 1 == m { 0 } else { k + 1 }]);
+        let normal = Coord {
+            x: b.y - a.y,
+            y: a.x - b.x,
         };
-        let level = |c: Coord<f64>| h.normal.x * c.x + h.normal.y * c.y - h.offset;
-        let n = ring.len();
+        if !(normal.x != 0.0 || normal.y != 0.0) {
+            continue;
+        }
+        let offset = normal.x * a.x + normal.y * a.y;
+        let n = if cut { ring.len() } else { p.len() };
+        let level = |i: usize| {
+            let c = if cut { ring[i] } else { p[i] };
+            normal.x * c.x + normal.y * c.y - offset
+        };
+        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
         let mut f = match far {
             Some(f) => f,
             None => (0..n)
-                .max_by(|&a, &b| level(ring[a]).total_cmp(&level(ring[b])))
+                .max_by(|&a, &b| level(a).total_cmp(&level(b)))
                 .unwrap_or(0),
         };
+        let mut lf = level(f);
         for _ in 0..n {
-            let g = (f + 1) % n;
-            if level(ring[g]) > level(ring[f]) {
-                f = g;
+            let g = next(f);
+            let lg = level(g);
+            if lg > lf {
+                (f, lf) = (g, lg);
             } else {
                 break;
             }
         }
         far = Some(f);
-        if !(level(ring[f]) > 0.0) {
-            if level(ring[f]).is_nan() {
+        if !(lf > 0.0) {
+            if lf.is_nan() {
                 return None;
             }
             continue;
         }
         // The run of outside vertices around `f`, from `s` to `e` (cyclic).
         let (mut s, mut e, mut run) = (f, f, 1);
-        while run < n && level(ring[(s + n - 1) % n]) > 0.0 {
-            s = (s + n - 1) % n;
+        while run < n && level(prev(s)) > 0.0 {
+            s = prev(s);
             run += 1;
         }
-        while run < n && level(ring[(e + 1) % n]) > 0.0 {
-            e = (e + 1) % n;
+        while run < n && level(next(e)) > 0.0 {
+            e = next(e);
             run += 1;
         }
         if run == n {
             return None;
         }
-        let (before, after) = (ring[(s + n - 1) % n], ring[(e + 1) % n]);
+        if !cut {
+            ring = p.iter().copied().collect();
+            side = (0..n).map(Side::P).collect();
+            cut = true;
+        }
+        let level = |c: Coord<f64>| normal.x * c.x + normal.y * c.y - offset;
+        let (before, after) = (ring[prev(s)], ring[next(e)]);
         let crossing = |a: Coord<f64>, b: Coord<f64>| {
             let (la, lb) = (level(a), level(b));
             let t = (la / (la - lb)).clamp(0.0, 1.0);
@@ -177,18 +199,23 @@ fn intersect_labelled(
         // The farthest vertex along the next normal is the exit crossing or after it.
         far = Some(ring.len() - 1);
     }
-    let ring: Vec<Coord<f64>> = ring.into();
+    let (ring, side): (Vec<Coord<f64>>, Vec<Side>) = if cut {
+        (ring.into(), side.into())
+    } else {
+        (p.to_vec(), (0..p.len()).map(Side::P).collect())
+    };
     if ring.len() < 3 || signed_area(&ring) <= tol.sliver_m2 {
         return None;
     }
-    Some((ring, side.into()))
+    Some((ring, side))
 }
 
 /// `c \ ∪_j b_j` for a convex counter-clockwise ring `c` and convex counter-clockwise rings `b_j`,
-/// exactly, when the pieces `c ∩ b_j` are pairwise disjoint; `None` otherwise (and in the few
+/// exactly, when the pieces `c ∩ b_j` are pairwise disjoint. Otherwise (and in the few
 /// configurations the construction does not handle, such as a blocker inside `c` together with
-/// others, or a result whose area disagrees with `|c| − Σ |c ∩ b_j|`), for the caller to use a
-/// boolean operation instead.
+/// others, or a result whose area disagrees with `|c| − Σ |c ∩ b_j|`) the error holds the
+/// non-empty pieces `c ∩ b_j`, so that the caller can take the boolean difference of `c` and
+/// their union, which equals `c \ ∪_j b_j` and costs less than one with the whole blockers.
 ///
 /// Each piece `L = c ∩ b` is [`convex_intersection`], with every edge labelled by the boundary it
 /// lies on. A maximal chain of `L`'s edges on `∂b` runs inside `c` from a point `u` to a point `v`
@@ -202,7 +229,8 @@ fn intersect_labelled(
 /// use geo::Coord;
 /// let c = CurvedPolygon::rectangle(Coord { x: 0.0, y: 0.0 }, Coord { x: 3.0, y: 1.0 });
 /// let b = CurvedPolygon::rectangle(Coord { x: 1.0, y: -1.0 }, Coord { x: 2.0, y: 2.0 });
-/// let rest = convex_difference(&c.points, &[&b.points], &Tolerance::for_extent(3.0)).unwrap();
+/// let rest = convex_difference(&c.points, &[&b.points], &Tolerance::for_extent(3.0));
+/// let rest = rest.unwrap_or_else(|_| unreachable!("one blocker"));
 /// assert_eq!(rest.0.len(), 2);
 /// assert!((gvcover_geometry::boolean::multi_area(&rest) - 2.0).abs() < 1e-15);
 /// ```
@@ -210,16 +238,31 @@ pub fn convex_difference(
     c: &[Coord<f64>],
     blockers: &[&[Coord<f64>]],
     tol: &Tolerance,
-) -> Option<MultiPolygon<f64>> {
-    let n = c.len();
+) -> Result<MultiPolygon<f64>, Vec<Polygon<f64>>> {
     let c_area = signed_area(c);
-    if n < 3 || !(c_area > tol.sliver_m2) {
-        return Some(MultiPolygon::new(vec![]));
+    if c.len() < 3 || !(c_area > tol.sliver_m2) {
+        return Ok(MultiPolygon::new(vec![]));
     }
     let lenses: Vec<(Vec<Coord<f64>>, Vec<Side>)> = blockers
         .iter()
         .filter_map(|b| intersect_labelled(c, b, tol))
         .collect();
+    assemble_difference(c, c_area, &lenses, tol).ok_or_else(|| {
+        lenses
+            .into_iter()
+            .map(|(ring, _)| Polygon::new(LineString::new(closed(ring)), vec![]))
+            .collect()
+    })
+}
+
+/// [`convex_difference`] from the labelled pieces; `None` where it does not answer.
+fn assemble_difference(
+    c: &[Coord<f64>],
+    c_area: f64,
+    lenses: &[(Vec<Coord<f64>>, Vec<Side>)],
+    tol: &Tolerance,
+) -> Option<MultiPolygon<f64>> {
+    let n = c.len();
     let whole = || Polygon::new(LineString::new(closed(c.to_vec())), vec![]);
     if lenses.is_empty() {
         return Some(MultiPolygon::new(vec![whole()]));
@@ -239,7 +282,7 @@ pub fn convex_difference(
         return Some(MultiPolygon::new(vec![]));
     }
     let mut chains: Vec<Chain> = Vec::new();
-    for (points, side) in &lenses {
+    for (points, side) in lenses {
         let on_c = side.iter().filter(|s| **s != Side::Q).count();
         if on_c == side.len() {
             // `c ⊂ b`: nothing is left.
@@ -466,7 +509,7 @@ fn ring_bounds(ring: &[Coord<f64>]) -> Option<(Coord<f64>, Coord<f64>)> {
 mod tests {
     use super::*;
     use crate::boolean::{intersection, multi_area, union_all};
-    use crate::{CurveId, Ellipse, clip_convex};
+    use crate::{CurveId, Ellipse, HalfPlane, clip_convex};
     use geo::MultiPolygon;
 
     fn ellipse(x: f64, y: f64, a: f64, b: f64, angle: f64, tol: &Tolerance) -> CurvedPolygon {
@@ -653,9 +696,35 @@ mod tests {
             let rings: Vec<&[Coord<f64>]> = blockers.iter().map(|b| &b.points[..]).collect();
             let got = convex_difference(&c.points, &rings, &tol);
             if count == 1 {
-                assert!(got.is_some(), "case {case}: no answer for one blocker");
+                assert!(got.is_ok(), "case {case}: no answer for one blocker");
             }
-            let Some(got) = got else { continue };
+            let got = match got {
+                Ok(got) => got,
+                Err(pieces) => {
+                    // The pieces' union is what the blockers take from `c`.
+                    let reference = difference(
+                        &MultiPolygon::new(vec![c.to_polygon()]),
+                        &union_all(
+                            blockers
+                                .iter()
+                                .map(CurvedPolygon::to_polygon)
+                                .collect::<Vec<_>>()
+                                .iter(),
+                        ),
+                    );
+                    let via_pieces = difference(
+                        &MultiPolygon::new(vec![c.to_polygon()]),
+                        &union_all(pieces.iter()),
+                    );
+                    let apart = multi_area(&difference(&via_pieces, &reference))
+                        + multi_area(&difference(&reference, &via_pieces));
+                    assert!(
+                        apart <= 1e-8 * c.area(),
+                        "case {case}: pieces apart {apart}"
+                    );
+                    continue;
+                }
+            };
             answered += 1;
             multi += usize::from(count > 1);
             let polys: Vec<_> = blockers.iter().map(CurvedPolygon::to_polygon).collect();

@@ -20,7 +20,7 @@
 
 use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
-    Coord, CurvedPolygon, Density, LineString, MultiPolygon, Polygon, Region, Tolerance,
+    Coord, CurvedPolygon, Density, HalfPlane, LineString, MultiPolygon, Polygon, Region, Tolerance,
     convex_difference, convex_intersection, union_measure_convex,
 };
 use rayon::prelude::*;
@@ -111,7 +111,11 @@ pub fn quality_partition(
         .par_iter()
         .map(|c| {
             if region.is_convex() {
-                let a = region.clip_convex(c, tol);
+                let a = if box_inside_convex(region, c) {
+                    c.clone()
+                } else {
+                    region.clip_convex(c, tol)
+                };
                 if a.is_empty() {
                     (MultiPolygon::new(vec![]), None)
                 } else {
@@ -141,9 +145,11 @@ pub fn quality_partition(
             if let Some(ring) = ring {
                 let rings: Vec<&[Coord<f64>]> =
                     blockers.iter().map(|&j| &convex[j].points[..]).collect();
-                if let Some(cell) = convex_difference(ring, &rings, tol) {
-                    return cell;
-                }
+                return match convex_difference(ring, &rings, tol) {
+                    Ok(cell) => cell,
+                    // `(C_i ∩ Ω) \ ∪ (C_i ∩ Ω ∩ C_j)`, smaller operands than the footprints.
+                    Err(pieces) => difference(own, &union_all(pieces.iter())),
+                };
             }
             match blockers.as_slice() {
                 [one] => difference(own, &MultiPolygon::new(vec![polygons[*one].clone()])),
@@ -347,6 +353,26 @@ fn tie_groups(class: &[usize], overlaps: &[Vec<Overlap>]) -> Vec<Vec<usize>> {
         groups[r].push(i);
     }
     groups.into_iter().filter(|g| g.len() >= 2).collect()
+}
+
+/// Whether the bounding box of `p` lies in every half-plane of the convex region's edges, tested
+/// at the box corner farthest along each outward normal (whose level is at least every vertex's,
+/// the products and the sum being monotone in the coordinates): then [`Region::clip_convex`]
+/// would return `p` unchanged, and need not visit its vertices once per edge.
+fn box_inside_convex(region: &Region, p: &CurvedPolygon) -> bool {
+    let Some((lo, hi)) = p.bounds() else {
+        return false;
+    };
+    let outer = region.outer();
+    let n = outer.len();
+    (0..n).all(|k| match HalfPlane::left_of(outer[k], outer[(k + 1) % n]) {
+        None => true,
+        Some(h) => {
+            let x = if h.normal.x >= 0.0 { hi.x } else { lo.x };
+            let y = if h.normal.y >= 0.0 { hi.y } else { lo.y };
+            h.normal.x * x + h.normal.y * y - h.offset <= 0.0
+        }
+    })
 }
 
 fn bounding_box(p: &CurvedPolygon) -> Option<AABB<[f64; 2]>> {
