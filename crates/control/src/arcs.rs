@@ -27,7 +27,10 @@
 //!    the scale `R` is about `c_n (L/R)^(2n+1) R f`, `c_3 ≈ 5e-7`, `c_5 ≈ 4e-13`: with the
 //!    turning bound `L/R ≤ max_turn = 0.02` on closed conics, and pieces of GV boundaries cut to at
 //!    most `extent/256` (their integrand varies on the scale of the distance to the foci), it is
-//!    far below the flattening error of the objective itself.
+//!    far below the flattening error of the objective itself. A whole group of pieces from
+//!    `weighted_knots` (smooth, constant weight, no boundary near) may take `GAUSS5` over the
+//!    group instead: eight pieces of a footprint curve turn by at most `0.12` rad at the default
+//!    tolerance, where that error is about `4e-13 · 0.12^11` relative.
 //!
 //! [`Tolerance::max_turn_rad`]: gvcover_geometry::Tolerance::max_turn_rad
 //! [`Tolerance::chord_m`]: gvcover_geometry::Tolerance::chord_m
@@ -329,11 +332,14 @@ fn ellipse_clears_box(e: &Ellipse, b: &Aabb) -> bool {
 /// The uniform `knots` are taken `group` pieces at a time; `arc_pad` bounds how far the curve
 /// strays from the chord of such a group of pieces. When no cutter can meet the box of that
 /// chord grown by `arc_pad + pad` ([`Cutter::may_meet`]), the curve crosses no boundary there,
-/// so the weight is the same at every point of those pieces and refinement would insert no knot:
-/// with weight zero the group becomes one piece (which integrates to nothing, as its pieces
-/// would), otherwise its knots are kept with that weight and no curve point is evaluated at them.
-/// Other groups are refined knot by knot as [`refine_knots`] does. The knots, weights and hence
-/// the integral are the same as without the skipping; `group = 1` skips nothing.
+/// so the weight is the same at every point of the group and refinement would insert no knot:
+/// with weight zero the group becomes one piece, which integrates to nothing as its pieces would;
+/// otherwise, unless `keep_fine`, too, marked `true` in the third list (a *whole* group, smooth and
+/// of constant weight, for a higher-order rule: [`integrate_weighted_pieces`]), and with
+/// `keep_fine` its knots are kept with that weight, without evaluating the curve at them.
+/// Other groups are refined knot by knot as [`refine_knots`] does, their pieces marked `false`.
+/// Every knot returned is one [`refine_knots`] would return, with its weight; `group = 1` skips
+/// nothing.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn weighted_knots(
     point: impl Fn(f64) -> Coord<f64>,
@@ -342,13 +348,15 @@ pub(crate) fn weighted_knots(
     arc_pad: f64,
     cutters: &[Cutter],
     pad: f64,
+    keep_fine: bool,
     weight_at: impl Fn(Coord<f64>) -> f64,
-) -> (Vec<f64>, Vec<f64>) {
+) -> (Vec<f64>, Vec<f64>, Vec<bool>) {
     let mut ts = Vec::with_capacity(knots.len() + 8);
     let mut ws = Vec::with_capacity(knots.len() + 8);
+    let mut whole = Vec::with_capacity(knots.len() + 8);
     let mut cross = Vec::new();
     let Some(&first) = knots.first() else {
-        return (ts, ws);
+        return (ts, ws, whole);
     };
     let group = group.max(1);
     let mut pa = point(first);
@@ -363,15 +371,15 @@ pub(crate) fn weighted_knots(
             let arc = Aabb::of_segment(pa, pb, arc_pad + pad);
             !cutters.iter().any(|c| c.may_meet(&arc))
         };
-        if clean {
-            if wa == 0.0 {
-                ts.push(knots[k1]);
-                ws.push(0.0);
-            } else {
-                for &t in &knots[k0 + 1..=k1] {
-                    ts.push(t);
-                    ws.push(wa);
-                }
+        if clean && (wa == 0.0 || !keep_fine) {
+            ts.push(knots[k1]);
+            ws.push(wa);
+            whole.push(wa != 0.0);
+        } else if clean {
+            for &t in &knots[k0 + 1..=k1] {
+                ts.push(t);
+                ws.push(wa);
+                whole.push(false);
             }
         } else {
             let mut prev = pa;
@@ -392,12 +400,14 @@ pub(crate) fn weighted_knots(
                             if t > t0 && t < t1 && ts.last().is_some_and(|&l| t > l) {
                                 ts.push(t);
                                 ws.push(weight_at(point(t)));
+                                whole.push(false);
                             }
                         }
                     }
                 }
                 ts.push(t1);
                 ws.push(weight_at(b));
+                whole.push(false);
                 prev = b;
             }
             wa = ws.last().copied().unwrap_or(0.0);
@@ -405,7 +415,7 @@ pub(crate) fn weighted_knots(
         pa = pb;
         k0 = k1;
     }
-    (ts, ws)
+    (ts, ws, whole)
 }
 
 /// Splits every piece of `[t0, t1]` longer than `max_len` (measured by the chord between the
@@ -462,10 +472,28 @@ pub(crate) fn integrate_weighted_with<const K: usize>(
     knot_weights: &[f64],
     rule: &[(f64, f64)],
     weight: impl Fn(f64) -> f64,
+    integrand: impl FnMut(f64) -> [f64; K],
+) -> [f64; K] {
+    integrate_weighted_pieces(knots, knot_weights, &[], rule, rule, weight, integrand)
+}
+
+/// [`integrate_weighted_with`], with the pieces marked in `whole` (from [`weighted_knots`]: whole
+/// groups of pieces of constant weight on which the curve meets no other boundary) integrated
+/// with `whole_rule` instead of `rule`. Such a piece spans `group` flattening pieces, so its
+/// integrand is as smooth on it as on `group` of them; the caller chooses a rule whose error there
+/// is as far below the tolerances (module docs, stage 3).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn integrate_weighted_pieces<const K: usize>(
+    knots: &[f64],
+    knot_weights: &[f64],
+    whole: &[bool],
+    rule: &[(f64, f64)],
+    whole_rule: &[(f64, f64)],
+    weight: impl Fn(f64) -> f64,
     mut integrand: impl FnMut(f64) -> [f64; K],
 ) -> [f64; K] {
     let mut total = [0.0; K];
-    let mut gauss = |a: f64, b: f64, w: f64, total: &mut [f64; K]| {
+    let mut gauss = |a: f64, b: f64, w: f64, rule: &[(f64, f64)], total: &mut [f64; K]| {
         if !(b > a) || w == 0.0 || !w.is_finite() {
             return;
         }
@@ -481,19 +509,24 @@ pub(crate) fn integrate_weighted_with<const K: usize>(
         return total;
     };
     let mut w_prev = w_first;
-    for (pair, &wb) in knots.windows(2).zip(&knot_weights[1..]) {
+    for (k, (pair, &wb)) in knots.windows(2).zip(&knot_weights[1..]).enumerate() {
         let (ta, tb) = (pair[0], pair[1]);
         let (mut left, mut wl) = (ta, w_prev);
+        let piece_rule = if whole.get(k).copied().unwrap_or(false) {
+            whole_rule
+        } else {
+            rule
+        };
         for _ in 0..MAX_SWITCHES_PER_PIECE {
             if wl == wb {
                 break;
             }
             let (lo, hi) = bisect_switch(&weight, left, tb, wl);
-            gauss(left, lo, wl, &mut total);
+            gauss(left, lo, wl, piece_rule, &mut total);
             left = hi;
             wl = weight(hi);
         }
-        gauss(left, tb, wl, &mut total);
+        gauss(left, tb, wl, piece_rule, &mut total);
         w_prev = wb;
     }
     total
@@ -557,9 +590,12 @@ mod tests {
     }
 
     /// Grouped knots skip work but not knots or weights: on random ellipse arcs among random
-    /// ellipses and the edges of a square, with a weight that depends on membership in each of
-    /// them, `weighted_knots` with groups of 8 gives exactly the knots and weights of groups of 1
-    /// (a box test that missed a crossing would change a weight), and skips some groups.
+    /// ellipses (some tiny, which a group's box can hold whole) and the edges of a square, with a
+    /// weight that depends on membership in each of them, `weighted_knots` with groups of 8 keeps
+    /// only knots of groups of 1 with their weights, leaves out only knots inside groups of one
+    /// weight, and integrates to the same value: exactly when the groups keep their pieces, to
+    /// rounding with whole groups under the five-point rule. A box test that missed a crossing
+    /// would change a weight or leave out a knot where the weight changes.
     #[test]
     fn grouping_keeps_every_knot_and_weight() {
         use gvcover_geometry::Region;
@@ -632,25 +668,41 @@ mod tests {
             let dt = 8.0 * (knots[1] - knots[0]);
             let arc_pad = e.a.max(e.b) * dt * dt / 8.0;
             let point = |t: f64| e.point(t);
-            let fine = weighted_knots(point, &knots, 1, 0.0, &cutters, pad, weight_at);
-            let grouped = weighted_knots(point, &knots, 8, arc_pad, &cutters, pad, weight_at);
-            let integral = |(t, w): &(Vec<f64>, Vec<f64>)| {
-                integrate_weighted_with(t, w, &GAUSS3, |s| weight_at(point(s)), |s| [s.sin() + 2.0])
-            };
-            assert_eq!(integral(&grouped), integral(&fine), "case {case}");
-            // Every knot of the grouped list is a fine knot with the fine weight, and the fine knots
-            // it leaves out have weight zero (a collapsed group).
-            let mut j = 0;
-            for (t, w) in grouped.0.iter().zip(&grouped.1) {
-                while j < fine.0.len() && fine.0[j] < *t {
-                    assert_eq!(fine.1[j], 0.0, "case {case}: a skipped knot had weight");
+            let f = |s: f64| [s.sin() + 2.0 + (3.0 * s).cos()];
+            let weight = |s: f64| weight_at(point(s));
+            let fine = weighted_knots(point, &knots, 1, 0.0, &cutters, pad, true, weight_at);
+            assert!(fine.2.iter().all(|w| !w));
+            let reference = integrate_weighted_with(&fine.0, &fine.1, &GAUSS3, weight, f);
+            for keep_fine in [true, false] {
+                let grouped = weighted_knots(
+                    point, &knots, 8, arc_pad, &cutters, pad, keep_fine, weight_at,
+                );
+                let [v] = integrate_weighted_pieces(
+                    &grouped.0, &grouped.1, &grouped.2, &GAUSS3, &GAUSS5, weight, f,
+                );
+                if keep_fine {
+                    assert_eq!(v, reference[0], "case {case}");
+                } else {
+                    assert!(
+                        (v - reference[0]).abs() <= 1e-13 * reference[0].abs(),
+                        "case {case}"
+                    );
+                }
+                let mut j = 0;
+                for (t, w) in grouped.0.iter().zip(&grouped.1) {
+                    while j < fine.0.len() && fine.0[j] < *t {
+                        assert_eq!(
+                            fine.1[j], *w,
+                            "case {case}: the weight changes inside a group"
+                        );
+                        j += 1;
+                    }
+                    assert_eq!(fine.0.get(j), Some(t), "case {case}");
+                    assert_eq!(fine.1.get(j), Some(w), "case {case} at {t}");
                     j += 1;
                 }
-                assert_eq!(fine.0.get(j), Some(t), "case {case}");
-                assert_eq!(fine.1.get(j), Some(w), "case {case} at {t}");
-                j += 1;
+                skipped += fine.0.len() - grouped.0.len();
             }
-            skipped += fine.0.len() - grouped.0.len();
         }
         assert!(skipped > 1000, "only {skipped} knots skipped");
     }

@@ -54,7 +54,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, ellipse_knots, integrate_weighted_with, region_cutters, weighted_knots,
+    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, integrate_weighted_pieces, region_cutters,
+    weighted_knots,
 };
 use crate::jacobian::{FootprintJacobian, STATE_DIM};
 
@@ -572,16 +573,29 @@ fn boundary_term(
             }
             _ => (1, 0.0),
         };
-        let (knots, knot_weights) = weighted_knots(
+        // A whole group turns by at most `GROUP · max_turn` (0.12 rad at the default), where the
+        // five-point rule's error is `~4e-13 · 0.12^11` relative, far below the three-point rule's
+        // on each piece; a Gaussian density may vary faster than the curve turns, so with one the
+        // groups keep their pieces.
+        let (knots, knot_weights, whole) = weighted_knots(
             |t| curve.point(t),
             &knots,
             group,
             arc_pad,
             &own_cutters,
             2.0 * tol.chord_m,
+            !density.is_uniform(),
             weight_at,
         );
-        let part = integrate_weighted_with(&knots, &knot_weights, &GAUSS3, weight, integrand);
+        let part = integrate_weighted_pieces(
+            &knots,
+            &knot_weights,
+            &whole,
+            &GAUSS3,
+            &GAUSS5,
+            weight,
+            integrand,
+        );
         for (t, p) in total.iter_mut().zip(part) {
             *t += p;
         }
