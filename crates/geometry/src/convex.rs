@@ -37,7 +37,7 @@ use crate::{CurvedPolygon, EdgeTag, Tolerance, signed_area};
 /// assert!((both.area() - 0.5).abs() < 1e-15);
 /// ```
 pub fn convex_intersection(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) -> CurvedPolygon {
-    match intersect_labelled(p, q, tol) {
+    match intersect_labelled(p, q, false, tol) {
         Some((points, _)) => {
             let edges = vec![EdgeTag::STRAIGHT; points.len()];
             CurvedPolygon { points, edges }
@@ -51,15 +51,60 @@ pub fn convex_intersection(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) 
 enum Side {
     /// On edge `i` of `p` (from `p[i]` to `p[i + 1]`).
     P(usize),
-    /// On an edge of `q`.
-    Q,
+    /// On edge `k` of `q`.
+    Q(usize),
 }
 
-/// [`convex_intersection`] with, for every vertex, the boundary its outgoing edge lies on; `None`
-/// when empty.
+impl Side {
+    /// The edge of the operand `owner` this side lies on, if it lies on that operand.
+    fn on(self, owner: PieceOwner) -> Option<usize> {
+        match (self, owner) {
+            (Side::P(i), PieceOwner::First) | (Side::Q(i), PieceOwner::Second) => Some(i),
+            _ => None,
+        }
+    }
+}
+
+/// The intersection `p ∩ q` of two convex rings ([`convex_piece`]), with the boundary each of its
+/// edges lies on, so that it can serve [`difference_by_pieces`] for either operand.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvexPiece {
+    polygon: CurvedPolygon,
+    sides: Vec<Side>,
+}
+
+impl ConvexPiece {
+    /// The intersection, counter-clockwise, with straight edges.
+    pub fn polygon(&self) -> &CurvedPolygon {
+        &self.polygon
+    }
+}
+
+/// Which operand of a [`ConvexPiece`] a difference is taken from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PieceOwner {
+    /// `p` of [`convex_piece`]`(p, q, …)`.
+    First,
+    /// `q` of [`convex_piece`]`(p, q, …)`.
+    Second,
+}
+
+/// [`convex_intersection`] of `p` and `q` with its edge labels; `None` when empty.
+pub fn convex_piece(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) -> Option<ConvexPiece> {
+    let (points, sides) = intersect_labelled(p, q, true, tol)?;
+    let edges = vec![EdgeTag::STRAIGHT; points.len()];
+    Some(ConvexPiece {
+        polygon: CurvedPolygon { points, edges },
+        sides,
+    })
+}
+
+/// [`convex_intersection`] with, if `labels`, for every vertex the boundary its outgoing edge lies
+/// on (otherwise the second list is empty); `None` when empty.
 fn intersect_labelled(
     p: &[Coord<f64>],
     q: &[Coord<f64>],
+    labels: bool,
     tol: &Tolerance,
 ) -> Option<(Vec<Coord<f64>>, Vec<Side>)> {
     let ((pmin, pmax), (qmin, qmax)) = (ring_bounds(p)?, ring_bounds(q)?);
@@ -143,7 +188,9 @@ fn intersect_labelled(
         }
         if !cut {
             ring = p.iter().copied().collect();
-            side = (0..n).map(Side::P).collect();
+            if labels {
+                side = (0..n).map(Side::P).collect();
+            }
             cut = true;
         }
         let level = |c: Coord<f64>| normal.x * c.x + normal.y * c.y - offset;
@@ -158,27 +205,39 @@ fn intersect_labelled(
         };
         let entry_out = crossing(before, ring[s]);
         let exit_out = crossing(ring[e], after);
-        let exit_side = side[e];
+        let exit_side = if labels { side[e] } else { Side::Q(k) };
         // The inside vertices from `after` to `before`, then the two crossings: the edge from the
         // entry runs along `q`'s edge `k`, the edge from the exit on along the edge it cut.
         if s <= n - s {
             ring.rotate_left(s);
-            side.rotate_left(s);
+            if labels {
+                side.rotate_left(s);
+            }
         } else {
             ring.rotate_right(n - s);
-            side.rotate_right(n - s);
+            if labels {
+                side.rotate_right(n - s);
+            }
         }
-        ring.drain(..run);
-        side.drain(..run);
+        for _ in 0..run {
+            ring.pop_front();
+        }
+        if labels {
+            for _ in 0..run {
+                side.pop_front();
+            }
+        }
         match ring.back() {
             Some(&l) if close(l, entry_out) => {
                 if let Some(last) = side.back_mut() {
-                    *last = Side::Q;
+                    *last = Side::Q(k);
                 }
             }
             _ => {
                 ring.push_back(entry_out);
-                side.push_back(Side::Q);
+                if labels {
+                    side.push_back(Side::Q(k));
+                }
             }
         }
         match ring.back() {
@@ -190,7 +249,9 @@ fn intersect_labelled(
             _ if ring.front().is_some_and(|&f| close(f, exit_out)) => {}
             _ => {
                 ring.push_back(exit_out);
-                side.push_back(exit_side);
+                if labels {
+                    side.push_back(exit_side);
+                }
             }
         }
         if ring.len() < 3 {
@@ -202,7 +263,12 @@ fn intersect_labelled(
     let (ring, side): (Vec<Coord<f64>>, Vec<Side>) = if cut {
         (ring.into(), side.into())
     } else {
-        (p.to_vec(), (0..p.len()).map(Side::P).collect())
+        let side = if labels {
+            (0..p.len()).map(Side::P).collect()
+        } else {
+            Vec::new()
+        };
+        (p.to_vec(), side)
     };
     if ring.len() < 3 || signed_area(&ring) <= tol.sliver_m2 {
         return None;
@@ -243,23 +309,37 @@ pub fn convex_difference(
     if c.len() < 3 || !(c_area > tol.sliver_m2) {
         return Ok(MultiPolygon::new(vec![]));
     }
-    let lenses: Vec<(Vec<Coord<f64>>, Vec<Side>)> = blockers
+    let pieces: Vec<ConvexPiece> = blockers
         .iter()
-        .filter_map(|b| intersect_labelled(c, b, tol))
+        .filter_map(|b| convex_piece(c, b, tol))
         .collect();
-    assemble_difference(c, c_area, &lenses, tol).ok_or_else(|| {
-        lenses
-            .into_iter()
-            .map(|(ring, _)| Polygon::new(LineString::new(closed(ring)), vec![]))
-            .collect()
-    })
+    let refs: Vec<(&ConvexPiece, PieceOwner)> =
+        pieces.iter().map(|p| (p, PieceOwner::First)).collect();
+    difference_by_pieces(c, &refs, tol)
 }
 
-/// [`convex_difference`] from the labelled pieces; `None` where it does not answer.
+/// [`convex_difference`] from pieces already computed: `c \ ∪ L` for the non-empty pieces
+/// `L = c ∩ b` given as [`convex_piece`]s of `c` (with `owner` saying whether `c` was their first
+/// or their second operand; `c` must be that operand's ring, exactly). Answers, and errs with the
+/// pieces' polygons, as [`convex_difference`] does.
+pub fn difference_by_pieces(
+    c: &[Coord<f64>],
+    pieces: &[(&ConvexPiece, PieceOwner)],
+    tol: &Tolerance,
+) -> Result<MultiPolygon<f64>, Vec<Polygon<f64>>> {
+    let c_area = signed_area(c);
+    if c.len() < 3 || !(c_area > tol.sliver_m2) {
+        return Ok(MultiPolygon::new(vec![]));
+    }
+    assemble_difference(c, c_area, pieces, tol)
+        .ok_or_else(|| pieces.iter().map(|(p, _)| p.polygon.to_polygon()).collect())
+}
+
+/// [`difference_by_pieces`]; `None` where it does not answer.
 fn assemble_difference(
     c: &[Coord<f64>],
     c_area: f64,
-    lenses: &[(Vec<Coord<f64>>, Vec<Side>)],
+    lenses: &[(&ConvexPiece, PieceOwner)],
     tol: &Tolerance,
 ) -> Option<MultiPolygon<f64>> {
     let n = c.len();
@@ -269,12 +349,13 @@ fn assemble_difference(
     }
     for (a, la) in lenses.iter().enumerate() {
         for lb in &lenses[a + 1..] {
-            if intersect_labelled(&la.0, &lb.0, tol).is_some() {
+            if intersect_labelled(&la.0.polygon.points, &lb.0.polygon.points, false, tol).is_some()
+            {
                 return None;
             }
         }
     }
-    let lens_area: f64 = lenses.iter().map(|l| signed_area(&l.0)).sum();
+    let lens_area: f64 = lenses.iter().map(|l| l.0.polygon.area()).sum();
     let expected = c_area - lens_area;
     if expected <= 1e-12 * c_area {
         // The pieces fill `c` to rounding (a blocker that equals `c`, whose crossings are
@@ -282,8 +363,9 @@ fn assemble_difference(
         return Some(MultiPolygon::new(vec![]));
     }
     let mut chains: Vec<Chain> = Vec::new();
-    for (points, side) in lenses {
-        let on_c = side.iter().filter(|s| **s != Side::Q).count();
+    for &(piece, owner) in lenses {
+        let (points, side) = (&piece.polygon.points, &piece.sides);
+        let on_c = side.iter().filter(|s| s.on(owner).is_some()).count();
         if on_c == side.len() {
             // `c ⊂ b`: nothing is left.
             return Some(MultiPolygon::new(vec![]));
@@ -303,23 +385,23 @@ fn assemble_difference(
         let m = points.len();
         for s in 0..m {
             let prev = side[(s + m - 1) % m];
-            let Side::P(edge_u) = prev else { continue };
-            if side[s] != Side::Q {
+            let Some(edge_u) = prev.on(owner) else {
+                continue;
+            };
+            if side[s].on(owner).is_some() {
                 continue;
             }
             // The chain starts at `s` and runs while the edges are on `b`.
             let mut path = vec![points[s]];
             let mut k = s;
-            while side[k] == Side::Q {
+            while side[k].on(owner).is_none() {
                 k = (k + 1) % m;
                 path.push(points[k]);
                 if path.len() > m + 1 {
                     return None;
                 }
             }
-            let Side::P(edge_v) = side[k] else {
-                return None;
-            };
+            let edge_v = side[k].on(owner)?;
             let u = position(c, edge_u, points[s]);
             let v = position(c, edge_v, points[k]);
             chains.push(Chain { u, v, path });
@@ -368,7 +450,12 @@ fn assemble_difference(
             if b == first {
                 break;
             }
-            if visited[b] || ring.len() > 4 * (n + lenses.iter().map(|l| l.0.len()).sum::<usize>())
+            if visited[b]
+                || ring.len()
+                    > 4 * (n + lenses
+                        .iter()
+                        .map(|l| l.0.polygon.points.len())
+                        .sum::<usize>())
             {
                 return None;
             }
@@ -697,6 +784,19 @@ mod tests {
             let got = convex_difference(&c.points, &rings, &tol);
             if count == 1 {
                 assert!(got.is_ok(), "case {case}: no answer for one blocker");
+                // The same piece computed with `c` second serves as well.
+                if let Some(piece) = convex_piece(&blockers[0].points, &c.points, &tol) {
+                    let other =
+                        difference_by_pieces(&c.points, &[(&piece, PieceOwner::Second)], &tol);
+                    let (Ok(a), Ok(b)) = (&got, &other) else {
+                        panic!("case {case}: no answer with the piece's second operand");
+                    };
+                    let apart = multi_area(&difference(a, b)) + multi_area(&difference(b, a));
+                    assert!(
+                        apart <= 1e-8 * c.area(),
+                        "case {case}: owners apart {apart}"
+                    );
+                }
             }
             let got = match got {
                 Ok(got) => got,

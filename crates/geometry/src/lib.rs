@@ -23,7 +23,10 @@ pub use halfplane::HalfPlane;
 pub mod clip;
 pub use clip::{CurveId, CurvedPolygon, EdgeTag, clip_convex, point_in_convex, signed_area};
 pub mod convex;
-pub use convex::{convex_difference, convex_intersection, union_measure_convex};
+pub use convex::{
+    ConvexPiece, PieceOwner, convex_difference, convex_intersection, convex_piece,
+    difference_by_pieces, union_measure_convex,
+};
 
 // Predicates.
 pub mod predicates;

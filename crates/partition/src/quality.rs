@@ -18,10 +18,13 @@
 //! intersections (no boolean union of all footprints, which grew faster than linearly with the
 //! swarm and dominated its cost).
 
+use std::sync::Arc;
+
 use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
-    Coord, CurvedPolygon, Density, HalfPlane, LineString, MultiPolygon, Polygon, Region, Tolerance,
-    convex_difference, convex_intersection, union_measure_convex,
+    ConvexPiece, Coord, CurvedPolygon, Density, HalfPlane, LineString, MultiPolygon, PieceOwner,
+    Polygon, Region, Tolerance, convex_difference, convex_piece, difference_by_pieces,
+    union_measure_convex,
 };
 use rayon::prelude::*;
 use rstar::primitives::{GeomWithData, Rectangle};
@@ -66,7 +69,7 @@ const MAX_UNION_TERMS: usize = 4096;
 ///
 /// - `C_i ∩ Ω` by exact convex clipping ([`Region::intersect_convex`]; a boolean operation only
 ///   for non-convex `Ω`);
-/// - the overlapping pairs by exact convex intersection ([`convex_intersection`]) of the
+/// - the overlapping pairs by exact convex intersection ([`convex_piece`]) of the
 ///   candidates whose bounding boxes meet; the lens `C_i ∩ C_j` is kept;
 /// - `W_i = (C_i ∩ Ω) \ ∪ C_j` over the overlapping `j` of a class at least as good: nothing to
 ///   do when there is none, an exact difference when their pieces of `C_i ∩ Ω` are disjoint and
@@ -111,18 +114,29 @@ pub fn quality_partition(
         .par_iter()
         .map(|c| {
             if region.is_convex() {
-                let a = if box_inside_convex(region, c) {
-                    c.clone()
-                } else {
-                    region.clip_convex(c, tol)
-                };
-                if a.is_empty() {
-                    (MultiPolygon::new(vec![]), None)
-                } else {
-                    (MultiPolygon::new(vec![a.to_polygon()]), Some(a.points))
+                if box_inside_convex(region, c) {
+                    return InRegion {
+                        polygon: MultiPolygon::new(vec![c.to_polygon()]),
+                        ring: Some(c.points.clone()),
+                        whole: true,
+                    };
+                }
+                let a = region.clip_convex(c, tol);
+                InRegion {
+                    polygon: if a.is_empty() {
+                        MultiPolygon::new(vec![])
+                    } else {
+                        MultiPolygon::new(vec![a.to_polygon()])
+                    },
+                    ring: (!a.is_empty()).then_some(a.points),
+                    whole: false,
                 }
             } else {
-                (region.intersect_convex(c, tol), None)
+                InRegion {
+                    polygon: region.intersect_convex(c, tol),
+                    ring: None,
+                    whole: false,
+                }
             }
         })
         .collect();
@@ -130,22 +144,35 @@ pub fn quality_partition(
     let cells: Vec<MultiPolygon<f64>> = (0..n)
         .into_par_iter()
         .map(|i| {
-            let (own, ring) = &in_region[i];
+            let InRegion {
+                polygon: own,
+                ring,
+                whole,
+            } = &in_region[i];
             if own.0.is_empty() {
                 return MultiPolygon::new(vec![]);
             }
-            let blockers: Vec<usize> = overlaps[i]
+            let blocking: Vec<&Overlap> = overlaps[i]
                 .iter()
                 .filter(|o| class[o.other] <= class[i])
-                .map(|o| o.other)
                 .collect();
+            let blockers: Vec<usize> = blocking.iter().map(|o| o.other).collect();
             if blockers.is_empty() {
                 return own.clone();
             }
             if let Some(ring) = ring {
-                let rings: Vec<&[Coord<f64>]> =
-                    blockers.iter().map(|&j| &convex[j].points[..]).collect();
-                return match convex_difference(ring, &rings, tol) {
+                // `C_i ∩ Ω = C_i`: the lenses are the pieces; otherwise they are recomputed
+                // within `C_i ∩ Ω`.
+                let result = if *whole {
+                    let pieces: Vec<(&ConvexPiece, PieceOwner)> =
+                        blocking.iter().map(|o| (&*o.lens, o.own)).collect();
+                    difference_by_pieces(ring, &pieces, tol)
+                } else {
+                    let rings: Vec<&[Coord<f64>]> =
+                        blockers.iter().map(|&j| &convex[j].points[..]).collect();
+                    convex_difference(ring, &rings, tol)
+                };
+                return match result {
                     Ok(cell) => cell,
                     // `(C_i ∩ Ω) \ ∪ (C_i ∩ Ω ∩ C_j)`, smaller operands than the footprints.
                     Err(pieces) => difference(own, &union_all(pieces.iter())),
@@ -162,14 +189,14 @@ pub fn quality_partition(
     let covered: Vec<f64> = (0..n)
         .into_par_iter()
         .map(|i| {
-            let own = &in_region[i].0;
+            let own = &in_region[i].polygon;
             if own.0.is_empty() {
                 return 0.0;
             }
             let earlier: Vec<&CurvedPolygon> = overlaps[i]
                 .iter()
                 .filter(|o| o.other < i)
-                .map(|o| &o.lens)
+                .map(|o| o.lens.polygon())
                 .collect();
             let own = density.integrate(own);
             if earlier.is_empty() {
@@ -199,7 +226,7 @@ pub fn quality_partition(
             for &i in &group {
                 for o in &overlaps[i] {
                     if o.other > i && group.binary_search(&o.other).is_ok() {
-                        pairs.extend(region.intersect_convex(&o.lens, tol).0);
+                        pairs.extend(region.intersect_convex(o.lens.polygon(), tol).0);
                     }
                 }
             }
@@ -245,16 +272,26 @@ pub fn quality_partition(
     }
 }
 
-/// `C_i ∩ Ω`, with its ring when it is convex (for a convex `Ω`).
-type InRegion = (MultiPolygon<f64>, Option<Vec<Coord<f64>>>);
+/// `C_i ∩ Ω`.
+struct InRegion {
+    /// The set.
+    polygon: MultiPolygon<f64>,
+    /// Its ring when it is convex (for a convex `Ω`).
+    ring: Option<Vec<Coord<f64>>>,
+    /// Whether it is the whole (frame-clipped) footprint `C_i`, ring for ring.
+    whole: bool,
+}
 
 /// Another agent whose guaranteed footprint overlaps this one's (with positive area).
 #[derive(Debug, Clone)]
 struct Overlap {
     /// Its index.
     other: usize,
-    /// The lens `C_i ∩ C_j` (the same set for both agents of the pair).
-    lens: CurvedPolygon,
+    /// The lens `C_i ∩ C_j` (one for both agents of the pair: its first operand is the footprint
+    /// of the lower index).
+    lens: Arc<ConvexPiece>,
+    /// Which operand of the lens this agent's footprint is.
+    own: PieceOwner,
 }
 
 /// For every agent, the agents whose footprints overlap its own, increasing, with the lens:
@@ -282,8 +319,12 @@ fn overlapping_pairs(convex: &[CurvedPolygon], tol: &Tolerance) -> Vec<Vec<Overl
             js.sort_unstable();
             js.into_iter()
                 .filter_map(|j| {
-                    let lens = convex_intersection(&convex[i].points, &convex[j].points, tol);
-                    (!lens.is_empty()).then_some(Overlap { other: j, lens })
+                    let lens = convex_piece(&convex[i].points, &convex[j].points, tol)?;
+                    Some(Overlap {
+                        other: j,
+                        lens: Arc::new(lens),
+                        own: PieceOwner::First,
+                    })
                 })
                 .collect()
         })
@@ -293,7 +334,8 @@ fn overlapping_pairs(convex: &[CurvedPolygon], tol: &Tolerance) -> Vec<Vec<Overl
         for o in list {
             all[o.other].push(Overlap {
                 other: i,
-                lens: o.lens.clone(),
+                lens: Arc::clone(&o.lens),
+                own: PieceOwner::Second,
             });
         }
     }
