@@ -13,7 +13,11 @@
 //!    solved (closed forms for conics and segments); where a chord crosses two or more boundaries
 //!    a knot is inserted between consecutive crossings, so that no piece holds two weight changes
 //!    that would cancel at its ends. Only a boundary that crosses the arc twice within one
-//!    chord's sagitta of it (a near-tangency) can still be missed.
+//!    chord's sagitta of it (a near-tangency) can still be missed. `weighted_knots` does the
+//!    same, but first tests runs of several pieces against every boundary's box (and, for an
+//!    ellipse, whether the run's box is strictly inside or outside it); a run no boundary can
+//!    meet keeps its knots unrefined with one weight, and is a single piece when that weight is
+//!    zero.
 //! 3. **Splitting and quadrature** (`integrate_weighted`). Where the weight differs at the two
 //!    ends of a piece, the switch is found by bisection on the exact weight (to adjacent floating
 //!    point numbers, so crossings are exact whatever the flattening), and every piece of constant
@@ -23,7 +27,10 @@
 //!    the scale `R` is about `c_n (L/R)^(2n+1) R f`, `c_3 ≈ 5e-7`, `c_5 ≈ 4e-13`: with the
 //!    turning bound `L/R ≤ 0.1` on closed conics (`c_3 · 0.1⁷ ≈ 5e-14`), and pieces of GV boundaries cut to at
 //!    most `extent/256` (their integrand varies on the scale of the distance to the foci), it is
-//!    far below the flattening error of the objective itself.
+//!    far below the flattening error of the objective itself. A whole group of pieces from
+//!    `weighted_knots` (smooth, constant weight, no boundary near) may take `GAUSS5` over the
+//!    group instead: eight pieces of a footprint curve turn by at most `0.8` rad, where that error
+//!    is about `4e-13 · 0.8^11 ≈ 3e-14` relative.
 //!
 //! [`Tolerance::max_turn_rad`]: gvcover_geometry::Tolerance::max_turn_rad
 //! [`Tolerance::chord_m`]: gvcover_geometry::Tolerance::chord_m
@@ -241,9 +248,27 @@ pub(crate) fn refine_knots(
     cutters: &[Cutter],
     pad: f64,
 ) -> Vec<f64> {
+    refine_knots_with_points(point, knots, cutters, pad)
+        .into_iter()
+        .map(|(t, _)| t)
+        .collect()
+}
+
+/// [`refine_knots`], with the curve point at every knot (`point(t)`, evaluated once), so that the
+/// weights at the knots need no second evaluation of the curve.
+pub(crate) fn refine_knots_with_points(
+    point: impl Fn(f64) -> Coord<f64>,
+    knots: &[f64],
+    cutters: &[Cutter],
+    pad: f64,
+) -> Vec<(f64, Coord<f64>)> {
     let mut out = Vec::with_capacity(knots.len() + 8);
     let mut cross = Vec::new();
-    let mut prev = knots.first().map(|&t| point(t));
+    let Some(&first) = knots.first() else {
+        return out;
+    };
+    let mut prev = point(first);
+    out.push((first, prev));
     // Hyperbolas: the level at each knot, shared by the two chords that meet there, and the
     // level's Lipschitz bound. A chord with both ends inside cannot cross (the region is convex);
     // one with both ends farther outside than the bound allows over half its length cannot
@@ -257,49 +282,210 @@ pub(crate) fn refine_knots(
         .collect();
     let mut level_prev: Vec<f64> = cutters
         .iter()
-        .map(|c| match (c, prev) {
-            (Cutter::Hyperbola(h), Some(a)) => h.level(a),
+        .map(|c| match c {
+            Cutter::Hyperbola(h) => h.level(prev),
             _ => 0.0,
         })
         .collect();
     for w in knots.windows(2) {
         let (t0, t1) = (w[0], w[1]);
-        out.push(t0);
-        let (Some(a), b) = (prev, point(t1)) else {
-            break;
-        };
-        prev = Some(b);
-        if cutters.is_empty() {
-            continue;
-        }
-        let chord = Aabb::of_segment(a, b, pad);
-        let half_len = 0.5 * fast_hypot((b - a).x, (b - a).y);
-        cross.clear();
-        for (k, c) in cutters.iter().enumerate() {
-            if let Cutter::Hyperbola(h) = c {
-                let (la, lb) = (level_prev[k], h.level(b));
-                level_prev[k] = lb;
-                if (la <= 0.0 && lb <= 0.0) || la.min(lb) > lipschitz[k] * half_len {
-                    continue;
+        let (a, b) = (prev, point(t1));
+        prev = b;
+        if !cutters.is_empty() {
+            let chord = Aabb::of_segment(a, b, pad);
+            let half_len = 0.5 * fast_hypot((b - a).x, (b - a).y);
+            cross.clear();
+            for (k, c) in cutters.iter().enumerate() {
+                if let Cutter::Hyperbola(h) = c {
+                    let (la, lb) = (level_prev[k], h.level(b));
+                    level_prev[k] = lb;
+                    if (la <= 0.0 && lb <= 0.0) || la.min(lb) > lipschitz[k] * half_len {
+                        continue;
+                    }
                 }
+                c.crossings(a, b, &chord, &mut cross);
             }
-            c.crossings(a, b, &chord, &mut cross);
-        }
-        if cross.len() >= 2 {
-            cross.sort_by(f64::total_cmp);
-            for pair in cross.windows(2) {
-                let s = 0.5 * (pair[0] + pair[1]);
-                let t = t0 + s * (t1 - t0);
-                if t > t0 && t < t1 && out.last().is_some_and(|&l| t > l) {
-                    out.push(t);
+            if cross.len() >= 2 {
+                cross.sort_by(f64::total_cmp);
+                for pair in cross.windows(2) {
+                    let s = 0.5 * (pair[0] + pair[1]);
+                    let t = t0 + s * (t1 - t0);
+                    if t > t0 && t < t1 && out.last().is_some_and(|&(l, _)| t > l) {
+                        out.push((t, point(t)));
+                    }
                 }
             }
         }
-    }
-    if let Some(&last) = knots.last() {
-        out.push(last);
+        out.push((t1, b));
     }
     out
+}
+
+/// Safety margin, relative to the normalised radius `1`, by which a box must clear an ellipse for
+/// [`Cutter::may_meet`] to rule the ellipse out; it only has to exceed the rounding of the
+/// normalised coordinates (about `1e-16`), and a larger one only makes the test more cautious.
+const CLEARANCE: f64 = 1e-9;
+
+impl Cutter {
+    /// Whether this boundary may pass through the closed box `b`: `false` only when it provably
+    /// does not (for an ellipse: the box lies strictly inside it or strictly outside it).
+    fn may_meet(&self, b: &Aabb) -> bool {
+        match self {
+            Cutter::Ellipse(e, bbox) => bbox.overlaps(b) && !ellipse_clears_box(e, b),
+            Cutter::Hyperbola(_) => true,
+            Cutter::Segment(u, v) => Aabb::of_segment(*u, *v, 0.0).overlaps(b),
+        }
+    }
+}
+
+/// Whether the box lies strictly inside or strictly outside the ellipse (by [`CLEARANCE`] in the
+/// ellipse's normalised frame, where it is the unit disk and the box a parallelogram).
+fn ellipse_clears_box(e: &Ellipse, b: &Aabb) -> bool {
+    if !(e.a > 0.0 && e.b > 0.0) || e.is_empty() {
+        return false;
+    }
+    let corners = [
+        b.min,
+        Coord {
+            x: b.max.x,
+            y: b.min.y,
+        },
+        b.max,
+        Coord {
+            x: b.min.x,
+            y: b.max.y,
+        },
+    ]
+    .map(|c| {
+        let l = e.to_local(c);
+        Coord {
+            x: l.x / e.a,
+            y: l.y / e.b,
+        }
+    });
+    let r2 = |p: Coord<f64>| p.x * p.x + p.y * p.y;
+    let inner = (1.0 - CLEARANCE) * (1.0 - CLEARANCE);
+    if corners.iter().all(|&c| r2(c) < inner) {
+        // The disk is convex and the parallelogram is the hull of its corners.
+        return true;
+    }
+    let outer = (1.0 + CLEARANCE) * (1.0 + CLEARANCE);
+    let mut origin_inside = true;
+    for k in 0..4 {
+        let (p, q) = (corners[k], corners[(k + 1) % 4]);
+        let d = q - p;
+        // The map to the normalised frame keeps the orientation: the corners run
+        // counter-clockwise, and the origin is inside when it is left of every edge.
+        if d.x * (-p.y) - d.y * (-p.x) < 0.0 {
+            origin_inside = false;
+        }
+        let len2 = r2(d);
+        let t = if len2 > 0.0 {
+            (-(p.x * d.x + p.y * d.y) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let nearest = Coord {
+            x: p.x + t * d.x,
+            y: p.y + t * d.y,
+        };
+        if !(r2(nearest) > outer) {
+            return false;
+        }
+    }
+    !origin_inside
+}
+
+/// The knots of stage 2 ([`refine_knots`]) with the weight at every knot, `weight_at` applied to
+/// the curve point there, skipping the work that cannot matter.
+///
+/// The uniform `knots` are taken `group` pieces at a time; `arc_pad` bounds how far the curve
+/// strays from the chord of such a group of pieces. When no cutter can meet the box of that
+/// chord grown by `arc_pad + pad` ([`Cutter::may_meet`]), the curve crosses no boundary there,
+/// so the weight is the same at every point of the group and refinement would insert no knot:
+/// with weight zero the group becomes one piece, which integrates to nothing as its pieces would;
+/// otherwise, unless `keep_fine`, too, marked `true` in the third list (a *whole* group, smooth and
+/// of constant weight, for a higher-order rule: [`integrate_weighted_pieces`]), and with
+/// `keep_fine` its knots are kept with that weight, without evaluating the curve at them.
+/// Other groups are refined knot by knot as [`refine_knots`] does, their pieces marked `false`.
+/// Every knot returned is one [`refine_knots`] would return, with its weight; `group = 1` skips
+/// nothing.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn weighted_knots(
+    point: impl Fn(f64) -> Coord<f64>,
+    knots: &[f64],
+    group: usize,
+    arc_pad: f64,
+    cutters: &[Cutter],
+    pad: f64,
+    keep_fine: bool,
+    weight_at: impl Fn(Coord<f64>) -> f64,
+) -> (Vec<f64>, Vec<f64>, Vec<bool>) {
+    let mut ts = Vec::with_capacity(knots.len() + 8);
+    let mut ws = Vec::with_capacity(knots.len() + 8);
+    let mut whole = Vec::with_capacity(knots.len() + 8);
+    let mut cross = Vec::new();
+    let Some(&first) = knots.first() else {
+        return (ts, ws, whole);
+    };
+    let group = group.max(1);
+    let mut pa = point(first);
+    let mut wa = weight_at(pa);
+    ts.push(first);
+    ws.push(wa);
+    let mut k0 = 0;
+    while k0 + 1 < knots.len() {
+        let k1 = (k0 + group).min(knots.len() - 1);
+        let pb = point(knots[k1]);
+        let clean = group > 1 && {
+            let arc = Aabb::of_segment(pa, pb, arc_pad + pad);
+            !cutters.iter().any(|c| c.may_meet(&arc))
+        };
+        if clean && (wa == 0.0 || !keep_fine) {
+            ts.push(knots[k1]);
+            ws.push(wa);
+            whole.push(wa != 0.0);
+        } else if clean {
+            for &t in &knots[k0 + 1..=k1] {
+                ts.push(t);
+                ws.push(wa);
+                whole.push(false);
+            }
+        } else {
+            let mut prev = pa;
+            for k in k0..k1 {
+                let (t0, t1) = (knots[k], knots[k + 1]);
+                let b = if k + 1 == k1 { pb } else { point(t1) };
+                if !cutters.is_empty() {
+                    let chord = Aabb::of_segment(prev, b, pad);
+                    cross.clear();
+                    for c in cutters {
+                        c.crossings(prev, b, &chord, &mut cross);
+                    }
+                    if cross.len() >= 2 {
+                        cross.sort_by(f64::total_cmp);
+                        for pair in cross.windows(2) {
+                            let s = 0.5 * (pair[0] + pair[1]);
+                            let t = t0 + s * (t1 - t0);
+                            if t > t0 && t < t1 && ts.last().is_some_and(|&l| t > l) {
+                                ts.push(t);
+                                ws.push(weight_at(point(t)));
+                                whole.push(false);
+                            }
+                        }
+                    }
+                }
+                ts.push(t1);
+                ws.push(weight_at(b));
+                whole.push(false);
+                prev = b;
+            }
+            wa = ws.last().copied().unwrap_or(0.0);
+        }
+        pa = pb;
+        k0 = k1;
+    }
+    (ts, ws, whole)
 }
 
 /// Splits every piece of `[t0, t1]` longer than `max_len` (measured by the chord between the
@@ -339,13 +525,37 @@ const MAX_SWITCHES_PER_PIECE: usize = 8;
 ///
 /// `weight` must be a deterministic function of `t` (the bisection compares its values exactly);
 /// pieces of weight zero are not integrated.
+#[cfg(test)]
 pub(crate) fn integrate_weighted<const K: usize>(
     knots: &[f64],
     rule: &[(f64, f64)],
     weight: impl Fn(f64) -> f64,
     integrand: impl FnMut(f64) -> [f64; K],
 ) -> [f64; K] {
-    integrate_weighted_located(knots, rule, weight, |_, _| None, integrand)
+    let knot_weights: Vec<f64> = knots.iter().map(|&t| weight(t)).collect();
+    integrate_weighted_with(knots, &knot_weights, rule, weight, integrand)
+}
+
+/// [`integrate_weighted`] with the weights at the knots given (`knot_weights[k]` must equal
+/// `weight(knots[k])`).
+#[cfg(test)]
+pub(crate) fn integrate_weighted_with<const K: usize>(
+    knots: &[f64],
+    knot_weights: &[f64],
+    rule: &[(f64, f64)],
+    weight: impl Fn(f64) -> f64,
+    integrand: impl FnMut(f64) -> [f64; K],
+) -> [f64; K] {
+    integrate_weighted_pieces(
+        knots,
+        knot_weights,
+        &[],
+        rule,
+        rule,
+        weight,
+        |_, _| None,
+        integrand,
+    )
 }
 
 /// [`integrate_weighted`] with a guess of where the weight switches: `locate(a, b)` may return a
@@ -359,10 +569,40 @@ pub(crate) fn integrate_weighted_located<const K: usize>(
     rule: &[(f64, f64)],
     weight: impl Fn(f64) -> f64,
     locate: impl Fn(f64, f64) -> Option<f64>,
+    integrand: impl FnMut(f64) -> [f64; K],
+) -> [f64; K] {
+    let knot_weights: Vec<f64> = knots.iter().map(|&t| weight(t)).collect();
+    integrate_weighted_pieces(
+        knots,
+        &knot_weights,
+        &[],
+        rule,
+        rule,
+        weight,
+        locate,
+        integrand,
+    )
+}
+
+/// [`integrate_weighted_with`], with the pieces marked in `whole` (from [`weighted_knots`]: whole
+/// groups of pieces of constant weight on which the curve meets no other boundary) integrated
+/// with `whole_rule` instead of `rule`, and switches located as in
+/// [`integrate_weighted_located`]. Such a piece spans `group` quadrature pieces, so its integrand
+/// is as smooth on it as on `group` of them; the caller chooses a rule whose error there is as far
+/// below the tolerances (module docs, stage 3).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn integrate_weighted_pieces<const K: usize>(
+    knots: &[f64],
+    knot_weights: &[f64],
+    whole: &[bool],
+    rule: &[(f64, f64)],
+    whole_rule: &[(f64, f64)],
+    weight: impl Fn(f64) -> f64,
+    locate: impl Fn(f64, f64) -> Option<f64>,
     mut integrand: impl FnMut(f64) -> [f64; K],
 ) -> [f64; K] {
     let mut total = [0.0; K];
-    let mut gauss = |a: f64, b: f64, w: f64, total: &mut [f64; K]| {
+    let mut gauss = |a: f64, b: f64, w: f64, rule: &[(f64, f64)], total: &mut [f64; K]| {
         if !(b > a) || w == 0.0 || !w.is_finite() {
             return;
         }
@@ -374,14 +614,18 @@ pub(crate) fn integrate_weighted_located<const K: usize>(
             }
         }
     };
-    let Some(&first) = knots.first() else {
+    let Some(&w_first) = knot_weights.first() else {
         return total;
     };
-    let mut w_prev = weight(first);
-    for pair in knots.windows(2) {
+    let mut w_prev = w_first;
+    for (k, (pair, &wb)) in knots.windows(2).zip(&knot_weights[1..]).enumerate() {
         let (ta, tb) = (pair[0], pair[1]);
-        let wb = weight(tb);
         let (mut left, mut wl) = (ta, w_prev);
+        let piece_rule = if whole.get(k).copied().unwrap_or(false) {
+            whole_rule
+        } else {
+            rule
+        };
         for _ in 0..MAX_SWITCHES_PER_PIECE {
             if wl == wb {
                 break;
@@ -392,11 +636,11 @@ pub(crate) fn integrate_weighted_located<const K: usize>(
                 (lo > left && hi < tb && weight(lo) == wl && weight(hi) != wl).then_some((lo, hi))
             });
             let (lo, hi) = guessed.unwrap_or_else(|| bisect_switch(&weight, left, tb, wl));
-            gauss(left, lo, wl, &mut total);
+            gauss(left, lo, wl, piece_rule, &mut total);
             left = hi;
             wl = weight(hi);
         }
-        gauss(left, tb, wl, &mut total);
+        gauss(left, tb, wl, piece_rule, &mut total);
         w_prev = wb;
     }
     total
@@ -496,6 +740,131 @@ mod tests {
         };
         let [v] = integrate_weighted(&[0.0, 1.0], &GAUSS3, w, |_| [1.0]);
         assert!((v - (0.25 + 0.75 + 1.0)).abs() < 1e-14, "{v}");
+    }
+
+    /// Grouped knots skip work but not knots or weights: on random ellipse arcs among random
+    /// ellipses (some tiny, which a group's box can hold whole) and the edges of a square, with a
+    /// weight that depends on membership in each of them, `weighted_knots` with groups of 8 keeps
+    /// only knots of groups of 1 with their weights, leaves out only knots inside groups of one
+    /// weight, and integrates to the same value: exactly when the groups keep their pieces, to
+    /// rounding with whole groups under the five-point rule. A box test that missed a crossing
+    /// would change a weight or leave out a knot where the weight changes.
+    #[test]
+    fn grouping_keeps_every_knot_and_weight() {
+        use gvcover_geometry::Region;
+        let tol = Tolerance::for_extent(4.0);
+        let region = Region::new(
+            vec![
+                Coord { x: 0.0, y: 0.0 },
+                Coord { x: 3.0, y: 0.0 },
+                Coord { x: 3.0, y: 3.0 },
+                Coord { x: 0.0, y: 3.0 },
+            ],
+            vec![],
+        )
+        .unwrap_or_else(|_| unreachable!());
+        let mut state = 0x1234_5678_9abc_def1_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut skipped = 0;
+        for case in 0..60 {
+            let e = Ellipse::new(
+                Coord {
+                    x: u(0.2, 2.8),
+                    y: u(0.2, 2.8),
+                },
+                u(0.2, 0.6),
+                u(0.1, 0.6),
+                u(0.0, 3.2),
+            );
+            // Four ellipses of the footprints' sizes, and two tiny ones on the curve, which a
+            // group's box can hold whole.
+            let mut others: Vec<Ellipse> = (0..2)
+                .map(|_| {
+                    let t = u(0.0, 6.3);
+                    let r = u(0.002, 0.02);
+                    Ellipse::new(e.point(t), r, 0.5 * r, u(0.0, 3.2))
+                })
+                .collect();
+            others.extend((0..4).map(|_| {
+                Ellipse::new(
+                    Coord {
+                        x: e.center.x + u(-0.8, 0.8),
+                        y: e.center.y + u(-0.8, 0.8),
+                    },
+                    u(0.1, 0.7),
+                    u(0.1, 0.7),
+                    u(0.0, 3.2),
+                )
+            }));
+            let pad = 2.0 * tol.chord_m;
+            let mut cutters: Vec<Cutter> = others
+                .iter()
+                .map(|o| Cutter::Ellipse(*o, Aabb::of_ellipse(o, pad)))
+                .collect();
+            cutters.extend(region_cutters(&region, &Aabb::of_ellipse(&e, pad)));
+            let weight_at = |p: Coord<f64>| {
+                let mut w = if region.contains(p) { 1.0 } else { 0.0 };
+                for (k, o) in others.iter().enumerate() {
+                    let l = o.to_local(p);
+                    if (l.x / o.a).powi(2) + (l.y / o.b).powi(2) <= 1.0 {
+                        w *= 0.5 + k as f64;
+                    }
+                }
+                w
+            };
+            let knots = ellipse_knots(&e, &tol);
+            let dt = 8.0 * (knots[1] - knots[0]);
+            let arc_pad = e.a.max(e.b) * dt * dt / 8.0;
+            let point = |t: f64| e.point(t);
+            let f = |s: f64| [s.sin() + 2.0 + (3.0 * s).cos()];
+            let weight = |s: f64| weight_at(point(s));
+            let fine = weighted_knots(point, &knots, 1, 0.0, &cutters, pad, true, weight_at);
+            assert!(fine.2.iter().all(|w| !w));
+            let reference = integrate_weighted_with(&fine.0, &fine.1, &GAUSS3, weight, f);
+            for keep_fine in [true, false] {
+                let grouped = weighted_knots(
+                    point, &knots, 8, arc_pad, &cutters, pad, keep_fine, weight_at,
+                );
+                let [v] = integrate_weighted_pieces(
+                    &grouped.0,
+                    &grouped.1,
+                    &grouped.2,
+                    &GAUSS3,
+                    &GAUSS5,
+                    weight,
+                    |_, _| None,
+                    f,
+                );
+                if keep_fine {
+                    assert_eq!(v, reference[0], "case {case}");
+                } else {
+                    assert!(
+                        (v - reference[0]).abs() <= 1e-13 * reference[0].abs(),
+                        "case {case}"
+                    );
+                }
+                let mut j = 0;
+                for (t, w) in grouped.0.iter().zip(&grouped.1) {
+                    while j < fine.0.len() && fine.0[j] < *t {
+                        assert_eq!(
+                            fine.1[j], *w,
+                            "case {case}: the weight changes inside a group"
+                        );
+                        j += 1;
+                    }
+                    assert_eq!(fine.0.get(j), Some(t), "case {case}");
+                    assert_eq!(fine.1.get(j), Some(w), "case {case} at {t}");
+                    j += 1;
+                }
+                skipped += fine.0.len() - grouped.0.len();
+            }
+        }
+        assert!(skipped > 1000, "only {skipped} knots skipped");
     }
 
     #[test]

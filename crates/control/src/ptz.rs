@@ -36,7 +36,10 @@
 //!
 //! **Cost.** With an evaluation at hand ([`ptz_gradient_with`]), the gradient needs no boolean
 //! operation and no flattening: the eroded footprints are rebuilt in closed form
-//! ([`eroded_footprints`]) and each curve costs a few `sin_cos` per piece.
+//! ([`eroded_footprints`]) and each curve costs a few `sin_cos` per piece. Runs of pieces that
+//! provably meet no other boundary are not refined, and runs of weight zero (outside `C_i^gs`,
+//! or where a better camera sees) are not visited at all; the knots, weights and integrals are
+//! the same as with every piece refined.
 
 use gvcover_geometry::boolean::intersection;
 use gvcover_geometry::{
@@ -51,7 +54,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, ellipse_knots, integrate_weighted, refine_knots, region_cutters,
+    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, integrate_weighted_pieces, region_cutters,
+    weighted_knots,
 };
 use crate::jacobian::{FootprintJacobian, STATE_DIM};
 
@@ -177,6 +181,8 @@ struct Shape {
     /// The ellipse whose parameter drives the boundary: the shape itself (paper erosion) or the
     /// base ellipse (exact erosion, boundary `γ(t) − r n(t)`).
     drawn: Ellipse,
+    /// `(sin, cos)` of `drawn`'s angle, once rather than at every boundary point.
+    drawn_rotation: (f64, f64),
     /// The inner offset `r` of the boundary from `drawn`: `0` (paper) or `r^q` (exact).
     offset_m: f64,
     /// The shrink of the semi-axes in the Jacobian: `r^q` (paper) or `0` (exact, base ellipse).
@@ -228,7 +234,7 @@ impl Shape {
         let (sin, cos) = t.sin_cos();
         let e = &self.drawn;
         let (a, b) = (e.a, e.b);
-        let (es, ec) = e.angle_rad.sin_cos();
+        let (es, ec) = self.drawn_rotation;
         let rot = |u: f64, v: f64| Coord {
             x: ec * u - es * v,
             y: es * u + ec * v,
@@ -339,6 +345,7 @@ fn prepare(
                             outer_box: Aabb::of_ellipse(&outer, pad),
                             inner,
                             drawn,
+                            drawn_rotation: drawn.angle_rad.sin_cos(),
                             offset_m,
                             shrink_m,
                         }
@@ -458,6 +465,10 @@ fn assemble(
         .collect()
 }
 
+/// Pieces of a footprint curve taken together when testing whether a run of them meets another
+/// boundary ([`weighted_knots`]).
+const GROUP: usize = 8;
+
 /// `∮_{∂C_i ∩ Ω} max(0, f_i − g_i) φ (∂γ/∂ξ · n) ds` for the six components.
 fn boundary_term(
     region: &Region,
@@ -478,6 +489,24 @@ fn boundary_term(
         .map(|(_, g)| g)
         .collect();
     let mut cutters = region_cutters(region, &bbox);
+    // The weight tests membership in Ω only at points of `∂C_i` (inside both extreme footprints),
+    // which lie in the padded box; when Ω is convex (no holes) and holds the box's corners, it
+    // holds the box, and the test can be skipped.
+    let inside_region = region.is_convex()
+        && [
+            bbox.min,
+            bbox.max,
+            Coord {
+                x: bbox.min.x,
+                y: bbox.max.y,
+            },
+            Coord {
+                x: bbox.max.x,
+                y: bbox.min.y,
+            },
+        ]
+        .into_iter()
+        .all(|p| region.contains(p));
     for g in &others {
         if let Some(s) = &g.shapes {
             for sh in s {
@@ -506,14 +535,14 @@ fn boundary_term(
         let (curve, other) = (&shapes[k], &shapes[1 - k]);
         let mut own_cutters = cutters.clone();
         own_cutters.push(Cutter::Ellipse(other.outer, other.outer_box));
-        let weight = |t: f64| {
-            let p = curve.point(t);
-            if !(coincident || other.contains(p)) || !region.contains(p) {
+        let weight_at = |p: Coord<f64>| {
+            if !(coincident || other.contains(p)) || !(inside_region || region.contains(p)) {
                 return 0.0;
             }
             let g = covered_by_better(p);
             if g >= fi - tol.quality { 0.0 } else { fi - g }
         };
+        let weight = |t: f64| weight_at(curve.point(t));
         let integrand = |t: f64| {
             let b = curve.at(t);
             let v = curve
@@ -531,8 +560,43 @@ fn boundary_term(
         // ellipses nearly coincide (small `r^z`) the flattened polygon's tags are unreliable, while
         // the exact weight decides membership at every point.
         let knots = ellipse_knots(&curve.drawn, tol);
-        let knots = refine_knots(|t| curve.point(t), &knots, &own_cutters, 2.0 * tol.chord_m);
-        let part = integrate_weighted(&knots, &GAUSS3, weight, integrand);
+        // For the paper's erosion the boundary is the ellipse `drawn` itself, whose second
+        // derivative in its parameter is at most its larger semi-axis: a run of `GROUP` pieces
+        // strays from its chord by at most `max(a, b) Δt² / 8`, which lets the runs that meet no
+        // other boundary skip the refinement (`weighted_knots`). The exact erosion's offset curve
+        // is refined knot by knot.
+        let (group, arc_pad) = match (&curve.shape, knots.get(1)) {
+            (FootprintShape::Ellipse(_), Some(&t1)) => {
+                let dt = GROUP as f64 * (t1 - knots[0]);
+                let big = curve.drawn.a.max(curve.drawn.b);
+                (GROUP, big * dt * dt / 8.0)
+            }
+            _ => (1, 0.0),
+        };
+        // A whole group turns by at most `GROUP` times the knots' turn (`QUADRATURE_TURN_RAD`,
+        // 0.8 rad in all), where the five-point rule's error is `~4e-13 · 0.8^11 ≈ 3e-14`
+        // relative, as far below the tolerances as the three-point rule's on each piece; a Gaussian density may vary faster than the curve turns, so with one the
+        // groups keep their pieces.
+        let (knots, knot_weights, whole) = weighted_knots(
+            |t| curve.point(t),
+            &knots,
+            group,
+            arc_pad,
+            &own_cutters,
+            2.0 * tol.chord_m,
+            !density.is_uniform(),
+            weight_at,
+        );
+        let part = integrate_weighted_pieces(
+            &knots,
+            &knot_weights,
+            &whole,
+            &GAUSS3,
+            &GAUSS5,
+            weight,
+            |_, _| None,
+            integrand,
+        );
         for (t, p) in total.iter_mut().zip(part) {
             *t += p;
         }

@@ -25,6 +25,11 @@ pub use clip::{
     CurveId, CurvedPolygon, EdgeTag, clip_convex, clip_convex_if_cut, flattened_ring,
     point_in_convex, signed_area,
 };
+pub mod convex;
+pub use convex::{
+    ConvexPiece, PieceOwner, convex_difference, convex_intersection, convex_piece,
+    difference_by_pieces, union_measure_convex,
+};
 
 // Predicates.
 pub mod predicates;

@@ -6,11 +6,27 @@
 //! exceeds the tolerance), and points covered by two or more agents of the best class present form
 //! the tie regions `W_c^l` (Eqs. 23-24), one per connected group of overlapping tied agents. Every
 //! point of `Ω` is then in exactly one of: some `W_i`, some tie region, the neutral zone.
+//!
+//! **Cost.** All work is local: a footprint meets only the few footprints that overlap it, and
+//! those are found by exact convex intersection, not by bounding boxes alone. For a convex `Ω`,
+//! `W_i` of an agent whose better or tied neighbours overlap `C_i ∩ Ω` in disjoint pieces is
+//! built exactly from the pieces' boundaries ([`convex_difference`]). Boolean operations (geo's
+//! i_overlay) remain for the rest: `W_i` where those pieces overlap one another, the tie regions,
+//! and everything that meets a non-convex `Ω`. The
+//! neutral zone is never built: its measure is `∫_Ω φ` minus the covered measure, which is summed
+//! per agent over `(C_i ∩ Ω) \ ∪_{j < i} C_j` by inclusion–exclusion of exact convex
+//! intersections (no boolean union of all footprints, which grew faster than linearly with the
+//! swarm and dominated its cost).
 
-use gvcover_geometry::boolean::{difference, intersection, union_all};
+use std::sync::Arc;
+
+use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
-    CurvedPolygon, Density, LineString, MultiPolygon, Polygon, Region, Tolerance,
+    ConvexPiece, Coord, CurvedPolygon, Density, HalfPlane, LineString, MultiPolygon, PieceOwner,
+    Polygon, Region, Tolerance, convex_difference, convex_piece, difference_by_pieces,
+    union_measure_convex,
 };
+use rayon::prelude::*;
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
 
@@ -36,10 +52,30 @@ pub struct QualityPartition {
     pub ties: Vec<Tie>,
     /// The quality class of each agent: `0` is the best; agents of one class have equal quality.
     pub class: Vec<usize>,
+    /// `∫ φ` over the neutral zone `Ω \ ∪ C_i^gs`, computed independently of the cells and ties
+    /// (module docs), so that `Σ cells + Σ ties + neutral = ∫_Ω φ` is a check, not an identity.
+    pub neutral_measure: f64,
 }
+
+/// Most inclusion–exclusion terms for the covered measure of one agent before the boolean union
+/// takes over (reached only where very many footprints overlap one another).
+const MAX_UNION_TERMS: usize = 4096;
 
 /// The quality partition for guaranteed footprints `footprints` (convex polygons, possibly empty)
 /// with qualities `qualities`.
+///
+/// Local work per agent, in parallel and collected in index order (the result does not depend on
+/// the number of threads):
+///
+/// - `C_i ∩ Ω` by exact convex clipping ([`Region::intersect_convex`]; a boolean operation only
+///   for non-convex `Ω`);
+/// - the overlapping pairs by exact convex intersection ([`convex_piece`]) of the
+///   candidates whose bounding boxes meet; the lens `C_i ∩ C_j` is kept;
+/// - `W_i = (C_i ∩ Ω) \ ∪ C_j` over the overlapping `j` of a class at least as good: nothing to
+///   do when there is none, an exact difference when their pieces of `C_i ∩ Ω` are disjoint and
+///   `Ω` is convex, one boolean difference otherwise;
+/// - the neutral measure from the covered one, `Σ_i ∫ (C_i ∩ Ω) \ ∪_{j < i} C_j`, each term by
+///   inclusion–exclusion of exact convex intersections of the lenses, measured within `Ω`.
 pub fn quality_partition(
     region: &Region,
     density: &Density,
@@ -49,11 +85,20 @@ pub fn quality_partition(
 ) -> QualityPartition {
     // Clipped to a frame around Ω first (exactly; every result lies in Ω): a footprint much larger
     // than Ω would otherwise coarsen the boolean operations' snapping grid.
-    let clipped: Vec<Polygon<f64>> = footprints
-        .iter()
+    let convex: Vec<CurvedPolygon> = footprints
+        .par_iter()
         .map(|p| {
-            let convex = CurvedPolygon::from_convex_ring(&p.exterior().0);
-            let c = region.frame_clip(&convex, tol);
+            let c = region.frame_clip(&CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
+            if c.is_empty() {
+                CurvedPolygon::empty()
+            } else {
+                c
+            }
+        })
+        .collect();
+    let polygons: Vec<Polygon<f64>> = convex
+        .iter()
+        .map(|c| {
             if c.is_empty() {
                 Polygon::new(LineString::new(vec![]), vec![])
             } else {
@@ -61,71 +106,135 @@ pub fn quality_partition(
             }
         })
         .collect();
-    let footprints = &clipped[..];
-    let n = footprints.len();
+    let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
-    let boxes: Vec<Option<AABB<[f64; 2]>>> = footprints.iter().map(bounding_box).collect();
-    let tree = RTree::bulk_load(
-        boxes
-            .iter()
-            .enumerate()
-            .filter_map(|(i, b)| b.map(|b| GeomWithData::new(Rectangle::from_aabb(b), i)))
-            .collect(),
-    );
-    let overlapping = |i: usize| -> Vec<usize> {
-        let Some(b) = boxes[i] else { return vec![] };
-        let mut v: Vec<usize> = tree
-            .locate_in_envelope_intersecting(b)
-            .map(|e| e.data)
-            .filter(|&j| j != i)
-            .collect();
-        v.sort_unstable();
-        v
-    };
-    let neighbours: Vec<Vec<usize>> = (0..n).map(overlapping).collect();
-    let in_region: Vec<MultiPolygon<f64>> = footprints
-        .iter()
-        .zip(&boxes)
-        .map(|(p, b)| {
-            if b.is_some() {
-                region.intersect(p)
+    let overlaps = overlapping_pairs(&convex, tol);
+    // For a convex Ω, `C_i ∩ Ω` is convex and kept as a ring for the exact differences below.
+    let in_region: Vec<InRegion> = convex
+        .par_iter()
+        .map(|c| {
+            if region.is_convex() {
+                if box_inside_convex(region, c) {
+                    return InRegion {
+                        polygon: MultiPolygon::new(vec![c.to_polygon()]),
+                        ring: Some(c.points.clone()),
+                        whole: true,
+                    };
+                }
+                let a = region.clip_convex(c, tol);
+                InRegion {
+                    polygon: if a.is_empty() {
+                        MultiPolygon::new(vec![])
+                    } else {
+                        MultiPolygon::new(vec![a.to_polygon()])
+                    },
+                    ring: (!a.is_empty()).then_some(a.points),
+                    whole: false,
+                }
             } else {
-                MultiPolygon::new(vec![])
+                InRegion {
+                    polygon: region.intersect_convex(c, tol),
+                    ring: None,
+                    whole: false,
+                }
             }
         })
         .collect();
 
-    let cells = (0..n)
+    let cells: Vec<MultiPolygon<f64>> = (0..n)
+        .into_par_iter()
         .map(|i| {
-            if in_region[i].0.is_empty() {
+            let InRegion {
+                polygon: own,
+                ring,
+                whole,
+            } = &in_region[i];
+            if own.0.is_empty() {
                 return MultiPolygon::new(vec![]);
             }
-            let blockers = neighbours[i]
+            let blocking: Vec<&Overlap> = overlaps[i]
                 .iter()
-                .filter(|&&j| class[j] <= class[i])
-                .map(|&j| &footprints[j]);
-            difference(&in_region[i], &union_all(blockers))
+                .filter(|o| class[o.other] <= class[i])
+                .collect();
+            let blockers: Vec<usize> = blocking.iter().map(|o| o.other).collect();
+            if blockers.is_empty() {
+                return own.clone();
+            }
+            if let Some(ring) = ring {
+                // `C_i ∩ Ω = C_i`: the lenses are the pieces; otherwise they are recomputed
+                // within `C_i ∩ Ω`.
+                let result = if *whole {
+                    let pieces: Vec<(&ConvexPiece, PieceOwner)> =
+                        blocking.iter().map(|o| (&*o.lens, o.own)).collect();
+                    difference_by_pieces(ring, &pieces, tol)
+                } else {
+                    let rings: Vec<&[Coord<f64>]> =
+                        blockers.iter().map(|&j| &convex[j].points[..]).collect();
+                    convex_difference(ring, &rings, tol)
+                };
+                return match result {
+                    Ok(cell) => cell,
+                    // `(C_i ∩ Ω) \ ∪ (C_i ∩ Ω ∩ C_j)`, smaller operands than the footprints.
+                    Err(pieces) => difference(own, &union_all(pieces.iter())),
+                };
+            }
+            match blockers.as_slice() {
+                [one] => difference(own, &MultiPolygon::new(vec![polygons[*one].clone()])),
+                _ => difference(own, &union_all(blockers.iter().map(|&j| &polygons[j]))),
+            }
         })
         .collect();
 
-    let ties = tie_groups(&class, &neighbours, footprints)
-        .into_iter()
-        .filter_map(|group| {
+    let measure_in_region = |p: &CurvedPolygon| density.integrate(&region.intersect_convex(p, tol));
+    let covered: Vec<f64> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let own = &in_region[i].polygon;
+            if own.0.is_empty() {
+                return 0.0;
+            }
+            let earlier: Vec<&CurvedPolygon> = overlaps[i]
+                .iter()
+                .filter(|o| o.other < i)
+                .map(|o| o.lens.polygon())
+                .collect();
+            let own = density.integrate(own);
+            if earlier.is_empty() {
+                return own;
+            }
+            let taken = union_measure_convex(&earlier, &measure_in_region, MAX_UNION_TERMS, tol)
+                .unwrap_or_else(|| {
+                    let lenses: Vec<Polygon<f64>> =
+                        earlier.iter().map(|l| l.to_polygon()).collect();
+                    let union = union_all(lenses.iter());
+                    density.integrate(&gvcover_geometry::boolean::intersection(
+                        region.multi_polygon(),
+                        &union,
+                    ))
+                });
+            (own - taken).max(0.0)
+        })
+        .collect();
+    let region_measure = density.integrate_polygon(region.polygon());
+    let neutral_measure = (region_measure - covered.iter().sum::<f64>()).max(0.0);
+
+    let groups = tie_groups(&class, &overlaps);
+    let ties = groups
+        .into_par_iter()
+        .map(|group| {
             let mut pairs = Vec::new();
-            for (k, &i) in group.iter().enumerate() {
-                for &j in &group[k + 1..] {
-                    let both = intersection(
-                        &in_region[i],
-                        &MultiPolygon::new(vec![footprints[j].clone()]),
-                    );
-                    pairs.extend(both.0);
+            for &i in &group {
+                for o in &overlaps[i] {
+                    if o.other > i && group.binary_search(&o.other).is_ok() {
+                        pairs.extend(region.intersect_convex(o.lens.polygon(), tol).0);
+                    }
                 }
             }
             let c = class[group[0]];
             let higher: Vec<usize> = {
                 let mut h: Vec<usize> = group
                     .iter()
-                    .flat_map(|&i| neighbours[i].iter().copied())
+                    .flat_map(|&i| overlaps[i].iter().map(|o| o.other))
                     .filter(|&j| class[j] < c)
                     .collect();
                 h.sort_unstable();
@@ -133,8 +242,11 @@ pub fn quality_partition(
                 h
             };
             let covered = union_all(pairs.iter());
-            let tie_region =
-                difference(&covered, &union_all(higher.iter().map(|&j| &footprints[j])));
+            let tie_region = if higher.is_empty() {
+                covered
+            } else {
+                difference(&covered, &union_all(higher.iter().map(|&j| &polygons[j])))
+            };
             if tie_region.0.is_empty() {
                 return None;
             }
@@ -147,9 +259,91 @@ pub fn quality_partition(
                 region: tie_region,
             })
         })
+        .collect::<Vec<Option<Tie>>>()
+        .into_iter()
+        .flatten()
         .collect();
 
-    QualityPartition { cells, ties, class }
+    QualityPartition {
+        cells,
+        ties,
+        class,
+        neutral_measure,
+    }
+}
+
+/// `C_i ∩ Ω`.
+struct InRegion {
+    /// The set.
+    polygon: MultiPolygon<f64>,
+    /// Its ring when it is convex (for a convex `Ω`).
+    ring: Option<Vec<Coord<f64>>>,
+    /// Whether it is the whole (frame-clipped) footprint `C_i`, ring for ring.
+    whole: bool,
+}
+
+/// Another agent whose guaranteed footprint overlaps this one's (with positive area).
+#[derive(Debug, Clone)]
+struct Overlap {
+    /// Its index.
+    other: usize,
+    /// The lens `C_i ∩ C_j` (one for both agents of the pair: its first operand is the footprint
+    /// of the lower index).
+    lens: Arc<ConvexPiece>,
+    /// Which operand of the lens this agent's footprint is.
+    own: PieceOwner,
+}
+
+/// For every agent, the agents whose footprints overlap its own, increasing, with the lens:
+/// candidates from an R-tree of bounding boxes, confirmed by exact convex intersection (each pair
+/// once).
+fn overlapping_pairs(convex: &[CurvedPolygon], tol: &Tolerance) -> Vec<Vec<Overlap>> {
+    let n = convex.len();
+    let boxes: Vec<Option<AABB<[f64; 2]>>> = convex.iter().map(bounding_box).collect();
+    let tree = RTree::bulk_load(
+        boxes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, b)| b.map(|b| GeomWithData::new(Rectangle::from_aabb(b), i)))
+            .collect(),
+    );
+    let later: Vec<Vec<Overlap>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let Some(b) = boxes[i] else { return vec![] };
+            let mut js: Vec<usize> = tree
+                .locate_in_envelope_intersecting(b)
+                .map(|e| e.data)
+                .filter(|&j| j > i)
+                .collect();
+            js.sort_unstable();
+            js.into_iter()
+                .filter_map(|j| {
+                    let lens = convex_piece(&convex[i].points, &convex[j].points, tol)?;
+                    Some(Overlap {
+                        other: j,
+                        lens: Arc::new(lens),
+                        own: PieceOwner::First,
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let mut all: Vec<Vec<Overlap>> = vec![Vec::new(); n];
+    for (i, list) in later.iter().enumerate() {
+        for o in list {
+            all[o.other].push(Overlap {
+                other: i,
+                lens: Arc::clone(&o.lens),
+                own: PieceOwner::Second,
+            });
+        }
+    }
+    for (i, list) in later.into_iter().enumerate() {
+        // The entries from lower indices came first, in increasing order; these are all higher.
+        all[i].extend(list);
+    }
+    all
 }
 
 /// Quality classes: sorted by decreasing quality, a new class wherever the gap to the previous
@@ -175,12 +369,8 @@ pub fn quality_classes(qualities: &[f64], tol: f64) -> Vec<usize> {
     class
 }
 
-/// Connected groups (two or more agents) of the same class whose footprints overlap.
-fn tie_groups(
-    class: &[usize],
-    neighbours: &[Vec<usize>],
-    footprints: &[Polygon<f64>],
-) -> Vec<Vec<usize>> {
+/// Connected groups (two or more agents, increasing) of the same class whose footprints overlap.
+fn tie_groups(class: &[usize], overlaps: &[Vec<Overlap>]) -> Vec<Vec<usize>> {
     let n = class.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -191,16 +381,11 @@ fn tie_groups(
         i
     }
     for i in 0..n {
-        for &j in &neighbours[i] {
+        for o in &overlaps[i] {
+            let j = o.other;
             if j > i && class[j] == class[i] {
-                let inter = intersection(
-                    &MultiPolygon::new(vec![footprints[i].clone()]),
-                    &MultiPolygon::new(vec![footprints[j].clone()]),
-                );
-                if !inter.0.is_empty() {
-                    let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-                    parent[a.max(b)] = a.min(b);
-                }
+                let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+                parent[a.max(b)] = a.min(b);
             }
         }
     }
@@ -212,17 +397,31 @@ fn tie_groups(
     groups.into_iter().filter(|g| g.len() >= 2).collect()
 }
 
-fn bounding_box(p: &Polygon<f64>) -> Option<AABB<[f64; 2]>> {
-    let ring = &p.exterior().0;
-    if ring.len() < 4 {
+/// Whether the bounding box of `p` lies in every half-plane of the convex region's edges, tested
+/// at the box corner farthest along each outward normal (whose level is at least every vertex's,
+/// the products and the sum being monotone in the coordinates): then [`Region::clip_convex`]
+/// would return `p` unchanged, and need not visit its vertices once per edge.
+fn box_inside_convex(region: &Region, p: &CurvedPolygon) -> bool {
+    let Some((lo, hi)) = p.bounds() else {
+        return false;
+    };
+    let outer = region.outer();
+    let n = outer.len();
+    (0..n).all(|k| match HalfPlane::left_of(outer[k], outer[(k + 1) % n]) {
+        None => true,
+        Some(h) => {
+            let x = if h.normal.x >= 0.0 { hi.x } else { lo.x };
+            let y = if h.normal.y >= 0.0 { hi.y } else { lo.y };
+            h.normal.x * x + h.normal.y * y - h.offset <= 0.0
+        }
+    })
+}
+
+fn bounding_box(p: &CurvedPolygon) -> Option<AABB<[f64; 2]>> {
+    if p.is_empty() {
         return None;
     }
-    let mut min = [f64::INFINITY; 2];
-    let mut max = [f64::NEG_INFINITY; 2];
-    for c in ring {
-        min = [min[0].min(c.x), min[1].min(c.y)];
-        max = [max[0].max(c.x), max[1].max(c.y)];
-    }
-    (min[0].is_finite() && max[0].is_finite() && min[1].is_finite() && max[1].is_finite())
-        .then(|| AABB::from_corners(min, max))
+    let (min, max) = p.bounds()?;
+    (min.x.is_finite() && max.x.is_finite() && min.y.is_finite() && max.y.is_finite())
+        .then(|| AABB::from_corners([min.x, min.y], [max.x, max.y]))
 }

@@ -21,6 +21,9 @@ use rstar::primitives::GeomWithData;
 /// Curve id of the radical-axis edges.
 const RADICAL_AXIS: CurveId = CurveId(u32::MAX - 3);
 
+/// How much wider than its disk, relatively, the box is that a power-cell piece starts from.
+const BOX_MARGIN: f64 = 1e-3;
+
 /// `∫ φ` over `Ω ∩ ∪_i D_i` for the disks `(centre, radius)` (radii `≤ 0` and non-finite entries are
 /// no disk). Identical disks count once (the lower index keeps the piece).
 pub fn disk_union_measure(
@@ -54,17 +57,21 @@ pub fn disk_union_measure(
             if !valid(&(qi, ri)) {
                 return 0.0;
             }
-            // The power cell within the disk's bounding box first (straight cuts of a polygon of
-            // a few vertices), then the disk: its boundary is flattened only where the cell is.
+            // The power cell within a box around the disk first (straight cuts of a polygon of a
+            // few vertices), then the disk: its boundary is flattened only where the cell is. The
+            // box is a little wider than the disk so that no side is tangent to it: a tangency
+            // seen as two crossings or none (rounding decides, differently at every scale) would
+            // split the flattened arcs differently.
             let disk = Ellipse::circle(qi, ri);
+            let half = ri * (1.0 + BOX_MARGIN);
             let mut piece = CurvedPolygon::rectangle(
                 Coord {
-                    x: qi.x - ri,
-                    y: qi.y - ri,
+                    x: qi.x - half,
+                    y: qi.y - half,
                 },
                 Coord {
-                    x: qi.x + ri,
-                    y: qi.y + ri,
+                    x: qi.x + half,
+                    y: qi.y + half,
                 },
             );
             let mut levels = Vec::new();
