@@ -401,7 +401,7 @@ fn explanation(r: &crate::paper::Reported, o: &Outcome, ours: f64) -> String {
             let (cap, n) = at_cap(o);
             let rise = late_rise(o);
             format!(
-                "Not reproduced. At 150 s {cap} of {n} agents sit at the altitude cap z_max − r^z, and H rose by {:.1} % of its final value over the last 15 s, so the run had not converged. The paper does not give r^q, r^z or the initial δ (we use the public PTZ code's 0.05 m, 0.05 m and 20°); the sensitivity table below shows how much the end coverage moves with them, and NOTES.md section 7 records that the public MATLAB code itself reaches only 32 % at 40 s from this start. All six agents start with equal quality, so their overlaps start as ties, with no force between them.",
+                "Not reproduced. At 150 s {cap} of {n} agents sit at the altitude cap z_max − r^z, and H rose by {:.1} % of its final value over the last 15 s, so the run had not converged. The paper does not give r^q, r^z or the initial δ (we use the public PTZ code's 0.05 m, 0.05 m and 20°); the sensitivity table below shows how much the end coverage moves with them, and NOTES.md section 7 records that the public MATLAB code itself reaches only 32 % at 40 s from this start. All six agents start with equal quality, so their overlaps start as ties, with no force between them. The start is also symmetric, and the run passes close to a symmetric state that it leaves by a sudden climb of H at a time set by rounding-level perturbations: versions of this code whose H agreed to 1e-9 for the first 200 steps left it about 50 s apart and ended 10 percentage points apart (58.7 % and 68.7 %), so the end coverage of this run is not a precise figure.",
                 100.0 * rise
             )
         }
