@@ -251,19 +251,84 @@ pub fn clip_convex_if_cut<R: ConvexRegion + ?Sized>(
     if levels.iter().all(|&l| l <= 0.0) {
         return None;
     }
-    Some(cut(poly, region, id, tol, levels))
+    let mut arc = Vec::new();
+    Some(cut(
+        poly,
+        region,
+        id,
+        tol,
+        levels,
+        Vec::new(),
+        Vec::new(),
+        &mut arc,
+    ))
+}
+
+/// Reusable buffers for [`clip_convex_in_place`]: the vertex levels, the points of a new arc, and
+/// the polygon that the next cut is written into (the previous polygon's buffers).
+#[derive(Debug, Clone, Default)]
+pub struct ClipScratch {
+    levels: Vec<f64>,
+    arc: Vec<(Coord<f64>, f64)>,
+    spare: CurvedPolygon,
+}
+
+/// `*poly ∩ region` ([`clip_convex`]) in place, without allocating once the scratch buffers have
+/// grown: returns `false` (and leaves `poly` as it is) when `poly` lies wholly in the region,
+/// `true` when it was cut (possibly to the empty set). The cut is written into the scratch's spare
+/// polygon, which then swaps with `poly`, so a sequence of clips reuses two sets of buffers.
+pub fn clip_convex_in_place<R: ConvexRegion + ?Sized>(
+    poly: &mut CurvedPolygon,
+    region: &R,
+    id: CurveId,
+    tol: &Tolerance,
+    scratch: &mut ClipScratch,
+) -> bool {
+    if poly.is_empty() || region.is_empty() {
+        poly.points.clear();
+        poly.edges.clear();
+        return true;
+    }
+    let levels = &mut scratch.levels;
+    levels.clear();
+    levels.extend(poly.points.iter().map(|&p| region.level(p)));
+    if levels.iter().any(|l| l.is_nan()) {
+        poly.points.clear();
+        poly.edges.clear();
+        return true;
+    }
+    if levels.iter().all(|&l| l <= 0.0) {
+        return false;
+    }
+    let spare = std::mem::take(&mut scratch.spare);
+    let out = cut(
+        poly,
+        region,
+        id,
+        tol,
+        &scratch.levels,
+        spare.points,
+        spare.edges,
+        &mut scratch.arc,
+    );
+    scratch.spare = std::mem::replace(poly, out);
+    true
 }
 
 /// The cut of [`clip_convex`] once the vertex levels are known and some vertex is outside.
+#[allow(clippy::too_many_arguments)]
 fn cut<R: ConvexRegion + ?Sized>(
     poly: &CurvedPolygon,
     region: &R,
     id: CurveId,
     tol: &Tolerance,
     levels: &[f64],
+    points: Vec<Coord<f64>>,
+    edges: Vec<EdgeTag>,
+    arc: &mut Vec<(Coord<f64>, f64)>,
 ) -> CurvedPolygon {
     let n = poly.points.len();
-    let mut out = Builder::new(n);
+    let mut out = Builder::reusing(n, points, edges, std::mem::take(arc));
     for k in 0..n {
         let (a, b) = (poly.points[k], poly.points[(k + 1) % n]);
         let (la, lb) = (levels[k], levels[(k + 1) % n]);
@@ -297,6 +362,7 @@ fn cut<R: ConvexRegion + ?Sized>(
         }
     }
     if out.points.is_empty() {
+        *arc = std::mem::take(&mut out.arc);
         // No vertex inside and no crossing: the region is inside the polygon, or disjoint from it.
         return match region.period() {
             Some(_) if point_in_convex(&poly.points, region.point(0.0)) => {
@@ -305,7 +371,9 @@ fn cut<R: ConvexRegion + ?Sized>(
             _ => CurvedPolygon::empty(),
         };
     }
-    out.finish(region, id, tol)
+    let (poly, arc_buffer) = out.finish(region, id, tol);
+    *arc = arc_buffer;
+    poly
 }
 
 /// Whether `p` lies in the closed counter-clockwise convex polygon `ring`.
@@ -321,6 +389,8 @@ pub fn point_in_convex(ring: &[Coord<f64>], p: Coord<f64>) -> bool {
 struct Builder {
     points: Vec<Coord<f64>>,
     edges: Vec<EdgeTag>,
+    /// Scratch for the points of one flattened arc.
+    arc: Vec<(Coord<f64>, f64)>,
     /// Index in `points` of the last exit point and its curve parameter, waiting for its arc.
     pending: Option<(usize, f64)>,
     /// Parameter of the first entry seen before any exit (the arc of the last exit wraps to it).
@@ -328,11 +398,22 @@ struct Builder {
 }
 
 impl Builder {
-    fn new(n: usize) -> Self {
+    /// A builder writing into `points` and `edges` (cleared), with `arc` as its arc scratch.
+    fn reusing(
+        n: usize,
+        mut points: Vec<Coord<f64>>,
+        mut edges: Vec<EdgeTag>,
+        arc: Vec<(Coord<f64>, f64)>,
+    ) -> Self {
+        points.clear();
+        edges.clear();
+        // Room for the input and a typical new arc without reallocating.
+        points.reserve(n + 32);
+        edges.reserve(n + 32);
         Self {
-            // Room for the input and a typical new arc without reallocating.
-            points: Vec::with_capacity(n + 32),
-            edges: Vec::with_capacity(n + 32),
+            points,
+            edges,
+            arc,
             pending: None,
             first_entry: None,
         }
@@ -394,13 +475,14 @@ impl Builder {
             };
             return;
         }
-        let mut arc = Vec::new();
+        let mut arc = std::mem::take(&mut self.arc);
+        arc.clear();
         region.flatten_arc(t_exit, t_end, tol, &mut arc);
         self.points.reserve(arc.len());
         self.edges.reserve(arc.len());
         let mut t_prev = t_exit;
         let mut at = idx;
-        for (p, t) in arc {
+        for &(p, t) in &arc {
             self.edges[at] = EdgeTag {
                 curve: id,
                 t0: t_prev,
@@ -416,14 +498,16 @@ impl Builder {
             t0: t_prev,
             t1: t_end,
         };
+        self.arc = arc;
     }
 
+    /// The polygon, and the arc scratch back for reuse.
     fn finish<R: ConvexRegion + ?Sized>(
         mut self,
         region: &R,
         id: CurveId,
         tol: &Tolerance,
-    ) -> CurvedPolygon {
+    ) -> (CurvedPolygon, Vec<(Coord<f64>, f64)>) {
         if let (Some((idx, t_exit)), Some(t_entry)) = (self.pending.take(), self.first_entry) {
             // The wrapped arc ends at the first entry point, the first point pushed after it.
             let to = first_entry_point(&self);
@@ -435,9 +519,11 @@ impl Builder {
         };
         merge_close(&mut poly, tol.merge_m);
         if poly.points.len() < 3 || poly.area() <= tol.sliver_m2 {
-            return CurvedPolygon::empty();
+            // Empty, keeping the buffers for reuse.
+            poly.points.clear();
+            poly.edges.clear();
         }
-        poly
+        (poly, self.arc)
     }
 }
 

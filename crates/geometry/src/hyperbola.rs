@@ -40,7 +40,7 @@ impl HyperbolicHalfPlane {
     /// The region of `i` against `j`, for centres `q_i`, `q_j` and uncertainty radii `r_i`, `r_j`.
     pub fn new(qi: Coord<f64>, ri: f64, qj: Coord<f64>, rj: f64) -> Self {
         let d = qj - qi;
-        let dist = d.x.hypot(d.y);
+        let dist = fast_hypot(d.x, d.y);
         let alpha = 0.5 * (ri.max(0.0) + rj.max(0.0));
         let c = 0.5 * dist;
         let ex = if dist > 0.0 {

@@ -22,8 +22,8 @@ pub mod halfplane;
 pub use halfplane::HalfPlane;
 pub mod clip;
 pub use clip::{
-    CurveId, CurvedPolygon, EdgeTag, clip_convex, clip_convex_if_cut, flattened_ring,
-    point_in_convex, signed_area,
+    ClipScratch, CurveId, CurvedPolygon, EdgeTag, clip_convex, clip_convex_if_cut,
+    clip_convex_in_place, flattened_ring, point_in_convex, signed_area,
 };
 pub mod convex;
 pub use convex::{

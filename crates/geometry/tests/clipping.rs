@@ -124,3 +124,48 @@ fn tangent_disks_meet_in_nothing() {
     let out = clip_convex(&a, &Ellipse::circle(c(2.0, 0.0), 1.0), CurveId(1), &tol);
     assert!(out.area() <= 1e-12);
 }
+
+#[test]
+fn clipping_in_place_with_reused_buffers_equals_clipping_afresh() {
+    // A square clipped by a sequence of GV half-planes and disks, some of which do not cut and
+    // one of which empties it, then reused for a second sequence: every step equals clip_convex.
+    use gvcover_geometry::{ClipScratch, Ellipse, HyperbolicHalfPlane, clip_convex_in_place};
+    let tol = Tolerance::for_extent(4.0);
+    let q = Coord { x: 2.0, y: 2.0 };
+    let square = CurvedPolygon::rectangle(Coord { x: 0.0, y: 0.0 }, Coord { x: 4.0, y: 4.0 });
+    let mut scratch = ClipScratch::default();
+    for round in 0..2 {
+        let mut fast = square.clone();
+        let mut slow = square.clone();
+        for k in 0..12 {
+            let angle = 0.7 * k as f64 + 0.3 * round as f64;
+            let other = Coord {
+                x: q.x + (0.8 + 0.1 * k as f64) * angle.cos(),
+                y: q.y + (0.8 + 0.1 * k as f64) * angle.sin(),
+            };
+            let changed = if k % 4 == 3 {
+                let disk = Ellipse::circle(other, 1.5);
+                slow = clip_convex(&slow, &disk, CurveId(100 + k), &tol);
+                clip_convex_in_place(&mut fast, &disk, CurveId(100 + k), &tol, &mut scratch)
+            } else {
+                let h = HyperbolicHalfPlane::new(q, 0.05, other, 0.1);
+                slow = clip_convex(&slow, &h, CurveId(k), &tol);
+                clip_convex_in_place(&mut fast, &h, CurveId(k), &tol, &mut scratch)
+            };
+            assert_eq!(fast, slow, "round {round}, clip {k}");
+            if !changed {
+                assert!(!fast.is_empty());
+            }
+        }
+        // A half-plane far from the cell empties it.
+        let away = HyperbolicHalfPlane::new(Coord { x: 9.0, y: 9.0 }, 0.0, q, 0.0);
+        assert!(clip_convex_in_place(
+            &mut fast,
+            &away,
+            CurveId(99),
+            &tol,
+            &mut scratch
+        ));
+        assert!(fast.is_empty());
+    }
+}

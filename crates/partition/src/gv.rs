@@ -13,8 +13,8 @@
 
 use gvcover_geometry::region::fast_hypot;
 use gvcover_geometry::{
-    ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon, Region,
-    Tolerance, clip_convex_if_cut,
+    ClipScratch, ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon,
+    Region, Tolerance, clip_convex_in_place,
 };
 use gvcover_sensing::DiskAgent;
 use rayon::prelude::*;
@@ -152,11 +152,12 @@ fn cell_of(
     let qi = agents[i].q;
     // The nearest agents, found once for every window (an R-tree query costs far more per agent
     // than the clipping test that dismisses most of them).
-    let near: Vec<(f64, usize)> = tree
-        .nearest_neighbor_iter([qi.x, qi.y])
-        .take(NEAR)
-        .map(|e| (fast_hypot(e.geom()[0] - qi.x, e.geom()[1] - qi.y), e.data))
-        .collect();
+    let mut near: Vec<(f64, usize)> = Vec::with_capacity(NEAR);
+    near.extend(
+        tree.nearest_neighbor_iter_with_distance_2([qi.x, qi.y])
+            .take(NEAR)
+            .map(|(e, d2)| (d2.sqrt(), e.data)),
+    );
     let (Some((fmin, fmax)), Some(&(d, _))) = (frame.bounds(), near.get(WINDOW_NEIGHBOUR)) else {
         return clipped_cell(i, agents, radii, r_max, tree, &near, frame.clone(), tol);
     };
@@ -215,7 +216,7 @@ fn clipped_cell(
     let mut cell = start;
     let mut reach = max_distance(&cell, qi);
     let mut corners = box_corners(&cell);
-    let mut levels = Vec::new();
+    let mut scratch = ClipScratch::default();
     // The rest of the tree, in the same order, only if the scan gets past `near`.
     let rest = std::iter::once(()).flat_map(|()| {
         tree.nearest_neighbor_iter([qi.x, qi.y])
@@ -246,10 +247,9 @@ fn clipped_cell(
         if corners.iter().all(|&p| h.level(p) <= 0.0) {
             continue;
         }
-        if let Some(cut) = clip_convex_if_cut(&cell, &h, CurveId(j as u32), tol, &mut levels) {
-            cell = cut;
+        if clip_convex_in_place(&mut cell, &h, CurveId(j as u32), tol, &mut scratch) {
             if cell.is_empty() {
-                return cell;
+                return CurvedPolygon::empty();
             }
             reach = max_distance(&cell, qi);
             corners = box_corners(&cell);
