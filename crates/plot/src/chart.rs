@@ -46,14 +46,16 @@ pub fn line_chart(
     save(path, style, &chart)
 }
 
-struct Chart<'a> {
-    title: &'a str,
-    x_label: &'a str,
-    y_label: &'a str,
-    series: &'a [Series],
+/// A titled chart of named series of type `S` with two axis labels: [`line_chart`]'s and
+/// [`crate::log_log_chart`]'s figure, each with its own drawing.
+pub(crate) struct Chart<'a, S> {
+    pub(crate) title: &'a str,
+    pub(crate) x_label: &'a str,
+    pub(crate) y_label: &'a str,
+    pub(crate) series: &'a [S],
 }
 
-impl Figure for Chart<'_> {
+impl Figure for Chart<'_, Series> {
     fn draw<DB: FillBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
         root.fill(&palette::BACKGROUND)?;
         let finite = self

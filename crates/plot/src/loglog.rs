@@ -12,6 +12,7 @@ use plotters::series::{DashedLineSeries, LineSeries};
 use plotters::style::{Color, RGBColor};
 use plotters_backend::{BackendCoord, BackendStyle, DrawingBackend, DrawingErrorKind};
 
+use crate::chart::Chart;
 use crate::fill::FillBackend;
 use crate::output::{DrawError, Figure, save};
 use crate::palette::{self, INK};
@@ -59,13 +60,6 @@ pub fn log_log_chart(
         series,
     };
     save(path, style, &chart)
-}
-
-struct Chart<'a> {
-    title: &'a str,
-    x_label: &'a str,
-    y_label: &'a str,
-    series: &'a [LogSeries],
 }
 
 /// Whether `p` can be placed on log-log axes.
@@ -254,7 +248,7 @@ fn samples(pieces: &[Vec<(f64, f64)>], x: (f64, f64), y: (f64, f64)) -> Vec<(f64
 /// The legend's text size, pixels.
 const LEGEND_TEXT: f64 = 14.0;
 
-impl Figure for Chart<'_> {
+impl Figure for Chart<'_, LogSeries> {
     fn draw<DB: FillBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
         root.fill(&palette::BACKGROUND)?;
         let drawn: Vec<(&LogSeries, Pieces)> = self
