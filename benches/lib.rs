@@ -264,6 +264,15 @@ pub fn criterion_filter<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Opt
     None
 }
 
+/// Whether this bench process should run the manual timing loops after criterion (not with
+/// `GVCOVER_BENCH_FIT=0`, nor outside criterion's benchmark mode, [`benchmark_mode`]), and if so
+/// criterion's name filter from the command line ([`criterion_filter`]).
+pub fn timing_loops() -> Option<Option<String>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let wanted = std::env::var("GVCOVER_BENCH_FIT").map_or(true, |v| v != "0");
+    (wanted && benchmark_mode(&args)).then(|| criterion_filter(&args))
+}
+
 /// Whether a bench's timing loop for `group` should run under the criterion `filter` (the
 /// filter names the group, or a benchmark of it such as `gv_step/1000`, or is absent).
 ///

@@ -26,8 +26,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, Throughput};
 use gvcover_benches::{
-    benchmark_mode, criterion_filter, fit_power_law, large_sizes, median, process_cpu_ns,
-    random_ptz_swarm, uniform_disk_swarm, wants_group,
+    fit_power_law, large_sizes, median, process_cpu_ns, random_ptz_swarm, timing_loops,
+    uniform_disk_swarm, wants_group,
 };
 use gvcover_control::{Gains, Stepper, StepperConfig, Swarm, disk_gradient, law_by_name};
 use gvcover_geometry::{Coord, Density, Region, Tolerance};
@@ -240,12 +240,9 @@ fn main() {
     group.finish();
     c.final_summary();
 
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let wanted = std::env::var("GVCOVER_BENCH_FIT").map_or(true, |v| v != "0");
-    if !wanted || !benchmark_mode(&args) {
+    let Some(filter) = timing_loops() else {
         return;
-    }
-    let filter = criterion_filter(&args);
+    };
     let filter = filter.as_deref();
     eprintln!(
         "timing loops on {} rayon thread(s)",

@@ -29,8 +29,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput};
 use gvcover_benches::{
-    benchmark_mode, criterion_filter, fit_power_law, large_sizes, median, per_agent_ratio,
-    process_cpu_ns, rayon_threads, uniform_disk_swarm, wants_group,
+    fit_power_law, large_sizes, median, per_agent_ratio, process_cpu_ns, rayon_threads,
+    timing_loops, uniform_disk_swarm, wants_group,
 };
 use gvcover_geometry::{Density, Region, Tolerance};
 use gvcover_partition::{DiskPartitionKind, GvCells, evaluate_disk, gv_cells};
@@ -241,12 +241,9 @@ fn main() {
     bench(&mut c, &loads);
     c.final_summary();
 
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let wanted = std::env::var("GVCOVER_BENCH_FIT").map_or(true, |v| v != "0");
-    if !wanted || !benchmark_mode(&args) {
+    let Some(filter) = timing_loops() else {
         return;
-    }
-    let filter = criterion_filter(&args);
+    };
     let filter = filter.as_deref();
     eprintln!("timing loops on {} rayon thread(s)", rayon_threads());
     if wants_group(filter, "gv_partition") {
