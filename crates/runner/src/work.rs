@@ -1,9 +1,10 @@
 //! How much work a run asks for, so that the command can say so before it starts.
 //!
 //! The estimate is the number of agent-steps (agents × steps) times a measured cost per
-//! agent-step: about 1.3 ms for PTZ cameras (the six-agent Section 5.2 square takes about 6 s for
-//! 750 steps on one core of the reference machine, `docs/performance.md`), about 0.5 ms for disk
-//! sensors, and twice that for flown runs (the partition is evaluated at the planned and at the
+//! agent-step: about 0.13 ms for PTZ cameras (the six-agent Section 5.2 square takes 0.57 s for
+//! 750 steps on one core of the reference machine, and `ptz_step/1000` 120 ms,
+//! `docs/performance.md`), about 0.07 ms for disk sensors (`gv_step/1000`: 67 ms), and twice that
+//! for flown runs (the partition is evaluated at the planned and at the
 //! actual positions). It is a rough figure, right within a factor of a few, and it is only used to
 //! ask for confirmation: a run whose estimate exceeds [`CONFIRM_ABOVE_S`] needs `--yes`.
 
@@ -15,10 +16,10 @@ use crate::{Scenario, Swarm};
 pub const CONFIRM_ABOVE_S: f64 = 1800.0;
 
 /// Measured cost of one PTZ agent-step, seconds (see the module docs).
-pub const PTZ_AGENT_STEP_S: f64 = 1.3e-3;
+pub const PTZ_AGENT_STEP_S: f64 = 0.13e-3;
 
 /// Measured cost of one disk agent-step, seconds.
-pub const DISK_AGENT_STEP_S: f64 = 0.5e-3;
+pub const DISK_AGENT_STEP_S: f64 = 0.07e-3;
 
 /// The estimated work of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -255,10 +255,10 @@ fn large_runs_need_yes_and_threads_do_not_change_results() {
             .output()
             .unwrap()
     };
-    // 2,000 disk agents × 2,000 steps: estimated well above the limit.
+    // 2,000 disk agents × 20,000 steps: estimated well above the limit.
     let mut text = String::from(
         "name = \"big\"\n[region]\nouter = [[0, 0], [100, 0], [100, 100], [0, 100]]\n[sensor]\nkind = \"disk\"\n\
-         [control]\nlaw = \"centroid\"\ndt = 0.1\nduration = 200.0\n[control.gains]\nxy = 1.0\n",
+         [control]\nlaw = \"centroid\"\ndt = 0.1\nduration = 2000.0\n[control.gains]\nxy = 1.0\n",
     );
     for k in 0..2000 {
         text.push_str(&format!(
@@ -281,7 +281,7 @@ fn large_runs_need_yes_and_threads_do_not_change_results() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("2000 agents × 2000 steps") && err.contains("--yes"),
+        err.contains("2000 agents × 20000 steps") && err.contains("--yes"),
         "{err}"
     );
     assert!(
