@@ -1,9 +1,9 @@
 //! Guaranteed Voronoi cells (Eq. 17) and ordinary Voronoi cells.
 //!
 //! `V_i^g = Ω ∩ ⋂_{j≠i} H_ij^g`, where each `H_ij^g` is the convex region bounded by one branch of
-//! a hyperbola ([`HyperbolicHalfPlane`]). The cell is built by clipping a box around `Ω` by the
-//! candidates' regions, nearest first, with exact crossings ([`clip_convex`]), then intersecting
-//! with `Ω`.
+//! a hyperbola ([`HyperbolicHalfPlane`]). The cell is built by clipping a window around `q_i` by
+//! the candidates' regions, nearest first, with exact crossings ([`clip_convex_in_place`]), then
+//! intersecting with `Ω`.
 //!
 //! Candidate pruning is provably safe, not Delaunay-based (Delaunay pruning is wrong for unequal
 //! radii, see `docs/model.md`): with `R` the largest distance from `q_i` to the current cell, every

@@ -28,7 +28,7 @@ pub struct LogSeries {
     /// positive and finite cannot be shown on a logarithmic axis: it is left out, and the line
     /// is broken there.
     pub points: Vec<(f64, f64)>,
-    /// The colour: agent colour `colour` of the [`palette`](crate::palette) (it cycles).
+    /// The colour: agent colour `colour` of the [`palette`] (it cycles).
     pub colour: usize,
     /// A dashed line (a reference curve, say) instead of a solid one.
     pub dashed: bool,
