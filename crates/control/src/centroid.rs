@@ -28,14 +28,24 @@ pub fn centroid_direction(
 ) -> Result<Vec<Coord<f64>>, ControlError> {
     check_agents(agents)?;
     let cells = gv_cells(region, agents, kind, tol);
-    Ok(agents
+    Ok(centroid_direction_in(density, agents, &cells.cells))
+}
+
+/// [`centroid_direction`] for cells within `Ω` already computed (one per agent, in order; for
+/// example an evaluation's report cells).
+pub(crate) fn centroid_direction_in<'a>(
+    density: &Density,
+    agents: &[DiskAgent],
+    cells: impl IntoIterator<Item = &'a MultiPolygon<f64>>,
+) -> Vec<Coord<f64>> {
+    agents
         .iter()
-        .zip(&cells.cells)
+        .zip(cells)
         .map(|(a, cell)| match weighted_centroid(density, cell) {
             Some(c) => c - a.q,
             None => Coord { x: 0.0, y: 0.0 },
         })
-        .collect())
+        .collect()
 }
 
 /// The `φ`-weighted centroid of a multipolygon, `None` when its measure is zero.

@@ -139,6 +139,29 @@ impl ControlLaw for CentroidLaw {
             )?)),
         }
     }
+
+    /// Reuses the evaluation's cells within `Ω` (the same cells [`centroid_direction`] would
+    /// compute) instead of partitioning again.
+    fn velocities_evaluated(
+        &self,
+        region: &Region,
+        density: &Density,
+        swarm: &Swarm,
+        evaluation: &Evaluation,
+        tol: &Tolerance,
+    ) -> Result<Velocities, ControlError> {
+        match swarm {
+            Swarm::Disk { agents, .. } if evaluation.agents.len() == agents.len() => {
+                crate::disk::check_agents(agents)?;
+                Ok(Velocities::Disk(crate::centroid::centroid_direction_in(
+                    density,
+                    agents,
+                    evaluation.agents.iter().map(|r| &r.cell),
+                )))
+            }
+            _ => self.velocities(region, density, swarm, tol),
+        }
+    }
 }
 
 /// The law named `name` (`"gradient"` or `"centroid"`), `None` for any other name.

@@ -237,11 +237,12 @@ fn centroid_direction_matches_brute_force() {
     );
 }
 
-/// The gradient law reuses the cells of the evaluation it is handed: the same velocities as
-/// partitioning afresh, for GV and Voronoi cells, in a convex and a concave region.
+/// The gradient and centroid laws reuse the cells of the evaluation they are handed: the same
+/// velocities as partitioning afresh, for GV and Voronoi cells, in a convex and a concave region.
 #[test]
 fn the_law_reuses_the_evaluations_cells_with_the_same_result() {
-    use gvcover_control::{ControlLaw, GradientLaw, Swarm, Velocities};
+    use gvcover_control::{CentroidLaw, ControlLaw, GradientLaw, Swarm, Velocities};
+    let laws: [&dyn ControlLaw; 2] = [&GradientLaw, &CentroidLaw];
     for region in [square(3.0), concave()] {
         let tol = Tolerance::for_extent(region.extent());
         for kind in [DiskPartitionKind::Gv, DiskPartitionKind::Voronoi] {
@@ -252,17 +253,19 @@ fn the_law_reuses_the_evaluations_cells_with_the_same_result() {
             let evaluation =
                 gvcover_control::evaluate(&region, &Density::Uniform, &swarm, &tol).unwrap();
             assert_eq!(evaluation.gv_cells.len(), agents().len());
-            let reused = GradientLaw
-                .velocities_evaluated(&region, &Density::Uniform, &swarm, &evaluation, &tol)
-                .unwrap();
-            let fresh = GradientLaw
-                .velocities(&region, &Density::Uniform, &swarm, &tol)
-                .unwrap();
-            let (Velocities::Disk(a), Velocities::Disk(b)) = (&reused, &fresh) else {
-                panic!("disk velocities expected");
-            };
-            assert!(a.iter().any(|v| v.x != 0.0 || v.y != 0.0));
-            assert_eq!(a, b, "{kind:?}");
+            for law in laws {
+                let reused = law
+                    .velocities_evaluated(&region, &Density::Uniform, &swarm, &evaluation, &tol)
+                    .unwrap();
+                let fresh = law
+                    .velocities(&region, &Density::Uniform, &swarm, &tol)
+                    .unwrap();
+                let (Velocities::Disk(a), Velocities::Disk(b)) = (&reused, &fresh) else {
+                    panic!("disk velocities expected");
+                };
+                assert!(a.iter().any(|v| v.x != 0.0 || v.y != 0.0));
+                assert_eq!(a, b, "{} {kind:?}", law.name());
+            }
         }
     }
 }

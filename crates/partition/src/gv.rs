@@ -11,7 +11,6 @@
 //! once `d_ij ≥ 2R + r_i + r_j`. Candidates come in increasing distance from an R*-tree, so the
 //! scan stops at the first `j` with `d_ij ≥ 2R + r_i + r_max`.
 
-use gvcover_geometry::region::fast_hypot;
 use gvcover_geometry::{
     ClipScratch, ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon,
     Region, Tolerance, clip_convex_in_place,
@@ -153,11 +152,7 @@ fn cell_of(
     // The nearest agents, found once for every window (an R-tree query costs far more per agent
     // than the clipping test that dismisses most of them).
     let mut near: Vec<(f64, usize)> = Vec::with_capacity(NEAR);
-    near.extend(
-        tree.nearest_neighbor_iter_with_distance_2([qi.x, qi.y])
-            .take(NEAR)
-            .map(|(e, d2)| (d2.sqrt(), e.data)),
-    );
+    near.extend(by_distance(tree, qi).take(NEAR));
     let (Some((fmin, fmax)), Some(&(d, _))) = (frame.bounds(), near.get(WINDOW_NEIGHBOUR)) else {
         return clipped_cell(i, agents, radii, r_max, tree, &near, frame.clone(), tol);
     };
@@ -193,6 +188,15 @@ fn cell_of(
     }
 }
 
+/// The agents by increasing distance from `q`, with their distances.
+fn by_distance(
+    tree: &RTree<GeomWithData<[f64; 2], usize>>,
+    q: Coord<f64>,
+) -> impl Iterator<Item = (f64, usize)> + '_ {
+    tree.nearest_neighbor_iter_with_distance_2([q.x, q.y])
+        .map(|(e, d2)| (d2.sqrt(), e.data))
+}
+
 /// How many nearest agents [`cell_of`] fetches at once; the scan goes on in the tree past them
 /// when the pruning bound asks for more.
 const NEAR: usize = 16;
@@ -218,11 +222,7 @@ fn clipped_cell(
     let mut corners = box_corners(&cell);
     let mut scratch = ClipScratch::default();
     // The rest of the tree, in the same order, only if the scan gets past `near`.
-    let rest = std::iter::once(()).flat_map(|()| {
-        tree.nearest_neighbor_iter([qi.x, qi.y])
-            .skip(near.len())
-            .map(|e| (fast_hypot(e.geom()[0] - qi.x, e.geom()[1] - qi.y), e.data))
-    });
+    let rest = std::iter::once(()).flat_map(|()| by_distance(tree, qi).skip(near.len()));
     for (d, j) in near.iter().copied().chain(rest) {
         if j == i {
             continue;
