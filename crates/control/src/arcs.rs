@@ -101,6 +101,34 @@ pub(crate) struct Aabb {
 }
 
 impl Aabb {
+    /// The empty box, which [`Aabb::union`] with any box leaves that box.
+    pub(crate) fn empty() -> Self {
+        Self {
+            min: Coord {
+                x: f64::INFINITY,
+                y: f64::INFINITY,
+            },
+            max: Coord {
+                x: f64::NEG_INFINITY,
+                y: f64::NEG_INFINITY,
+            },
+        }
+    }
+
+    /// The smallest box holding both.
+    pub(crate) fn union(&self, o: &Aabb) -> Self {
+        Self {
+            min: Coord {
+                x: self.min.x.min(o.min.x),
+                y: self.min.y.min(o.min.y),
+            },
+            max: Coord {
+                x: self.max.x.max(o.max.x),
+                y: self.max.y.max(o.max.y),
+            },
+        }
+    }
+
     /// The box of two points, grown by `pad` on every side.
     pub(crate) fn of_segment(a: Coord<f64>, b: Coord<f64>, pad: f64) -> Self {
         Self {
@@ -242,33 +270,35 @@ pub(crate) fn region_cutters(region: &Region, near: &Aabb) -> Vec<Cutter> {
 /// The knots with, on every chord that crosses two or more cutters, a knot inserted between
 /// consecutive crossings (module docs, stage 2). `pad` grows each chord's box to cover its arc
 /// (the sagitta bound of the flattening).
+#[cfg(test)]
 pub(crate) fn refine_knots(
     point: impl Fn(f64) -> Coord<f64>,
     knots: &[f64],
     cutters: &[Cutter],
     pad: f64,
 ) -> Vec<f64> {
-    refine_knots_with_points(point, knots, cutters, pad)
+    let knots: Vec<(f64, Coord<f64>)> = knots.iter().map(|&t| (t, point(t))).collect();
+    refine_knots_with_points(point, &knots, cutters, pad)
         .into_iter()
         .map(|(t, _)| t)
         .collect()
 }
 
-/// [`refine_knots`], with the curve point at every knot (`point(t)`, evaluated once), so that the
-/// weights at the knots need no second evaluation of the curve.
+/// [`refine_knots`] for knots given with their curve points (`(t, point(t))`), returning the
+/// refined knots with theirs (`point` is evaluated at inserted knots only), so that the weights at
+/// the knots need no second evaluation of the curve.
 pub(crate) fn refine_knots_with_points(
     point: impl Fn(f64) -> Coord<f64>,
-    knots: &[f64],
+    knots: &[(f64, Coord<f64>)],
     cutters: &[Cutter],
     pad: f64,
 ) -> Vec<(f64, Coord<f64>)> {
     let mut out = Vec::with_capacity(knots.len() + 8);
     let mut cross = Vec::new();
-    let Some(&first) = knots.first() else {
+    let Some(&(first, start)) = knots.first() else {
         return out;
     };
-    let mut prev = point(first);
-    out.push((first, prev));
+    out.push((first, start));
     // Hyperbolas: the level at each knot, shared by the two chords that meet there, and the
     // level's Lipschitz bound. A chord with both ends inside cannot cross (the region is convex);
     // one with both ends farther outside than the bound allows over half its length cannot
@@ -283,14 +313,12 @@ pub(crate) fn refine_knots_with_points(
     let mut level_prev: Vec<f64> = cutters
         .iter()
         .map(|c| match c {
-            Cutter::Hyperbola(h) => h.level(prev),
+            Cutter::Hyperbola(h) => h.level(start),
             _ => 0.0,
         })
         .collect();
     for w in knots.windows(2) {
-        let (t0, t1) = (w[0], w[1]);
-        let (a, b) = (prev, point(t1));
-        prev = b;
+        let ((t0, a), (t1, b)) = (w[0], w[1]);
         if !cutters.is_empty() {
             let chord = Aabb::of_segment(a, b, pad);
             let half_len = 0.5 * fast_hypot((b - a).x, (b - a).y);
@@ -332,7 +360,17 @@ impl Cutter {
     fn may_meet(&self, b: &Aabb) -> bool {
         match self {
             Cutter::Ellipse(e, bbox) => bbox.overlaps(b) && !ellipse_clears_box(e, b),
-            Cutter::Hyperbola(_) => true,
+            // The level changes by at most its Lipschitz bound times the distance: far enough
+            // from the boundary at the box's centre, it keeps its sign over the box's
+            // circumscribed disk.
+            Cutter::Hyperbola(h) => {
+                let centre = Coord {
+                    x: 0.5 * (b.min.x + b.max.x),
+                    y: 0.5 * (b.min.y + b.max.y),
+                };
+                let half_diagonal = 0.5 * fast_hypot(b.max.x - b.min.x, b.max.y - b.min.y);
+                !(h.level(centre).abs() > h.level_lipschitz() * half_diagonal)
+            }
             Cutter::Segment(u, v) => Aabb::of_segment(*u, *v, 0.0).overlaps(b),
         }
     }
@@ -425,6 +463,9 @@ pub(crate) fn weighted_knots(
     let mut ws = Vec::with_capacity(knots.len() + 8);
     let mut whole = Vec::with_capacity(knots.len() + 8);
     let mut cross = Vec::new();
+    // The cutters that may meet the current group's box: no other can cross its chords, which
+    // lie in the convex hull of its arc.
+    let mut active: Vec<Cutter> = Vec::with_capacity(cutters.len());
     let Some(&first) = knots.first() else {
         return (ts, ws, whole);
     };
@@ -437,10 +478,14 @@ pub(crate) fn weighted_knots(
     while k0 + 1 < knots.len() {
         let k1 = (k0 + group).min(knots.len() - 1);
         let pb = point(knots[k1]);
-        let clean = group > 1 && {
+        active.clear();
+        if group > 1 {
             let arc = Aabb::of_segment(pa, pb, arc_pad + pad);
-            !cutters.iter().any(|c| c.may_meet(&arc))
-        };
+            active.extend(cutters.iter().filter(|c| c.may_meet(&arc)));
+        } else {
+            active.extend_from_slice(cutters);
+        }
+        let clean = group > 1 && active.is_empty();
         if clean && (wa == 0.0 || !keep_fine) {
             ts.push(knots[k1]);
             ws.push(wa);
@@ -456,10 +501,10 @@ pub(crate) fn weighted_knots(
             for k in k0..k1 {
                 let (t0, t1) = (knots[k], knots[k + 1]);
                 let b = if k + 1 == k1 { pb } else { point(t1) };
-                if !cutters.is_empty() {
+                if !active.is_empty() {
                     let chord = Aabb::of_segment(prev, b, pad);
                     cross.clear();
-                    for c in cutters {
+                    for c in &active {
                         c.crossings(prev, b, &chord, &mut cross);
                     }
                     if cross.len() >= 2 {
@@ -488,17 +533,18 @@ pub(crate) fn weighted_knots(
     (ts, ws, whole)
 }
 
-/// Splits every piece of `[t0, t1]` longer than `max_len` (measured by the chord between the
-/// knots' points) into equal parameter steps, for curves whose flattening has no interior points
-/// (straight GV boundaries), so that the quadrature sees short pieces.
+/// Splits every piece longer than `max_len` (measured by the chord between the knots' points)
+/// into equal parameter steps, for curves whose flattening has no interior points (straight GV
+/// boundaries), so that the quadrature sees short pieces. Knots come and go with their curve
+/// points, `(t, point(t))`; `point` is evaluated at the inserted knots only.
 pub(crate) fn subdivide_long(
     point: impl Fn(f64) -> Coord<f64>,
-    knots: &[f64],
+    knots: &[(f64, Coord<f64>)],
     max_len: f64,
-) -> Vec<f64> {
+) -> Vec<(f64, Coord<f64>)> {
     let mut out = Vec::with_capacity(knots.len());
     for w in knots.windows(2) {
-        let (a, b) = (point(w[0]), point(w[1]));
+        let ((t0, a), (t1, b)) = (w[0], w[1]);
         let len = fast_hypot((b - a).x, (b - a).y);
         out.push(w[0]);
         if max_len > 0.0 && len > max_len && len.is_finite() {
@@ -507,7 +553,8 @@ pub(crate) fn subdivide_long(
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
             let n_int = n as usize;
             for k in 1..n_int {
-                out.push(w[0] + (w[1] - w[0]) * k as f64 / n);
+                let t = t0 + (t1 - t0) * k as f64 / n;
+                out.push((t, point(t)));
             }
         }
     }
@@ -564,6 +611,7 @@ pub(crate) fn integrate_weighted_with<const K: usize>(
 /// guess is used only if the weight is `w(a)` just before it and differs just after it (a few
 /// ulps either side); otherwise, or on `None`, the switch is bisected as usual. Either way the
 /// switch is located on the exact weight.
+#[cfg(test)]
 pub(crate) fn integrate_weighted_located<const K: usize>(
     knots: &[f64],
     rule: &[(f64, f64)],
@@ -602,30 +650,46 @@ pub(crate) fn integrate_weighted_pieces<const K: usize>(
     mut integrand: impl FnMut(f64) -> [f64; K],
 ) -> [f64; K] {
     let mut total = [0.0; K];
-    let mut gauss = |a: f64, b: f64, w: f64, rule: &[(f64, f64)], total: &mut [f64; K]| {
-        if !(b > a) || w == 0.0 || !w.is_finite() {
-            return;
-        }
+    for_each_piece(knots, knot_weights, weight, locate, |k, a, b, w| {
+        let rule = if whole.get(k).copied().unwrap_or(false) {
+            whole_rule
+        } else {
+            rule
+        };
         let len = b - a;
         for &(s, wt) in rule {
             let f = integrand(a + s * len);
-            for k in 0..K {
-                total[k] += w * wt * len * f[k];
+            for c in 0..K {
+                total[c] += w * wt * len * f[c];
             }
+        }
+    });
+    total
+}
+
+/// The pieces of constant weight of [`integrate_weighted_pieces`], in order, switches located as
+/// there: `piece(k, a, b, w)` for each subinterval `[a, b]` of the knot piece `k` on which the
+/// weight is `w`, skipping empty pieces and those of weight zero (or not finite). For integrands
+/// with a closed form, such as `∫ φ γ' dt = φ Δγ` along any curve for a constant density.
+pub(crate) fn for_each_piece(
+    knots: &[f64],
+    knot_weights: &[f64],
+    weight: impl Fn(f64) -> f64,
+    locate: impl Fn(f64, f64) -> Option<f64>,
+    mut piece: impl FnMut(usize, f64, f64, f64),
+) {
+    let mut emit = |k: usize, a: f64, b: f64, w: f64| {
+        if b > a && w != 0.0 && w.is_finite() {
+            piece(k, a, b, w);
         }
     };
     let Some(&w_first) = knot_weights.first() else {
-        return total;
+        return;
     };
     let mut w_prev = w_first;
     for (k, (pair, &wb)) in knots.windows(2).zip(&knot_weights[1..]).enumerate() {
         let (ta, tb) = (pair[0], pair[1]);
         let (mut left, mut wl) = (ta, w_prev);
-        let piece_rule = if whole.get(k).copied().unwrap_or(false) {
-            whole_rule
-        } else {
-            rule
-        };
         for _ in 0..MAX_SWITCHES_PER_PIECE {
             if wl == wb {
                 break;
@@ -636,14 +700,13 @@ pub(crate) fn integrate_weighted_pieces<const K: usize>(
                 (lo > left && hi < tb && weight(lo) == wl && weight(hi) != wl).then_some((lo, hi))
             });
             let (lo, hi) = guessed.unwrap_or_else(|| bisect_switch(&weight, left, tb, wl));
-            gauss(left, lo, wl, piece_rule, &mut total);
+            emit(k, left, lo, wl);
             left = hi;
             wl = weight(hi);
         }
-        gauss(left, tb, wl, piece_rule, &mut total);
+        emit(k, left, tb, wl);
         w_prev = wb;
     }
-    total
 }
 
 /// The root in `[a, b]` of a continuous `f` with `f(a) = fa`, `f(b) = fb` on opposite sides of
@@ -918,7 +981,9 @@ mod tests {
     #[test]
     fn long_pieces_are_subdivided() {
         let point = |t: f64| Coord { x: 3.0 * t, y: 0.0 };
-        let k = subdivide_long(point, &[0.0, 1.0], 1.0);
-        assert_eq!(k, vec![0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]);
+        let k = subdivide_long(point, &[(0.0, point(0.0)), (1.0, point(1.0))], 1.0);
+        let ts: Vec<f64> = k.iter().map(|&(t, _)| t).collect();
+        assert_eq!(ts, vec![0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]);
+        assert!(k.iter().all(|&(t, p)| p == point(t)));
     }
 }

@@ -35,9 +35,14 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, illinois_root,
-    integrate_weighted_located, refine_knots, region_cutters, subdivide_long,
+    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, for_each_piece,
+    illinois_root, integrate_weighted_pieces, refine_knots_with_points, region_cutters,
+    subdivide_long, weighted_knots,
 };
+
+/// Pieces of the guaranteed circle tested as one run against the other boundaries
+/// ([`weighted_knots`]), as for footprints in the PTZ gradient.
+const GROUP: usize = 8;
 
 /// Longest quadrature piece along a GV or Voronoi boundary, as a fraction of the region's extent
 /// (straight boundaries have no flattening points, nearly straight ones long pieces).
@@ -147,17 +152,26 @@ fn agent_terms(
             )
         })
         .collect();
-    let in_cell = |p: Coord<f64>, except: usize| {
-        halves
-            .iter()
-            .all(|(i, h)| *i == except || h.level(p) <= 0.0)
-    };
     let pad = 2.0 * tol.chord_m + tol.merge_m;
     let disk_box = Aabb::of_ellipse(&disk, pad);
     let disk_in = |p: Coord<f64>| disk.level(p) <= 0.0;
-    // The weights below ask about Ω only at points of the (closed) guaranteed disk, so within its
-    // box: when a convex Ω holds the box's corners it holds them all, and the point-in-polygon
-    // test per weight evaluation is skipped.
+    // The weights below ask about the cell only at points of the (closed) guaranteed disk. A
+    // hyperbola whose boundary cannot meet the disk has one sign over all of it (its level's
+    // Lipschitz bound): it is checked once, at the centre, and left out of the weights; if the
+    // disk lies outside it, `A_j` is empty.
+    let (near_halves, far): (Vec<_>, Vec<_>) = halves
+        .iter()
+        .partition(|(_, h)| may_meet(h, disk.center, disk.a + pad));
+    if far.iter().any(|(_, h)| h.level(disk.center) > 0.0) {
+        return terms;
+    }
+    let in_cell = |p: Coord<f64>, except: usize| {
+        near_halves
+            .iter()
+            .all(|(i, h)| *i == except || h.level(p) <= 0.0)
+    };
+    // Likewise for Ω: when a convex Ω holds the corners of the disk's box it holds the box, and
+    // the point-in-polygon test per weight evaluation is skipped.
     let in_region = |p: Coord<f64>| region.contains(p);
     let box_in_region = region.is_convex()
         && [
@@ -180,18 +194,27 @@ fn agent_terms(
     {
         let knots = ellipse_knots(&disk, tol);
         let mut cutters = region_cutters(region, &disk_box);
-        // Only the hyperbolas that can meet the disk (its chords lie in it).
-        cutters.extend(
-            halves
-                .iter()
-                .filter(|(_, h)| may_meet(h, disk.center, disk.a + pad))
-                .map(|(_, h)| Cutter::Hyperbola(*h)),
+        cutters.extend(near_halves.iter().map(|(_, h)| Cutter::Hyperbola(*h)));
+        let weight_at = |p: Coord<f64>| f64::from(u8::from(in_cell(p, usize::MAX) && in_omega(p)));
+        let weight = |t: f64| weight_at(disk.point(t));
+        // A run of `GROUP` pieces of the circle strays from its chord by at most `ρ Δt² / 8`;
+        // runs that no boundary can meet keep one weight without refinement
+        // ([`weighted_knots`]), and with a constant density, whose integral has a closed form,
+        // they are single pieces.
+        let arc_pad = knots.get(1).map_or(0.0, |&t1| {
+            let dt = GROUP as f64 * (t1 - knots[0]);
+            disk.a * dt * dt / 8.0
+        });
+        let (knots, knot_weights, whole) = weighted_knots(
+            |t| disk.point(t),
+            &knots,
+            GROUP,
+            arc_pad,
+            &cutters,
+            pad,
+            !density.is_uniform(),
+            weight_at,
         );
-        let knots = refine_knots(|t| disk.point(t), &knots, &cutters, pad);
-        let weight = |t: f64| {
-            let p = disk.point(t);
-            f64::from(u8::from(in_cell(p, usize::MAX) && in_omega(p)))
-        };
         // The weight switches where a hyperbola that changes side between the piece's ends
         // crosses the circle (Ω is not in play when it holds the disk's box).
         let locate = |a: f64, b: f64| {
@@ -199,7 +222,7 @@ fn agent_terms(
                 return None;
             }
             let (pa, pb) = (disk.point(a), disk.point(b));
-            halves
+            near_halves
                 .iter()
                 .filter_map(|(_, h)| {
                     let (la, lb) = (h.level(pa), h.level(pb));
@@ -208,12 +231,44 @@ fn agent_terms(
                 })
                 .reduce(f64::min)
         };
-        let [gx, gy] = integrate_weighted_located(&knots, &GAUSS3, weight, locate, |t| {
-            let (p, d) = disk.point_and_tangent(t);
-            let phi = density.value(p);
-            [phi * d.y, -phi * d.x]
-        });
-        terms.own = Coord { x: gx, y: gy };
+        terms.own = if density.is_uniform() {
+            // `∫ φ (γ'_y, −γ'_x) dt = φ (Δγ_y, −Δγ_x)`: the chord between the ends of each piece
+            // of weight one, turned clockwise. Consecutive pieces share an end, whose point is
+            // kept.
+            let phi = density.value(disk.center);
+            let mut last: Option<(f64, Coord<f64>)> = None;
+            let mut sum = Coord { x: 0.0, y: 0.0 };
+            for_each_piece(&knots, &knot_weights, weight, locate, |_, a, b, w| {
+                let pa = match last {
+                    Some((s, p)) if s == a => p,
+                    _ => disk.point(a),
+                };
+                let pb = disk.point(b);
+                last = Some((b, pb));
+                sum = sum
+                    + Coord {
+                        x: w * phi * (pb.y - pa.y),
+                        y: w * phi * (pa.x - pb.x),
+                    };
+            });
+            sum
+        } else {
+            let [gx, gy] = integrate_weighted_pieces(
+                &knots,
+                &knot_weights,
+                &whole,
+                &GAUSS3,
+                &GAUSS5,
+                weight,
+                locate,
+                |t| {
+                    let (p, d) = disk.point_and_tangent(t);
+                    let phi = density.value(p);
+                    [phi * d.y, -phi * d.x]
+                },
+            );
+            Coord { x: gx, y: gy }
+        };
     }
 
     // Runs of cell edges on the hyperbola against each neighbour.
@@ -222,20 +277,21 @@ fn agent_terms(
     // hyperbola's part of the boundary in two; integrating the runs separately would count the
     // widened ends twice where they overlap, and the gap between them has weight zero).
     let all_runs = runs(cell);
-    for &(i, h) in &halves {
-        let run: Vec<Coord<f64>> = all_runs
-            .iter()
-            .filter(|(k, _)| *k == i)
-            .flat_map(|(_, pts)| pts.iter().copied())
-            .collect();
-        if run.is_empty() {
+    // A hyperbola that cannot meet the disk bounds no part of `A_j` (the weight holds `[γ ∈ C_j]`).
+    for &(i, h) in &near_halves {
+        let mut run = all_runs.iter().filter(|r| r.curve == i).peekable();
+        if run.peek().is_none() {
             continue;
         }
-        let near = run_box(&run, pad);
+        let mut near = Aabb::empty();
+        let mut params = Vec::new();
+        for r in run {
+            near = near.union(&run_box(&r.points, pad));
+            params.extend_from_slice(&r.params);
+        }
         if !near.overlaps(&disk_box) {
             continue;
         }
-        let mut params: Vec<f64> = run.iter().map(|&p| h.param(p)).collect();
         params.retain(|t| t.is_finite());
         params.sort_by(f64::total_cmp);
         params.dedup();
@@ -254,19 +310,21 @@ fn agent_terms(
         };
         let mut arc = Vec::new();
         h.flatten_arc(lo, hi, &quadrature, &mut arc);
-        params = std::iter::once(lo)
-            .chain(arc.iter().map(|&(_, t)| t))
-            .chain(std::iter::once(hi))
+        let knots: Vec<(f64, Coord<f64>)> = std::iter::once((lo, h.point(lo)))
+            .chain(arc.iter().map(|&(p, t)| (t, p)))
+            .chain(std::iter::once((hi, h.point(hi))))
             .collect();
         // Nearly straight parts of a hyperbola have long flattening pieces, and straight
         // (Voronoi) boundaries none at all; the integrand varies on the scale of the distance to
         // the foci, so pieces are kept short.
-        params = subdivide_long(|t| h.point(t), &params, max_len);
+        let knots = subdivide_long(|t| h.point(t), &knots, max_len);
         let mut cutters = region_cutters(region, &near);
         cutters.push(Cutter::Ellipse(disk, disk_box));
         // The chords between the knots lie in the knots' box; a hyperbola that misses the box's
         // circumscribed disk cannot cross them.
-        let knot_box = run_box(&params.iter().map(|&t| h.point(t)).collect::<Vec<_>>(), pad);
+        let knot_box = knots.iter().fold(Aabb::empty(), |b, &(_, p)| {
+            b.union(&Aabb::of_segment(p, p, pad))
+        });
         let centre = Coord {
             x: 0.5 * (knot_box.min.x + knot_box.max.x),
             y: 0.5 * (knot_box.min.y + knot_box.max.y),
@@ -277,17 +335,18 @@ fn agent_terms(
                 knot_box.max.y - knot_box.min.y,
             );
         cutters.extend(
-            halves
+            near_halves
                 .iter()
                 .filter(|(k, g)| *k != i && may_meet(g, centre, half_diagonal))
                 .map(|(_, g)| Cutter::Hyperbola(*g)),
         );
-        let knots = refine_knots(|t| h.point(t), &params, &cutters, pad);
+        let refined = refine_knots_with_points(|t| h.point(t), &knots, &cutters, pad);
         let qi = agents[i].q;
-        let weight = |t: f64| {
-            let p = h.point(t);
-            f64::from(u8::from(disk_in(p) && in_cell(p, i) && in_omega(p)))
-        };
+        let weight_at =
+            |p: Coord<f64>| f64::from(u8::from(disk_in(p) && in_cell(p, i) && in_omega(p)));
+        let weight = |t: f64| weight_at(h.point(t));
+        let knots: Vec<f64> = refined.iter().map(|&(t, _)| t).collect();
+        let knot_weights: Vec<f64> = refined.iter().map(|&(_, p)| weight_at(p)).collect();
         // Along the hyperbola the weight switches at the disk's circle or at another hyperbola.
         let locate = |a: f64, b: f64| {
             if !box_in_region {
@@ -297,7 +356,7 @@ fn agent_terms(
             let (da, db) = (disk.level(pa), disk.level(pb));
             let disk_root = ((da <= 0.0) != (db <= 0.0))
                 .then(|| illinois_root(|t| disk.level(h.point(t)), a, b, da, db));
-            halves
+            near_halves
                 .iter()
                 .filter(|(k, _)| *k != i)
                 .filter_map(|(_, g)| {
@@ -308,17 +367,26 @@ fn agent_terms(
                 .chain(disk_root)
                 .reduce(f64::min)
         };
-        let v = integrate_weighted_located(&knots, &GAUSS5, weight, locate, |t| {
-            let (p, d) = h.point_and_tangent(t);
-            let speed = fast_hypot(d.x, d.y);
-            let (uj, ui) = (unit(p - qj), unit(p - qi));
-            let den = fast_hypot((uj - ui).x, (uj - ui).y);
-            if !(den > 0.0) || !den.is_finite() {
-                return [0.0; 4];
-            }
-            let s = density.value(p) * speed / den;
-            [s * uj.x, s * uj.y, s * ui.x, s * ui.y]
-        });
+        let v = integrate_weighted_pieces(
+            &knots,
+            &knot_weights,
+            &[],
+            &GAUSS5,
+            &GAUSS5,
+            weight,
+            locate,
+            |t| {
+                let (p, d) = h.point_and_tangent(t);
+                let speed = fast_hypot(d.x, d.y);
+                let (uj, ui) = (unit(p - qj), unit(p - qi));
+                let den = fast_hypot((uj - ui).x, (uj - ui).y);
+                if !(den > 0.0) || !den.is_finite() {
+                    return [0.0; 4];
+                }
+                let s = density.value(p) * speed / den;
+                [s * uj.x, s * uj.y, s * ui.x, s * ui.y]
+            },
+        );
         terms.own = terms.own + Coord { x: v[0], y: v[1] };
         terms.pushes.push((i, Coord { x: -v[2], y: -v[3] }));
     }
@@ -354,9 +422,19 @@ fn run_box(points: &[Coord<f64>], pad: f64) -> Aabb {
     b
 }
 
-/// Maximal cyclic runs of consecutive edges on the same tagged curve: `(neighbour, vertices)`,
-/// the vertices from the run's first start to its last end.
-fn runs(cell: &CurvedPolygon) -> Vec<(usize, Vec<Coord<f64>>)> {
+/// A maximal cyclic run of consecutive cell edges on one neighbour's hyperbola.
+struct Run {
+    /// The neighbour.
+    curve: usize,
+    /// The vertices from the run's first start to its last end.
+    points: Vec<Coord<f64>>,
+    /// Their hyperbola parameters, from the edge tags (the cell was clipped by the same
+    /// [`HyperbolicHalfPlane`], so no logarithm is needed to recover them).
+    params: Vec<f64>,
+}
+
+/// The cell's runs of edges tagged with a neighbour ([`Run`]).
+fn runs(cell: &CurvedPolygon) -> Vec<Run> {
     let m = cell.edges.len();
     if m == 0 || cell.points.len() != m {
         return Vec::new();
@@ -365,7 +443,7 @@ fn runs(cell: &CurvedPolygon) -> Vec<(usize, Vec<Coord<f64>>)> {
     let start = (0..m)
         .find(|&k| cell.edges[k].curve != cell.edges[(k + m - 1) % m].curve)
         .unwrap_or(0);
-    let mut out: Vec<(usize, Vec<Coord<f64>>)> = Vec::new();
+    let mut out = Vec::new();
     let mut k = 0;
     while k < m {
         let e = (start + k) % m;
@@ -375,10 +453,17 @@ fn runs(cell: &CurvedPolygon) -> Vec<(usize, Vec<Coord<f64>>)> {
             len += 1;
         }
         if curve != CurveId::NONE {
-            let pts = (0..=len)
-                .map(|s| cell.points[(start + k + s) % m])
-                .collect();
-            out.push((curve.0 as usize, pts));
+            let edge = |s: usize| cell.edges[(start + k + s) % m];
+            out.push(Run {
+                curve: curve.0 as usize,
+                points: (0..=len)
+                    .map(|s| cell.points[(start + k + s) % m])
+                    .collect(),
+                params: (0..len)
+                    .map(|s| edge(s).t0)
+                    .chain(std::iter::once(edge(len - 1).t1))
+                    .collect(),
+            });
         }
         k += len;
     }
