@@ -36,7 +36,7 @@
 //! [`Tolerance::chord_m`]: gvcover_geometry::Tolerance::chord_m
 
 pub(crate) use gvcover_geometry::density::GAUSS5;
-use gvcover_geometry::region::fast_hypot;
+use gvcover_geometry::region::{fast_hypot, lerp};
 use gvcover_geometry::{ConvexRegion, Coord, Ellipse, HyperbolicHalfPlane, Region, Tolerance};
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, three points (exact for degree 5).
@@ -278,7 +278,7 @@ pub(crate) fn refine_knots(
     pad: f64,
 ) -> Vec<f64> {
     let knots: Vec<(f64, Coord<f64>)> = knots.iter().map(|&t| (t, point(t))).collect();
-    refine_knots_with_points(point, &knots, cutters, pad)
+    refine_knots_with_points(point, |_| f64::NAN, &knots, cutters, pad)
         .into_iter()
         .map(|(t, _)| t)
         .collect()
@@ -287,8 +287,17 @@ pub(crate) fn refine_knots(
 /// [`refine_knots`] for knots given with their curve points (`(t, point(t))`), returning the
 /// refined knots with theirs (`point` is evaluated at inserted knots only), so that the weights at
 /// the knots need no second evaluation of the curve.
+///
+/// A knot inserted between two crossings of a chord goes to `param` of the chord's point midway
+/// between them: the parameter of the curve point nearest it, or any parameter whose point lies
+/// between the crossings along the curve (for a hyperbola the one with the same ordinate in the
+/// pair frame). Pieces of a straight GV boundary can be long, and along them the parameter is far
+/// from proportional to the chord. When `param` gives nothing strictly inside the piece (it may
+/// give `NaN` for curves whose parameter is proportional to the arc), the proportional parameter
+/// is used.
 pub(crate) fn refine_knots_with_points(
     point: impl Fn(f64) -> Coord<f64>,
+    param: impl Fn(Coord<f64>) -> f64,
     knots: &[(f64, Coord<f64>)],
     cutters: &[Cutter],
     pad: f64,
@@ -337,7 +346,12 @@ pub(crate) fn refine_knots_with_points(
                 cross.sort_by(f64::total_cmp);
                 for pair in cross.windows(2) {
                     let s = 0.5 * (pair[0] + pair[1]);
-                    let t = t0 + s * (t1 - t0);
+                    let mapped = param(lerp(a, b, s));
+                    let t = if mapped > t0 && mapped < t1 {
+                        mapped
+                    } else {
+                        t0 + s * (t1 - t0)
+                    };
                     if t > t0 && t < t1 && out.last().is_some_and(|&(l, _)| t > l) {
                         out.push((t, point(t)));
                     }

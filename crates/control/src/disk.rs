@@ -316,15 +316,21 @@ fn agent_terms(
             .collect();
         // Nearly straight parts of a hyperbola have long flattening pieces, and straight
         // (Voronoi) boundaries none at all; the integrand varies on the scale of the distance to
-        // the foci, so pieces are kept short.
-        let knots = subdivide_long(|t| h.point(t), &knots, max_len);
-        let mut cutters = region_cutters(region, &near);
-        cutters.push(Cutter::Ellipse(disk, disk_box));
-        // The chords between the knots lie in the knots' box; a hyperbola that misses the box's
-        // circumscribed disk cannot cross them.
+        // the foci, so pieces are kept short for the quadrature. A uniform density needs none:
+        // its integral has a closed form ([`focal_antiderivative`]), and the knots only have to
+        // separate crossings, for which the flattening's chord bound is enough.
+        let knots = if density.is_uniform() {
+            knots
+        } else {
+            subdivide_long(|t| h.point(t), &knots, max_len)
+        };
+        // The chords between the knots lie in the knots' box: an edge of `Ω` that misses the box
+        // cannot cross them, nor a hyperbola that misses the box's circumscribed disk.
         let knot_box = knots.iter().fold(Aabb::empty(), |b, &(_, p)| {
             b.union(&Aabb::of_segment(p, p, pad))
         });
+        let mut cutters = region_cutters(region, &knot_box);
+        cutters.push(Cutter::Ellipse(disk, disk_box));
         let centre = Coord {
             x: 0.5 * (knot_box.min.x + knot_box.max.x),
             y: 0.5 * (knot_box.min.y + knot_box.max.y),
@@ -340,7 +346,8 @@ fn agent_terms(
                 .filter(|(k, g)| *k != i && may_meet(g, centre, half_diagonal))
                 .map(|(_, g)| Cutter::Hyperbola(*g)),
         );
-        let refined = refine_knots_with_points(|t| h.point(t), &knots, &cutters, pad);
+        let refined =
+            refine_knots_with_points(|t| h.point(t), |p| h.param(p), &knots, &cutters, pad);
         let qi = agents[i].q;
         let weight_at =
             |p: Coord<f64>| f64::from(u8::from(disk_in(p) && in_cell(p, i) && in_omega(p)));
@@ -367,30 +374,105 @@ fn agent_terms(
                 .chain(disk_root)
                 .reduce(f64::min)
         };
-        let v = integrate_weighted_pieces(
-            &knots,
-            &knot_weights,
-            &[],
-            &GAUSS5,
-            &GAUSS5,
-            weight,
-            locate,
-            |t| {
-                let (p, d) = h.point_and_tangent(t);
-                let speed = fast_hypot(d.x, d.y);
-                let (uj, ui) = (unit(p - qj), unit(p - qi));
-                let den = fast_hypot((uj - ui).x, (uj - ui).y);
-                if !(den > 0.0) || !den.is_finite() {
-                    return [0.0; 4];
+        let v = if density.is_uniform() {
+            let phi = density.value(qj);
+            let mut last: Option<(f64, [f64; 4])> = None;
+            let mut sum = [0.0; 4];
+            for_each_piece(&knots, &knot_weights, weight, locate, |_, a, b, w| {
+                let ga = match last {
+                    Some((s, g)) if s == a => g,
+                    _ => focal_antiderivative(&h, a),
+                };
+                let gb = focal_antiderivative(&h, b);
+                last = Some((b, gb));
+                for k in 0..4 {
+                    sum[k] += w * phi * (gb[k] - ga[k]);
                 }
-                let s = density.value(p) * speed / den;
-                [s * uj.x, s * uj.y, s * ui.x, s * ui.y]
-            },
-        );
+            });
+            sum
+        } else {
+            integrate_weighted_pieces(
+                &knots,
+                &knot_weights,
+                &[],
+                &GAUSS5,
+                &GAUSS5,
+                weight,
+                locate,
+                |t| {
+                    let (p, f) = focal_integrand(&h, qj, qi, t);
+                    f.map(|f| density.value(p) * f)
+                },
+            )
+        };
         terms.own = terms.own + Coord { x: v[0], y: v[1] };
         terms.pushes.push((i, Coord { x: -v[2], y: -v[3] }));
     }
     terms
+}
+
+/// The point at parameter `t` of `∂H_ji` (`h`, built from the cell's owner `q_j` and the
+/// neighbour `q_i`) and there `|γ'| (u_j, u_i) / ‖u_j − u_i‖`, the hyperbolic terms of the module
+/// docs without the density, as `[own x, own y, neighbour x, neighbour y]`. Zero where the two
+/// directions coincide to rounding (only far out on the asymptotes).
+fn focal_integrand(
+    h: &HyperbolicHalfPlane,
+    qj: Coord<f64>,
+    qi: Coord<f64>,
+    t: f64,
+) -> (Coord<f64>, [f64; 4]) {
+    let (p, d) = h.point_and_tangent(t);
+    let speed = fast_hypot(d.x, d.y);
+    let (uj, ui) = (unit(p - qj), unit(p - qi));
+    let den = fast_hypot((uj - ui).x, (uj - ui).y);
+    if !(den > 0.0) || !den.is_finite() {
+        return (p, [0.0; 4]);
+    }
+    let s = speed / den;
+    (p, [s * uj.x, s * uj.y, s * ui.x, s * ui.y])
+}
+
+/// An antiderivative in `t` of [`focal_integrand`]: its integral over `[t0, t1]` is
+/// `G(t1) − G(t0)`, exactly.
+///
+/// In the pair frame the branch is `γ = (−α cosh t, β sinh t)` with the owner's focus at
+/// `(−c, 0)`, and these are elliptic coordinates `(c cosh μ cos ν, c sinh μ sin ν)` with `μ = t`
+/// and `sin ν = β / c`. Split `u_j = ((u_j + u_i) + (u_j − u_i)) / 2` (and `u_i` with the second
+/// part negated). `(u_j − u_i)/‖u_j − u_i‖` is the outward unit normal, so its part integrates to
+/// half the chord turned clockwise, `(Δγ_y, −Δγ_x) / 2`. `u_j + u_i` is the gradient of
+/// `‖γ − q_j‖ + ‖γ − q_i‖ = 2c cosh μ`, tangent to the branch, and the ratio of the two gradients'
+/// norms is `|sinh μ| / sin ν`, so the first part is `(c sinh t / (2β)) γ'(t) dt
+/// = (c / (2β)) (−α sinh² t, β sinh t cosh t) dt`, whose antiderivative is
+/// `(c / (2β)) (−α (sinh t cosh t − t) / 2, β sinh² t / 2)`.
+fn focal_antiderivative(h: &HyperbolicHalfPlane, t: f64) -> [f64; 4] {
+    let (alpha, beta, c) = (h.alpha(), h.beta(), h.c());
+    let (sinh, cosh) = (t.sinh(), t.cosh());
+    let k = c / (2.0 * beta);
+    let along = Coord {
+        x: -0.5 * k * alpha * (sinh * cosh - t),
+        y: 0.5 * k * beta * sinh * sinh,
+    };
+    // The point relative to the centre (a constant offset would cancel, but costs rounding).
+    let at = Coord {
+        x: -alpha * cosh,
+        y: beta * sinh,
+    };
+    let ex = h.axis();
+    let world = |l: Coord<f64>| Coord {
+        x: l.x * ex.x - l.y * ex.y,
+        y: l.x * ex.y + l.y * ex.x,
+    };
+    let (along, at) = (world(along), world(at));
+    let normal = Coord {
+        x: 0.5 * at.y,
+        y: -0.5 * at.x,
+    };
+    [
+        along.x + normal.x,
+        along.y + normal.y,
+        along.x - normal.x,
+        along.y - normal.y,
+    ]
 }
 
 /// Whether the boundary of `h` can meet the closed disk of radius `r` about `centre`: not when the
@@ -468,4 +550,60 @@ fn runs(cell: &CurvedPolygon) -> Vec<Run> {
         k += len;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form agrees with Gauss–Legendre quadrature of the integrand on many short
+    /// pieces, for GV pairs of every shape (nearly straight, strongly curved, the Voronoi
+    /// bisector), either branch direction, and intervals on both sides of the vertex.
+    #[test]
+    fn focal_antiderivative_integrates_the_integrand() {
+        let mut checked = 0;
+        for (qj, rj, qi, ri) in [
+            ((0.0, 0.0), 0.05, (1.0, 0.0), 0.05),
+            ((0.3, -0.2), 0.4, (1.1, 0.5), 0.2),
+            ((2.0, 1.0), 0.0, (-1.0, 3.0), 0.0),
+            ((-0.5, 0.7), 0.01, (-0.4, -1.3), 0.6),
+        ] {
+            let (qj, qi) = (Coord { x: qj.0, y: qj.1 }, Coord { x: qi.0, y: qi.1 });
+            let h = HyperbolicHalfPlane::new(qj, rj, qi, ri);
+            for (t0, t1) in [
+                (-0.3, 0.4),
+                (0.0, 1.5),
+                (-2.0, -0.7),
+                (1e-4, 2e-4),
+                (-1.0, 2.5),
+            ] {
+                let n = 4000;
+                let mut quad = [0.0; 4];
+                for k in 0..n {
+                    let (a, b) = (
+                        t0 + (t1 - t0) * k as f64 / n as f64,
+                        t0 + (t1 - t0) * (k + 1) as f64 / n as f64,
+                    );
+                    for &(s, w) in &GAUSS5 {
+                        let (_, f) = focal_integrand(&h, qj, qi, a + s * (b - a));
+                        for c in 0..4 {
+                            quad[c] += w * (b - a) * f[c];
+                        }
+                    }
+                }
+                let (g0, g1) = (focal_antiderivative(&h, t0), focal_antiderivative(&h, t1));
+                let scale = quad.iter().map(|v| v.abs()).fold(1e-300, f64::max);
+                for c in 0..4 {
+                    let closed = g1[c] - g0[c];
+                    assert!(
+                        (closed - quad[c]).abs() <= 1e-12 * scale,
+                        "component {c} on [{t0}, {t1}]: closed form {closed}, quadrature {}",
+                        quad[c]
+                    );
+                }
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 20);
+    }
 }
