@@ -97,12 +97,37 @@ impl CurvedPolygon {
 
     /// An axis-aligned rectangle.
     pub fn rectangle(min: Coord<f64>, max: Coord<f64>) -> Self {
-        Self::from_convex_ring(&[
+        let mut poly = Self::empty();
+        poly.set_rectangle(min, max);
+        poly
+    }
+
+    /// Makes this polygon [`CurvedPolygon::rectangle`]`(min, max)`, reusing its buffers.
+    pub fn set_rectangle(&mut self, min: Coord<f64>, max: Coord<f64>) {
+        self.points.clear();
+        self.points.extend_from_slice(&[
             min,
             Coord { x: max.x, y: min.y },
             max,
             Coord { x: min.x, y: max.y },
-        ])
+        ]);
+        if signed_area(&self.points) < 0.0 {
+            self.points.reverse();
+        }
+        self.edges.clear();
+        self.edges.resize(4, EdgeTag::STRAIGHT);
+    }
+
+    /// Makes this polygon the empty set, keeping its buffers.
+    pub fn clear(&mut self) {
+        self.points.clear();
+        self.edges.clear();
+    }
+
+    /// Makes this polygon a copy of `other`, reusing its buffers.
+    pub fn set_from(&mut self, other: &CurvedPolygon) {
+        self.points.clone_from(&other.points);
+        self.edges.clone_from(&other.edges);
     }
 
     /// The whole boundary of a bounded region, flattened to `tol`, with every edge tagged `id`.
@@ -277,6 +302,9 @@ pub struct ClipScratch {
 /// grown: returns `false` (and leaves `poly` as it is) when `poly` lies wholly in the region,
 /// `true` when it was cut (possibly to the empty set). The cut is written into the scratch's spare
 /// polygon, which then swaps with `poly`, so a sequence of clips reuses two sets of buffers.
+// Out of line: inlined into the GV partition's neighbour loop it took 8 % more instructions there
+// (callgrind, 1,000 agents), the loop's own registers and the clip's competing.
+#[inline(never)]
 pub fn clip_convex_in_place<R: ConvexRegion + ?Sized>(
     poly: &mut CurvedPolygon,
     region: &R,

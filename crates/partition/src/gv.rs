@@ -8,8 +8,9 @@
 //! Candidate pruning is provably safe, not Delaunay-based (Delaunay pruning is wrong for unequal
 //! radii, see `docs/model.md`): with `R` the largest distance from `q_i` to the current cell, every
 //! cell point `p` satisfies `‖p − q_j‖ − r_j ≥ d_ij − R − r_j`, so agent `j` cannot cut the cell
-//! once `d_ij ≥ 2R + r_i + r_j`. Candidates come in increasing distance from an R*-tree, so the
-//! scan stops at the first `j` with `d_ij ≥ 2R + r_i + r_max`.
+//! once `d_ij ≥ 2R + r_i + r_j`. Candidates come in increasing distance from a bucket grid (an
+//! R*-tree for swarms that would crowd it), so the scan stops at the first `j` with
+//! `d_ij ≥ 2R + r_i + r_max`.
 
 use gvcover_geometry::{
     ClipScratch, ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon,
@@ -19,6 +20,8 @@ use gvcover_sensing::DiskAgent;
 use rayon::prelude::*;
 use rstar::RTree;
 use rstar::primitives::GeomWithData;
+
+use crate::grid::Grid;
 
 /// Which cells disk sensors get.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -79,34 +82,71 @@ pub fn convex_cells(
 ) -> Vec<CurvedPolygon> {
     let radii: Vec<f64> = agents.iter().map(|a| partition_radius(a, kind)).collect();
     let finite = |a: &DiskAgent| a.q.x.is_finite() && a.q.y.is_finite();
-    let tree = RTree::bulk_load(
-        agents
-            .iter()
-            .enumerate()
-            .filter(|(_, a)| finite(a))
-            .map(|(i, a)| GeomWithData::new([a.q.x, a.q.y], i))
-            .collect(),
-    );
+    let index = Index::new(agents, finite);
     let r_max = radii.iter().copied().fold(0.0, f64::max);
     let frame = window(region);
     // One cell per agent, independent of the others: in parallel on rayon's pool (the caller's
     // thread count), collected in index order, so the result does not depend on the threads.
+    // Each worker keeps its clipping buffers from cell to cell ([`CellScratch`]).
     agents
         .par_iter()
         .enumerate()
-        .map(|(i, a)| {
+        .map_init(CellScratch::default, |scratch, (i, a)| {
             if finite(a) {
-                // The clipping leaves room for arcs that were cut away; a swarm's cells are kept
-                // (and, at 100,000 agents, are most of the memory), so without the slack.
-                let mut cell = cell_of(i, agents, &radii, r_max, &tree, &frame, tol);
-                cell.points.shrink_to_fit();
-                cell.edges.shrink_to_fit();
-                cell
+                cell_of(i, agents, &radii, r_max, &index, &frame, tol, scratch)
             } else {
                 CurvedPolygon::empty()
             }
         })
         .collect()
+}
+
+/// Where the neighbours come from, by increasing distance: a bucket grid when the swarm spreads
+/// evenly enough ([`Grid`], written for this), otherwise an R-tree.
+enum Index {
+    Grid(Grid),
+    Tree(RTree<GeomWithData<[f64; 2], usize>>),
+}
+
+impl Index {
+    fn new(agents: &[DiskAgent], finite: impl Fn(&DiskAgent) -> bool) -> Self {
+        let points: Vec<(Coord<f64>, usize)> = agents
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| finite(a))
+            .map(|(i, a)| (a.q, i))
+            .collect();
+        match Grid::new(&points) {
+            Some(grid) => Index::Grid(grid),
+            None => Index::Tree(RTree::bulk_load(
+                points
+                    .iter()
+                    .map(|&(q, i)| GeomWithData::new([q.x, q.y], i))
+                    .collect(),
+            )),
+        }
+    }
+
+    /// The agents by increasing distance from `q`, with their distances.
+    fn by_distance(&self, q: Coord<f64>) -> Box<dyn Iterator<Item = (f64, usize)> + '_> {
+        match self {
+            Index::Grid(grid) => Box::new(grid.by_distance(q)),
+            Index::Tree(tree) => Box::new(
+                tree.nearest_neighbor_iter_with_distance_2([q.x, q.y])
+                    .map(|(e, d2)| (d2.sqrt(), e.data)),
+            ),
+        }
+    }
+}
+
+/// The buffers one worker reuses for every cell it builds: the cell being clipped and the
+/// clipping's own ([`ClipScratch`]). Each finished cell is copied out at its exact size (a
+/// swarm's cells are kept, and at 100,000 agents are most of the memory), so the buffers grow to
+/// the largest cell once and are not allocated again.
+#[derive(Default)]
+struct CellScratch {
+    cell: CurvedPolygon,
+    clip: ClipScratch,
 }
 
 /// A box around `Ω`, slightly larger so that no cell edge coincides with `∂Ω` by construction.
@@ -139,22 +179,32 @@ const WINDOW_GROWTH: f64 = 4.0;
 /// (the pruning bound holds for any convex starting set); if the cell reaches a side of the window
 /// that is not a side of the frame, the true cell may extend beyond it, and the cell is rebuilt in
 /// a window [`WINDOW_GROWTH`] times wider, up to the frame itself.
+#[allow(clippy::too_many_arguments)]
 fn cell_of(
     i: usize,
     agents: &[DiskAgent],
     radii: &[f64],
     r_max: f64,
-    tree: &RTree<GeomWithData<[f64; 2], usize>>,
+    index: &Index,
     frame: &CurvedPolygon,
     tol: &Tolerance,
+    scratch: &mut CellScratch,
 ) -> CurvedPolygon {
     let qi = agents[i].q;
-    // The nearest agents, found once for every window (an R-tree query costs far more per agent
-    // than the clipping test that dismisses most of them).
+    // The nearest agents, found once for every window (a query costs far more per agent than the
+    // clipping test that dismisses most of them).
     let mut near: Vec<(f64, usize)> = Vec::with_capacity(NEAR);
-    near.extend(by_distance(tree, qi).take(NEAR));
+    near.extend(index.by_distance(qi).take(NEAR));
+    let CellScratch { cell, clip } = scratch;
+    // The finished cell, copied out at its size (`Vec::clone` allocates exactly its length).
+    let finished = |cell: &CurvedPolygon| CurvedPolygon {
+        points: cell.points.clone(),
+        edges: cell.edges.clone(),
+    };
     let (Some((fmin, fmax)), Some(&(d, _))) = (frame.bounds(), near.get(WINDOW_NEIGHBOUR)) else {
-        return clipped_cell(i, agents, radii, r_max, tree, &near, frame.clone(), tol);
+        cell.set_from(frame);
+        clipped_cell(i, agents, radii, r_max, index, &near, cell, tol, clip);
+        return finished(cell);
     };
     let mut half = d.max(tol.merge_m);
     loop {
@@ -167,12 +217,12 @@ fn cell_of(
             y: (qi.y + half).min(fmax.y),
         };
         let whole = wmin == fmin && wmax == fmax;
-        let window = if whole {
-            frame.clone()
+        if whole {
+            cell.set_from(frame);
         } else {
-            CurvedPolygon::rectangle(wmin, wmax)
-        };
-        let cell = clipped_cell(i, agents, radii, r_max, tree, &near, window, tol);
+            cell.set_rectangle(wmin, wmax);
+        }
+        clipped_cell(i, agents, radii, r_max, index, &near, cell, tol, clip);
         // Sides of the window inside the frame; a vertex exactly on one means the cell was cut
         // by the window (clipping keeps points on straight edges exactly on them).
         let artificial = |p: &Coord<f64>| {
@@ -182,47 +232,37 @@ fn cell_of(
                 || (p.y == wmax.y && wmax.y < fmax.y)
         };
         if whole || cell.is_empty() || !cell.points.iter().any(artificial) {
-            return cell;
+            return finished(cell);
         }
         half *= WINDOW_GROWTH;
     }
 }
 
-/// The agents by increasing distance from `q`, with their distances.
-fn by_distance(
-    tree: &RTree<GeomWithData<[f64; 2], usize>>,
-    q: Coord<f64>,
-) -> impl Iterator<Item = (f64, usize)> + '_ {
-    tree.nearest_neighbor_iter_with_distance_2([q.x, q.y])
-        .map(|(e, d2)| (d2.sqrt(), e.data))
-}
-
-/// How many nearest agents [`cell_of`] fetches at once; the scan goes on in the tree past them
+/// How many nearest agents [`cell_of`] fetches at once; the scan goes on in the index past them
 /// when the pruning bound asks for more.
 const NEAR: usize = 16;
 
-/// Clips `start` by the GV half-planes of agent `i`'s neighbours, nearest first, with the safe
+/// Clips `cell` in place by the GV half-planes of agent `i`'s neighbours, nearest first, with the safe
 /// pruning bound of the module docs. `near` holds the first neighbours by distance (with their
-/// distances), as the tree returns them.
+/// distances), as the index returns them.
 #[allow(clippy::too_many_arguments)]
 fn clipped_cell(
     i: usize,
     agents: &[DiskAgent],
     radii: &[f64],
     r_max: f64,
-    tree: &RTree<GeomWithData<[f64; 2], usize>>,
+    index: &Index,
     near: &[(f64, usize)],
-    start: CurvedPolygon,
+    cell: &mut CurvedPolygon,
     tol: &Tolerance,
-) -> CurvedPolygon {
+    scratch: &mut ClipScratch,
+) {
     let qi = agents[i].q;
     let ri = radii[i];
-    let mut cell = start;
-    let mut reach = max_distance(&cell, qi);
-    let mut corners = box_corners(&cell);
-    let mut scratch = ClipScratch::default();
-    // The rest of the tree, in the same order, only if the scan gets past `near`.
-    let rest = std::iter::once(()).flat_map(|()| by_distance(tree, qi).skip(near.len()));
+    let mut reach = max_distance(cell, qi);
+    let mut corners = box_corners(cell);
+    // The rest of the index, only if the scan gets past `near`.
+    let rest = std::iter::once(()).flat_map(|()| index.by_distance(qi).skip(near.len()));
     for (d, j) in near.iter().copied().chain(rest) {
         if j == i {
             continue;
@@ -234,28 +274,30 @@ fn clipped_cell(
         if d == 0.0 && ri + rj == 0.0 {
             // Coincident agents without uncertainty: the lower index keeps the shared cell.
             if j < i {
-                return CurvedPolygon::empty();
+                cell.clear();
+                return;
             }
             continue;
         }
         let h = HyperbolicHalfPlane::new(qi, ri, qj, rj);
         if h.is_empty() {
-            return CurvedPolygon::empty();
+            cell.clear();
+            return;
         }
         // The half-plane is convex: holding the bounding box's corners, it holds the cell, and
         // four level values replace one per vertex for most neighbours.
         if corners.iter().all(|&p| h.level(p) <= 0.0) {
             continue;
         }
-        if clip_convex_in_place(&mut cell, &h, CurveId(j as u32), tol, &mut scratch) {
+        if clip_convex_in_place(cell, &h, CurveId(j as u32), tol, scratch) {
             if cell.is_empty() {
-                return CurvedPolygon::empty();
+                cell.clear();
+                return;
             }
-            reach = max_distance(&cell, qi);
-            corners = box_corners(&cell);
+            reach = max_distance(cell, qi);
+            corners = box_corners(cell);
         }
     }
-    cell
 }
 
 /// The corners of the polygon's bounding box (all four at the origin for an empty polygon, which

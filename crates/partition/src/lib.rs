@@ -12,6 +12,7 @@
 //! ordinary data, never a panic; the only errors are sensor states for which a footprint is not
 //! defined.
 
+mod grid;
 pub mod gv;
 pub use gv::{DiskPartitionKind, GvCells, gv_cells};
 

@@ -62,3 +62,40 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(6))]
+
+    /// Swarms large enough for the bucket grid of first neighbours (64 agents or more), spread
+    /// evenly or partly on a coarse lattice (many equal distances), some agents outside `Ω`, and
+    /// with a dense patch that may crowd a bucket (the tree is used then): the same cells.
+    #[test]
+    fn pruned_partition_with_the_neighbour_grid_equals_the_brute_force_one(
+        points in proptest::collection::vec((-0.5..5.5f64, -0.5..5.5f64, 0.0..0.08f64), 64..120),
+        lattice in any::<bool>(),
+        patch in any::<bool>(),
+    ) {
+        let region = square(5.0);
+        let agents: Vec<DiskAgent> = points
+            .iter()
+            .enumerate()
+            .map(|(i, &(x, y, r))| {
+                let (x, y) = if lattice && i % 2 == 0 {
+                    ((x * 2.0).round() * 0.5, (y * 2.0).round() * 0.5)
+                } else if patch && i % 3 == 0 {
+                    (1.0 + 0.05 * x, 1.0 + 0.05 * y)
+                } else {
+                    (x, y)
+                };
+                DiskAgent { q: c(x, y), radius_m: 0.5, uncertainty_m: r }
+            })
+            .collect();
+        let tol = Tolerance::for_extent(region.extent()).refined(1e-3);
+        let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+        for i in 0..agents.len() {
+            let fast = multi_area(&cells.cells[i]);
+            let slow = brute_force_cell(&region, &agents, i, &tol);
+            prop_assert!((fast - slow).abs() <= 1e-7 * region.area(), "agent {i}: pruned {fast}, brute force {slow}");
+        }
+    }
+}
