@@ -289,13 +289,13 @@ fn prepare(
             let (shapes, ring): (Option<[FootprintShape; 2]>, Vec<Coord<f64>>) =
                 match evaluation.and_then(|e| e.agents.get(index)) {
                     Some(report) => {
-                        let ring = &report.guaranteed_footprint;
+                        let ring = report.guaranteed_footprint.ring(tol);
                         let shapes = if ring.len() >= 3 {
                             eroded_footprints(camera, agent).map_err(wrap)?
                         } else {
                             None
                         };
-                        (shapes, ring.clone())
+                        (shapes, ring)
                     }
                     None => {
                         let g = guaranteed_footprint(camera, &agent.pose, &agent.uncertainty, tol)

@@ -1,8 +1,8 @@
 //! The objective `H` and the reported coverage figures.
 
 use gvcover_geometry::{
-    Coord, CurveId, CurvedPolygon, Density, Ellipse, LineString, MultiPolygon, Polygon, Region,
-    Tolerance, clip_convex, flattened_ring,
+    Coord, CurveId, CurvedPolygon, Density, LineString, MultiPolygon, Polygon, Region, Tolerance,
+    clip_convex, flattened_ring,
 };
 use gvcover_sensing::{
     DiskAgent, PtzCamera, PtzPose, SensingError, Uncertainty, footprint, guaranteed_footprint,
@@ -11,7 +11,7 @@ use gvcover_sensing::{
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::{DiskPartitionKind, GvCells, Tie, gv_cells, quality_partition};
+use crate::{DiskPartitionKind, Footprint, GvCells, Tie, gv_cells, quality_partition};
 
 /// Why a swarm cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -41,11 +41,13 @@ pub struct PtzAgent {
 pub struct AgentReport {
     /// Coverage quality `f_i` (PTZ), `None` for disk sensors.
     pub quality: Option<f64>,
-    /// The nominal footprint ring (counter-clockwise, not closed): the PTZ footprint ellipse or the
-    /// sensing disk, flattened.
-    pub footprint: Vec<Coord<f64>>,
-    /// The guaranteed footprint ring; empty when the guaranteed footprint is empty.
-    pub guaranteed_footprint: Vec<Coord<f64>>,
+    /// The nominal footprint: the PTZ footprint ellipse or the sensing disk, in closed form
+    /// ([`Footprint::ring`] with [`Evaluation::tolerance`] flattens it).
+    pub footprint: Footprint,
+    /// The guaranteed footprint: the guaranteed disk (disk sensors, in closed form) or the
+    /// flattened intersection of the two eroded extreme footprints (PTZ, the ring the quality
+    /// partition used); [`Footprint::Empty`] when the guaranteed footprint is empty.
+    pub guaranteed_footprint: Footprint,
     /// The agent's cell: `W_i` (PTZ), or the GV / Voronoi cell within the region (disk).
     pub cell: MultiPolygon<f64>,
     /// `∫_cell φ`.
@@ -78,6 +80,10 @@ pub struct Evaluation {
     /// ([`crate::GvCells::convex`]), which the gradient of the same swarm reuses instead of
     /// partitioning again. Empty for PTZ swarms.
     pub gv_cells: Vec<CurvedPolygon>,
+    /// The tolerances the evaluation was computed with. [`Footprint::ring`] with them flattens a
+    /// report's footprints as the evaluation flattens them (a guaranteed disk's ring is the one
+    /// its `∫ φ` is taken over).
+    pub tolerance: Tolerance,
 }
 
 /// Evaluates a PTZ swarm with the quality partition.
@@ -102,7 +108,7 @@ pub fn evaluate_ptz(
             let g =
                 guaranteed_footprint(camera, &agent.pose, &agent.uncertainty, tol).map_err(wrap)?;
             Ok((
-                CurvedPolygon::from_region(&fp, CurveId(0), tol).points,
+                Footprint::Ellipse(fp),
                 g.polygon,
                 quality(&camera.limits, &agent.pose, &agent.uncertainty),
             ))
@@ -139,8 +145,8 @@ pub fn evaluate_ptz(
         covered += m;
         reports.push(AgentReport {
             quality: Some(qualities[i]),
-            footprint: std::mem::take(&mut nominal[i]),
-            guaranteed_footprint: guaranteed[i].points.clone(),
+            footprint: std::mem::replace(&mut nominal[i], Footprint::Empty),
+            guaranteed_footprint: Footprint::from_ring(std::mem::take(&mut guaranteed[i].points)),
             cell,
             cell_measure: m,
             covered_measure: m,
@@ -160,6 +166,7 @@ pub fn evaluate_ptz(
         ties: partition.ties,
         agents: reports,
         gv_cells: Vec::new(),
+        tolerance: *tol,
     })
 }
 
@@ -188,29 +195,29 @@ pub fn evaluate_disk(
         .zip(agents.par_iter())
         .enumerate()
         .map(|(i, (cell, agent))| {
-            let sensing = if agent.radius_m > 0.0 {
-                flattened_ring(&Ellipse::circle(agent.q, agent.radius_m), tol)
-            } else {
-                Vec::new()
-            };
             let (guaranteed, covered, footprint, disc) = match agent.guaranteed_disk() {
                 Some(disk) => {
-                    let g = CurvedPolygon::from_region(&disk, SENSING_CURVE, tol);
-                    let footprint = density.integrate_polygon(&g.to_polygon());
+                    // `∫ φ` over the flattened disk, whose ring the report does not keep.
+                    let mut ring = flattened_ring(&disk, tol);
+                    if let Some(&first) = ring.first() {
+                        ring.push(first);
+                    }
+                    let footprint =
+                        density.integrate_polygon(&Polygon::new(LineString::new(ring), vec![]));
                     let seen = clip_convex(&convex[i], &disk, SENSING_CURVE, tol);
                     (
-                        g.points,
+                        Footprint::disk(agent.q, disk.a),
                         region.intersect_convex(&seen, tol),
                         footprint,
                         Some((agent.q, disk.a)),
                     )
                 }
-                None => (Vec::new(), MultiPolygon::new(vec![]), 0.0, None),
+                None => (Footprint::Empty, MultiPolygon::new(vec![]), 0.0, None),
             };
             let covered_measure = density.integrate(&covered);
             let report = AgentReport {
                 quality: None,
-                footprint: sensing,
+                footprint: Footprint::disk(agent.q, agent.radius_m),
                 guaranteed_footprint: guaranteed,
                 cell_measure: density.integrate(&cell),
                 cell,
@@ -241,11 +248,12 @@ pub fn evaluate_disk(
         ties: Vec::new(),
         agents: reports,
         gv_cells: convex,
+        tolerance: *tol,
     })
 }
 
-/// One PTZ agent's nominal footprint ring, guaranteed footprint and quality.
-type PtzFootprints = (Vec<Coord<f64>>, CurvedPolygon, f64);
+/// One PTZ agent's nominal footprint, guaranteed footprint and quality.
+type PtzFootprints = (Footprint, CurvedPolygon, f64);
 
 /// One disk agent's share of an evaluation: its report, `∫ φ` over its guaranteed disk, and the
 /// disk (centre, radius) if it is not empty.

@@ -5,7 +5,9 @@
 //! - [`quality`]: the PTZ quality partition `W_i` (Eq. 22 with its missing condition restored), the
 //!   tie regions `W_c^l` (Eqs. 23-24) and the neutral zone;
 //! - [`union`]: the measure of a union of disks within the region, by the power diagram;
-//! - [`evaluate`]: the objective `H` (Eqs. 21, 27, 29) and the coverage figures.
+//! - [`evaluate`]: the objective `H` (Eqs. 21, 27, 29) and the coverage figures;
+//! - [`footprint`]: the footprints the evaluation reports, in closed form where they are conics
+//!   and flattened on request.
 //!
 //! Everything here is a pure function of (region, density, agents, tolerance). Degenerate input —
 //! empty cells, coincident agents, overlapping uncertainty, footprints outside the region — is
@@ -25,3 +27,6 @@ pub mod evaluate;
 pub use evaluate::{
     AgentReport, Evaluation, PartitionError, PtzAgent, SENSING_CURVE, evaluate_disk, evaluate_ptz,
 };
+
+pub mod footprint;
+pub use footprint::Footprint;

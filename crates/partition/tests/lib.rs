@@ -5,6 +5,7 @@
 mod common;
 mod degenerate;
 mod disk;
+mod footprint;
 mod local;
 mod pruning;
 mod ptz;

@@ -74,9 +74,9 @@ fn the_better_agent_takes_the_overlap() {
     let f = |k: usize| e.agents[k].quality.unwrap();
     assert!(f(1) > f(0));
     // Agent 1 keeps its whole guaranteed footprint; agent 0 loses the overlap.
-    let g1 = polygon_area(&e.agents[1].guaranteed_footprint);
+    let g1 = polygon_area(&e.agents[1].guaranteed_footprint.ring(&tol));
     assert!((e.agents[1].cell_measure - g1).abs() < 1e-7 * g1);
-    let g0 = polygon_area(&e.agents[0].guaranteed_footprint);
+    let g0 = polygon_area(&e.agents[0].guaranteed_footprint.ring(&tol));
     assert!(e.agents[0].cell_measure < g0 - 1e-3);
 }
 
@@ -101,7 +101,7 @@ fn concave_region_clips_cells() {
     agents[4].pose.q = c(2.6, 2.5);
     agents[4].pose.z_m = 2.0;
     let e = evaluate_ptz(&region, &Density::Uniform, &paper_camera(), &agents, &tol).unwrap();
-    let g = polygon_area(&e.agents[4].guaranteed_footprint);
+    let g = polygon_area(&e.agents[4].guaranteed_footprint.ring(&tol));
     assert!(
         e.agents[4].cell_measure < 0.7 * g,
         "{} of {}",

@@ -358,12 +358,13 @@ impl<'a> Scene<'a> {
         // Footprints: nominal dashed, guaranteed solid.
         for (i, report) in reports.iter().enumerate() {
             let colour = palette::agent(i);
-            for piece in clip_polyline(&closed(&report.footprint), view) {
+            let tol = &self.evaluation.tolerance;
+            for piece in clip_polyline(&closed(&report.footprint.ring(tol)), view) {
                 for dash in dashes(&piece, 6.0 * m_per_px, 4.0 * m_per_px) {
                     plot.draw(&PathElement::new(dash, stroke(colour, 1)))?;
                 }
             }
-            for piece in clip_polyline(&closed(&report.guaranteed_footprint), view) {
+            for piece in clip_polyline(&closed(&report.guaranteed_footprint.ring(tol)), view) {
                 plot.draw(&PathElement::new(piece, stroke(colour, 2)))?;
             }
         }

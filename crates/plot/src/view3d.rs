@@ -116,7 +116,8 @@ impl Figure for View3d<'_> {
             chart.draw_series([PathElement::new(r, stroke(INK, 2))])?;
         }
         for (i, report) in self.evaluation.agents.iter().enumerate() {
-            for piece in clip_polyline(&closed(&report.guaranteed_footprint), &w) {
+            let ring = report.guaranteed_footprint.ring(&self.evaluation.tolerance);
+            for piece in clip_polyline(&closed(&ring), &w) {
                 let pts: Vec<_> = decimate(piece, step).into_iter().map(ground).collect();
                 chart.draw_series([PathElement::new(pts, stroke(palette::agent(i), 2))])?;
             }
@@ -133,7 +134,10 @@ impl Figure for View3d<'_> {
                 .evaluation
                 .agents
                 .get(i)
-                .map(|r| clean_ring(r.footprint.iter().map(|c| (c.x, c.y))))
+                .map(|r| {
+                    let ring = r.footprint.ring(&self.evaluation.tolerance);
+                    clean_ring(ring.iter().map(|c| (c.x, c.y)))
+                })
                 .unwrap_or_default();
             let n = footprint.len();
             if n >= 4 && m.z_m > 0.0 {

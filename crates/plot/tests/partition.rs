@@ -2,7 +2,7 @@
 
 use gvcover_control::Swarm;
 use gvcover_geometry::{Coord, LineString, MultiPolygon, Polygon};
-use gvcover_partition::{AgentReport, DiskPartitionKind, Evaluation, Tie};
+use gvcover_partition::{AgentReport, DiskPartitionKind, Evaluation, Footprint, Tie};
 use gvcover_plot::{PlotError, Style, palette, partition_figure, partition_pair};
 
 use crate::common::*;
@@ -135,18 +135,18 @@ fn degenerate_rings_and_far_agents_do_not_panic() {
         Polygon::new(ring(&[(1e300, 0.0), (-1e300, 0.0), (0.0, 1e300)]), vec![]),
     ]);
     e.agents[0].cell = junk.clone();
-    e.agents[1].footprint = vec![
+    e.agents[1].footprint = Footprint::Ring(vec![
         Coord {
             x: f64::NAN,
             y: 0.0
         };
         3
-    ];
-    e.agents[2].guaranteed_footprint = vec![];
+    ]);
+    e.agents[2].guaranteed_footprint = Footprint::Empty;
     e.agents.push(AgentReport {
         quality: None,
-        footprint: vec![],
-        guaranteed_footprint: vec![],
+        footprint: Footprint::Empty,
+        guaranteed_footprint: Footprint::Empty,
         cell: MultiPolygon::new(vec![]),
         cell_measure: 0.0,
         covered_measure: 0.0,

@@ -103,9 +103,11 @@ pub struct AgentEntry {
     pub index: usize,
     /// Coverage quality `f_i` (PTZ); `None` (JSON `null`) for disk sensors.
     pub quality: Option<f64>,
-    /// The nominal footprint ring, not closed.
+    /// The nominal footprint ring, not closed, flattened with the evaluation's tolerances
+    /// ([`gvcover_partition::Footprint::ring`]).
     pub footprint: Vec<Point>,
-    /// The guaranteed footprint ring, not closed; empty when the guaranteed footprint is empty.
+    /// The guaranteed footprint ring, not closed, likewise; empty when the guaranteed footprint is
+    /// empty.
     pub guaranteed_footprint: Vec<Point>,
     /// The cell as GeoJSON `MultiPolygon` coordinates: polygons, each a list of closed rings (the
     /// exterior counter-clockwise first, then holes clockwise, as RFC 7946 recommends).
@@ -252,10 +254,13 @@ impl Report {
                 Ok(AgentEntry {
                     index: i,
                     quality,
-                    footprint: points(&format!("agents[{i}].footprint"), &a.footprint)?,
+                    footprint: points(
+                        &format!("agents[{i}].footprint"),
+                        &a.footprint.ring(&e.tolerance),
+                    )?,
                     guaranteed_footprint: points(
                         &format!("agents[{i}].guaranteed_footprint"),
-                        &a.guaranteed_footprint,
+                        &a.guaranteed_footprint.ring(&e.tolerance),
                     )?,
                     cell: geojson_multipolygon(&format!("agents[{i}].cell"), &a.cell)?,
                     cell_measure: finite(|| format!("agents[{i}].cell_measure"), a.cell_measure)?,
