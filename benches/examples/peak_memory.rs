@@ -7,7 +7,8 @@
 //! ```
 //!
 //! Prints to stderr, after each stage, the process's peak resident set size so far (`VmHWM` in
-//! `/proc/self/status`, Linux; "not available" elsewhere) and the stage's wall time. The scale
+//! `/proc/self/status`, Linux; "not available" elsewhere) and the stage's wall time; after the
+//! evaluation also the cell vertices it keeps (most of its memory). The scale
 //! issue asks for a peak under 1 GiB at 100,000 agents. The peak is the whole process's, so the
 //! first line (after generating the agents) is the baseline the computation adds to. The parallel
 //! maps use rayon's global pool (`RAYON_NUM_THREADS`); more threads hold more cells in flight.
@@ -84,7 +85,24 @@ fn main() {
         let seconds = start.elapsed().as_secs_f64();
         report("evaluate_disk", seconds);
         match e {
-            Ok(e) => eprintln!("  H = {:.6}, coverage {:.6}", e.h, e.coverage),
+            Ok(e) => {
+                eprintln!("  H = {:.6}, coverage {:.6}", e.h, e.coverage);
+                // What the evaluation keeps per agent: the tagged convex cells (reused by the
+                // gradient) and the cells within Ω (the reports).
+                let tagged: usize = e.gv_cells.iter().map(|c| c.points.len()).sum();
+                let in_region: usize = e
+                    .agents
+                    .iter()
+                    .flat_map(|a| &a.cell.0)
+                    .map(|p| {
+                        p.exterior().0.len()
+                            + p.interiors().iter().map(|r| r.0.len()).sum::<usize>()
+                    })
+                    .sum();
+                eprintln!(
+                    "  kept: {tagged} tagged cell vertices, {in_region} vertices of the cells within Ω"
+                );
+            }
             Err(e) => eprintln!("  evaluate_disk failed: {e}"),
         }
     }
