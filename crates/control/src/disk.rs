@@ -41,8 +41,10 @@ use crate::arcs::{
 };
 
 /// Pieces of the guaranteed circle tested as one run against the other boundaries
-/// ([`weighted_knots`]), as for footprints in the PTZ gradient.
-const GROUP: usize = 8;
+/// ([`weighted_knots`]). Fewer than for the PTZ footprints (8): a cell's boundary passes near most
+/// of its disk's circle, and a smaller run's box is more often clear of it (at 1,000 agents 2,
+/// 4 and 8 took 319, 317 and 324 M instructions for the gradient step).
+const GROUP: usize = 4;
 
 /// Longest quadrature piece along a GV or Voronoi boundary, as a fraction of the region's extent
 /// (straight boundaries have no flattening points, nearly straight ones long pieces).
@@ -446,7 +448,10 @@ fn focal_integrand(
 /// `(c / (2β)) (−α (sinh t cosh t − t) / 2, β sinh² t / 2)`.
 fn focal_antiderivative(h: &HyperbolicHalfPlane, t: f64) -> [f64; 4] {
     let (alpha, beta, c) = (h.alpha(), h.beta(), h.c());
-    let (sinh, cosh) = (t.sinh(), t.cosh());
+    // One `expm1` for both, with `sinh` accurate relatively near 0 too.
+    let em1 = t.exp_m1();
+    let e = em1 + 1.0;
+    let (sinh, cosh) = (0.5 * (em1 + em1 / e), 0.5 * (e + 1.0 / e));
     let k = c / (2.0 * beta);
     let along = Coord {
         x: -0.5 * k * alpha * (sinh * cosh - t),
