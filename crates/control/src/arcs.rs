@@ -217,9 +217,13 @@ impl Cutter {
                     }
                 };
                 if h.alpha() == 0.0 {
-                    // The bisector `x = 0`.
+                    // The bisector `x = 0`, all of it the boundary: the branch test would reject
+                    // the crossing whenever `pa.x + s dx` rounds above zero.
                     if dx != 0.0 {
-                        keep(-pa.x / dx);
+                        let s = -pa.x / dx;
+                        if (0.0..=1.0).contains(&s) {
+                            out.push(s);
+                        }
                     }
                 } else if qa.abs() <= 1e-12 * (b2 * dx * dx + a2 * dy * dy) {
                     // Along an asymptote: one crossing at most.
@@ -990,6 +994,46 @@ mod tests {
         for v in [exact, good, wrong] {
             assert!((v - truth).abs() < 1e-15, "{v} vs {truth}");
         }
+    }
+
+    /// Every chord whose ends lie on either side of a Voronoi bisector crosses it once, whatever
+    /// the rounding of the crossing point's distance from it (a branch test meant for hyperbolas
+    /// once rejected about half of them).
+    #[test]
+    fn chords_across_a_bisector_cross_it_once() {
+        let h = HyperbolicHalfPlane::new(
+            Coord { x: 0.3, y: 1.7 },
+            0.0,
+            Coord { x: 2.9, y: -0.4 },
+            0.0,
+        );
+        let mut state = 11_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut crossed = 0;
+        for _ in 0..2000 {
+            let a = Coord {
+                x: 4.0 * next() - 1.0,
+                y: 4.0 * next() - 1.0,
+            };
+            let b = Coord {
+                x: 4.0 * next() - 1.0,
+                y: 4.0 * next() - 1.0,
+            };
+            let (la, lb) = (h.level(a), h.level(b));
+            if (la <= 0.0) == (lb <= 0.0) || la.abs() < 1e-9 || lb.abs() < 1e-9 {
+                continue;
+            }
+            let mut out = Vec::new();
+            Cutter::Hyperbola(h).crossings(a, b, &Aabb::of_segment(a, b, 0.0), &mut out);
+            assert_eq!(out.len(), 1, "{a:?} -> {b:?}: {out:?}");
+            crossed += 1;
+        }
+        assert!(crossed > 500, "{crossed}");
     }
 
     #[test]

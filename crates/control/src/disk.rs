@@ -289,7 +289,16 @@ fn agent_terms(
         let mut params = Vec::new();
         for r in run {
             near = near.union(&run_box(&r.points, pad));
-            params.extend_from_slice(&r.params);
+            // The parameter grows or falls monotonically along a run, so its two first and two
+            // last vertices are the ones that can be the smallest and largest of all runs.
+            let m = r.points.len();
+            params.extend(
+                r.points
+                    .iter()
+                    .enumerate()
+                    .filter(|&(k, _)| k < 2 || k + 2 >= m)
+                    .map(|(_, &p)| h.param(p)),
+            );
         }
         if !near.overlaps(&disk_box) {
             continue;
@@ -510,14 +519,15 @@ fn run_box(points: &[Coord<f64>], pad: f64) -> Aabb {
 }
 
 /// A maximal cyclic run of consecutive cell edges on one neighbour's hyperbola.
+///
+/// The edge tags' parameters are not used: where a later clip splits a straight edge, its tag's
+/// parameters are interpolated linearly, and along a straight GV boundary the parameter is not
+/// proportional to the length (`y = β sinh t`).
 struct Run {
     /// The neighbour.
     curve: usize,
     /// The vertices from the run's first start to its last end.
     points: Vec<Coord<f64>>,
-    /// Their hyperbola parameters, from the edge tags (the cell was clipped by the same
-    /// [`HyperbolicHalfPlane`], so no logarithm is needed to recover them).
-    params: Vec<f64>,
 }
 
 /// The cell's runs of edges tagged with a neighbour ([`Run`]).
@@ -540,15 +550,10 @@ fn runs(cell: &CurvedPolygon) -> Vec<Run> {
             len += 1;
         }
         if curve != CurveId::NONE {
-            let edge = |s: usize| cell.edges[(start + k + s) % m];
             out.push(Run {
                 curve: curve.0 as usize,
                 points: (0..=len)
                     .map(|s| cell.points[(start + k + s) % m])
-                    .collect(),
-                params: (0..len)
-                    .map(|s| edge(s).t0)
-                    .chain(std::iter::once(edge(len - 1).t1))
                     .collect(),
             });
         }

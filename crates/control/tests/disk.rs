@@ -89,6 +89,52 @@ fn voronoi_gradient() {
     );
 }
 
+/// Voronoi cells of the scale benchmark's swarm (300 agents at one per square metre, SplitMix64
+/// seed 42, x then y), uniform density, at the agents whose gradients a rounding-dependent branch
+/// test on bisector crossings once got wrong by up to 4 % (133, 295, 125 and 174), and at two
+/// others. Gradient and finite differences over 0.2 mm are both taken with the flattening a
+/// hundred times finer than the default (over so many cells the flattening's own error in `H`
+/// moves a difference by up to 2e-4 relative at the default).
+///
+/// Agent 58 is left out: it lies within about 3e-5 m of a kink of `H`, so that differences only
+/// settle at steps of 1e-5 m; there the gradient agrees with them (0.61347 against 0.61348 in x).
+/// At the default tolerance and at a tenth of it, its gradient and `H` follow flattened cells
+/// whose slope differs from the exact one by 0.7 %.
+#[test]
+fn voronoi_gradient_of_the_benchmark_swarm_matches_finite_differences() {
+    let n = 300;
+    let side = (n as f64).sqrt();
+    let mut state: u64 = 42;
+    let mut next = || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let agents: Vec<DiskAgent> = (0..n)
+        .map(|_| {
+            let (x, y) = (side * next(), side * next());
+            disk(x, y, 0.5, 0.05)
+        })
+        .collect();
+    let region = square(side);
+    let finer = Tolerance::for_extent(region.extent()).refined(0.01);
+    let (density, kind) = (Density::Uniform, DiskPartitionKind::Voronoi);
+    let g = disk_gradient(&region, &density, &agents, kind, &finer).unwrap();
+    for i in [133, 295, 125, 174, 0, 1, 2] {
+        let fd = disk_fd(&region, &density, &agents, kind, i, 0.2 * STEP, &finer);
+        for (name, gv, fv) in [("x", g[i].x, fd.x), ("y", g[i].y, fd.y)] {
+            let err = (gv - fv).abs() / fv.abs().max(FLOOR);
+            eprintln!("agent {i} {name}: gradient {gv:+.9e} fd {fv:+.9e} scaled error {err:.2e}");
+            assert!(
+                err <= REL,
+                "agent {i} {name}: gradient {gv} vs finite difference {fv} ({err:.3e})"
+            );
+        }
+    }
+}
+
 #[test]
 fn gv_gradient_in_the_concave_region_with_a_gaussian() {
     // Agents around the notch corner (2.5, 1.5); the disks cross the notch's edges.
