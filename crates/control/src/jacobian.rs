@@ -151,6 +151,51 @@ impl FootprintJacobian {
     }
 }
 
+/// `∫ ∂γ/∂ξ(t) · (D cos t + E sin t) dt` for every state component `ξ`, in closed form:
+/// [`FootprintJacobian::point_velocity`] (at a fixed shrink) is affine in `(cos t, sin t)`, so
+/// each product with a normal of that form is a trigonometric polynomial of degree two. With the
+/// footprint ellipse's outward normal times its speed, `R(θ) [B cos t, A sin t]`
+/// (`D = R(θ) (B, 0)`, `E = R(θ) (0, A)`), this is the boundary term of the PTZ gradient along an
+/// arc of constant weight and density.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NormalVelocityIntegral {
+    /// Per component, the coefficients of `cos t`, `sin t`, `cos² t`, `sin t cos t`, `sin² t`.
+    coef: [[f64; 5]; STATE_DIM],
+}
+
+impl NormalVelocityIntegral {
+    /// The integral of `jacobian`'s point velocities at `shrink_m` against `D cos t + E sin t`.
+    pub fn new(jacobian: &FootprintJacobian, shrink_m: f64, d: Coord<f64>, e: Coord<f64>) -> Self {
+        // `v(t) = P + Q cos t + S sin t`, read off at three points (exact for an affine map up to
+        // rounding of the differences).
+        let p = jacobian.point_velocity_at(0.0, 0.0, shrink_m);
+        let pc = jacobian.point_velocity_at(0.0, 1.0, shrink_m);
+        let ps = jacobian.point_velocity_at(1.0, 0.0, shrink_m);
+        let dot = |u: Coord<f64>, v: Coord<f64>| u.x * v.x + u.y * v.y;
+        let mut coef = [[0.0; 5]; STATE_DIM];
+        for k in 0..STATE_DIM {
+            let (q, s) = (pc[k] - p[k], ps[k] - p[k]);
+            coef[k] = [
+                dot(p[k], d),
+                dot(p[k], e),
+                dot(q, d),
+                dot(q, e) + dot(s, d),
+                dot(s, e),
+            ];
+        }
+        Self { coef }
+    }
+
+    /// An antiderivative at `t`: the integral over `[t0, t1]` is `at(t1) − at(t0)`.
+    pub fn at(&self, t: f64) -> [f64; STATE_DIM] {
+        let (s, c) = t.sin_cos();
+        let (cc, sc, ss) = (0.5 * (t + s * c), 0.5 * s * s, 0.5 * (t - s * c));
+        self.coef.map(|[k_c, k_s, k_cc, k_sc, k_ss]| {
+            k_c * s - k_s * c + k_cc * cc + k_sc * sc + k_ss * ss
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use gvcover_geometry::ConvexRegion;
@@ -214,5 +259,71 @@ mod tests {
                 }
             }
         }
+    }
+    /// The closed form against Gauss-Legendre quadrature of the point velocities dotted with the
+    /// ellipse's normal, for both models, several poses and shrinks, and arcs on either side of
+    /// `t = 0` and longer than a turn.
+    #[test]
+    fn normal_velocity_integral_matches_quadrature() {
+        use crate::arcs::GAUSS5;
+        let mut checked = 0;
+        for model in [FootprintModel::Paper, FootprintModel::Exact] {
+            for (pan, tilt, fov, z, shrink) in [
+                (0.3, 0.2, 0.5, 20.0, 0.0),
+                (-2.1, -0.6, 0.3, 12.0, 0.4),
+                (1.0, 0.0, 0.7, 5.0, 1.2),
+            ] {
+                let pose = PtzPose {
+                    q: Coord { x: 1.5, y: -0.7 },
+                    z_m: z,
+                    pan_rad: pan,
+                    tilt_rad: tilt,
+                    half_fov_rad: fov,
+                };
+                let j = FootprintJacobian::new(&pose, z, model);
+                let (a, b) = (j.a_m - shrink, j.b_m - shrink);
+                let (sn, cs) = pose.pan_rad.sin_cos();
+                let rot = |u: f64, v: f64| Coord {
+                    x: cs * u - sn * v,
+                    y: sn * u + cs * v,
+                };
+                let (d, e) = (rot(b, 0.0), rot(0.0, a));
+                let closed = NormalVelocityIntegral::new(&j, shrink, d, e);
+                for (t0, t1) in [(0.1, 0.9), (-2.0, 0.5), (3.0, 9.5), (1e-3, 2e-3)] {
+                    let n = 2000;
+                    let mut quad = [0.0; STATE_DIM];
+                    for m in 0..n {
+                        let (x0, x1) = (
+                            t0 + (t1 - t0) * m as f64 / n as f64,
+                            t0 + (t1 - t0) * (m + 1) as f64 / n as f64,
+                        );
+                        for &(u, w) in &GAUSS5 {
+                            let t = x0 + u * (x1 - x0);
+                            let v = j.point_velocity(t, shrink);
+                            let (st, ct) = t.sin_cos();
+                            let nrm = Coord {
+                                x: d.x * ct + e.x * st,
+                                y: d.y * ct + e.y * st,
+                            };
+                            for k in 0..STATE_DIM {
+                                quad[k] += w * (x1 - x0) * (v[k].x * nrm.x + v[k].y * nrm.y);
+                            }
+                        }
+                    }
+                    let (g0, g1) = (closed.at(t0), closed.at(t1));
+                    let scale = quad.iter().map(|v| v.abs()).fold(1e-300, f64::max);
+                    for k in 0..STATE_DIM {
+                        let c = g1[k] - g0[k];
+                        assert!(
+                            (c - quad[k]).abs() <= 1e-11 * scale,
+                            "{model:?} pose {pan} component {k} on [{t0}, {t1}]: {c} vs {}",
+                            quad[k]
+                        );
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 24);
     }
 }

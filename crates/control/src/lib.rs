@@ -19,7 +19,7 @@ pub use error::ControlError;
 
 // Gradients.
 pub mod jacobian;
-pub use jacobian::{FootprintJacobian, STATE_DIM};
+pub use jacobian::{FootprintJacobian, NormalVelocityIntegral, STATE_DIM};
 pub mod arcs;
 pub mod ptz;
 pub use ptz::{PtzGradient, eroded_footprints, ptz_gradient, ptz_gradient_with};

@@ -54,10 +54,10 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, integrate_weighted_pieces, region_cutters,
-    weighted_knots,
+    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, for_each_piece, integrate_weighted_pieces,
+    region_cutters, weighted_knots,
 };
-use crate::jacobian::{FootprintJacobian, STATE_DIM};
+use crate::jacobian::{FootprintJacobian, NormalVelocityIntegral, STATE_DIM};
 
 /// `∂H/∂ξ_i` for one PTZ agent: per metre for `x, y, z`, per radian for the angles.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -587,16 +587,58 @@ fn boundary_term(
             !density.is_uniform(),
             weight_at,
         );
-        let part = integrate_weighted_pieces(
-            &knots,
-            &knot_weights,
-            &whole,
-            &GAUSS3,
-            &GAUSS5,
-            weight,
-            |_, _| None,
-            integrand,
-        );
+        let part = match (&curve.shape, density.is_uniform()) {
+            // On the paper's erosion's ellipse, with a constant density, each piece of constant
+            // weight integrates in closed form ([`NormalVelocityIntegral`]): the normal times the
+            // speed is `R [b cos t, a sin t]`, and `∂γ/∂ξ` is affine in `(cos t, sin t)`.
+            (FootprintShape::Ellipse(_), true) if curve.offset_m == 0.0 => {
+                let (a, b) = (curve.drawn.a, curve.drawn.b);
+                let (es, ec) = curve.drawn_rotation;
+                let closed = NormalVelocityIntegral::new(
+                    &curve.jacobian,
+                    curve.shrink_m,
+                    Coord {
+                        x: ec * b,
+                        y: es * b,
+                    },
+                    Coord {
+                        x: -es * a,
+                        y: ec * a,
+                    },
+                );
+                let phi = density.value(curve.drawn.center);
+                let mut last: Option<(f64, [f64; STATE_DIM])> = None;
+                let mut sum = [0.0; STATE_DIM];
+                for_each_piece(
+                    &knots,
+                    &knot_weights,
+                    weight,
+                    |_, _| None,
+                    |_, t0, t1, w| {
+                        let g0 = match last {
+                            Some((t, g)) if t == t0 => g,
+                            _ => closed.at(t0),
+                        };
+                        let g1 = closed.at(t1);
+                        last = Some((t1, g1));
+                        for k in 0..STATE_DIM {
+                            sum[k] += w * phi * (g1[k] - g0[k]);
+                        }
+                    },
+                );
+                sum
+            }
+            _ => integrate_weighted_pieces(
+                &knots,
+                &knot_weights,
+                &whole,
+                &GAUSS3,
+                &GAUSS5,
+                weight,
+                |_, _| None,
+                integrand,
+            ),
+        };
         for (t, p) in total.iter_mut().zip(part) {
             *t += p;
         }
