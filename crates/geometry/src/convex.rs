@@ -1,6 +1,5 @@
 //! The exact intersection of two convex polygons, the exact difference of a convex polygon and
-//! convex blockers whose pieces are disjoint, and the measure of a union of convex polygons by
-//! inclusion–exclusion.
+//! convex blockers, and the measure of a union of convex polygons by inclusion–exclusion.
 //!
 //! Written by hand: geo's boolean operations (i_overlay) would do the intersection, but they snap
 //! to an integer grid and cost a sweep over both rings, and [`clip_convex`](crate::clip_convex) by each of the second
@@ -19,7 +18,7 @@ use std::collections::VecDeque;
 
 use geo::{Coord, LineString, MultiPolygon, Polygon};
 
-use crate::{CurvedPolygon, EdgeTag, Tolerance, signed_area};
+use crate::{CurvedPolygon, EdgeTag, Tolerance, point_in_convex, signed_area};
 
 /// `p ∩ q` for two convex counter-clockwise rings (no repeated closing vertex), as a polygon with
 /// straight edges (no curve tags).
@@ -277,18 +276,23 @@ fn intersect_labelled(
 }
 
 /// `c \ ∪_j b_j` for a convex counter-clockwise ring `c` and convex counter-clockwise rings `b_j`,
-/// exactly, when the pieces `c ∩ b_j` are pairwise disjoint. Otherwise (and in the few
-/// configurations the construction does not handle, such as a blocker inside `c` together with
-/// others, or a result whose area disagrees with `|c| − Σ |c ∩ b_j|`) the error holds the
-/// non-empty pieces `c ∩ b_j`, so that the caller can take the boolean difference of `c` and
+/// exactly. In the few configurations the construction does not handle (a walk that does not
+/// close, or a result whose area disagrees with `|c|` minus the area of the pieces' union, as
+/// where crossings are degenerate or a part of the difference touches no `∂c`) the error holds
+/// the non-empty pieces `c ∩ b_j`, so that the caller can take the boolean difference of `c` and
 /// their union, which equals `c \ ∪_j b_j` and costs less than one with the whole blockers.
 ///
 /// Each piece `L = c ∩ b` is [`convex_intersection`], with every edge labelled by the boundary it
 /// lies on. A maximal chain of `L`'s edges on `∂b` runs inside `c` from a point `u` to a point `v`
-/// of `∂c`; walking `∂c` counter-clockwise from `u` one meets next the end `v'` of some chain (the
-/// pieces being disjoint), follows that chain backwards to its start, and walks on, until the
-/// walk is back at `u`: that loop bounds one component of the difference. The crossings are the
-/// ones [`convex_intersection`] solved, so no new rounding enters and nothing is snapped.
+/// of `∂c`; walking `∂c` counter-clockwise from `u` one meets next the end `v'` of some chain,
+/// follows that chain backwards to its start, and walks on, until the walk is back at `u`: that
+/// loop bounds one component of the difference. When the pieces are pairwise disjoint, the
+/// crossings are the ones [`convex_intersection`] solved, so no new rounding enters and nothing
+/// is snapped. When they overlap one another, or some lie inside `c`, the walk backwards along a
+/// chain turns onto another piece's chain where the two cross (each crossing of two chains'
+/// segments solved once, shared by both), and a piece inside `c` that crosses no other is a hole
+/// of the part that holds it; the result's area is checked against `|c|` minus the pieces' union
+/// by inclusion–exclusion of their exact intersections.
 ///
 /// ```
 /// use gvcover_geometry::{CurvedPolygon, Tolerance, convex_difference};
@@ -347,15 +351,19 @@ fn assemble_difference(
     if lenses.is_empty() {
         return Some(MultiPolygon::new(vec![whole()]));
     }
-    for (a, la) in lenses.iter().enumerate() {
-        for lb in &lenses[a + 1..] {
-            if intersect_labelled(&la.0.polygon.points, &lb.0.polygon.points, false, tol).is_some()
-            {
-                return None;
-            }
-        }
-    }
-    let lens_area: f64 = lenses.iter().map(|l| l.0.polygon.area()).sum();
+    let overlapping = lenses.iter().enumerate().any(|(a, la)| {
+        lenses[a + 1..].iter().any(|lb| {
+            intersect_labelled(&la.0.polygon.points, &lb.0.polygon.points, false, tol).is_some()
+        })
+    });
+    let lens_area: f64 = if overlapping {
+        // The measure of the pieces' union, by inclusion–exclusion of exact convex intersections:
+        // the area the assembled difference must have.
+        let polygons: Vec<&CurvedPolygon> = lenses.iter().map(|l| &l.0.polygon).collect();
+        union_measure_convex(&polygons, &CurvedPolygon::area, MAX_CHECK_TERMS, tol)?
+    } else {
+        lenses.iter().map(|l| l.0.polygon.area()).sum()
+    };
     let expected = c_area - lens_area;
     if expected <= 1e-12 * c_area {
         // The pieces fill `c` to rounding (a blocker that equals `c`, whose crossings are
@@ -363,7 +371,8 @@ fn assemble_difference(
         return Some(MultiPolygon::new(vec![]));
     }
     let mut chains: Vec<Chain> = Vec::new();
-    for &(piece, owner) in lenses {
+    let mut interior = false;
+    for (owner_index, &(piece, owner)) in lenses.iter().enumerate() {
         let (points, side) = (&piece.polygon.points, &piece.sides);
         let on_c = side.iter().filter(|s| s.on(owner).is_some()).count();
         if on_c == side.len() {
@@ -371,9 +380,18 @@ fn assemble_difference(
             return Some(MultiPolygon::new(vec![]));
         }
         if on_c == 0 {
-            // `b` inside `c`: a hole, handled only when it is the only piece.
+            // `b` inside `c`: a hole when it is the only piece; among others, a closed chain that
+            // the walk over overlapping pieces takes in.
             if lenses.len() > 1 {
-                return None;
+                interior = true;
+                chains.push(Chain {
+                    u: f64::NAN,
+                    v: f64::NAN,
+                    path: points.clone(),
+                    piece: owner_index,
+                    closed: true,
+                });
+                continue;
             }
             let mut hole = points.clone();
             hole.reverse();
@@ -404,8 +422,17 @@ fn assemble_difference(
             let edge_v = side[k].on(owner)?;
             let u = position(c, edge_u, points[s]);
             let v = position(c, edge_v, points[k]);
-            chains.push(Chain { u, v, path });
+            chains.push(Chain {
+                u,
+                v,
+                path,
+                piece: owner_index,
+                closed: false,
+            });
         }
+    }
+    if overlapping || interior {
+        return assemble_overlapping(c, expected, c_area, &chains, lenses, tol);
     }
     let nf = n as f64;
     let ahead = |from: f64, to: f64| (to - from).rem_euclid(nf);
@@ -489,11 +516,350 @@ fn assemble_difference(
 }
 
 /// A chain of a piece's boundary on a blocker's boundary, from `u` to `v` on `∂c`, with `u` and
-/// `v` as positions along `∂c` (edge index plus the fraction along the edge).
+/// `v` as positions along `∂c` (edge index plus the fraction along the edge), and the index of
+/// the piece it bounds. A *closed* chain is the whole boundary of a piece inside `c` (touching
+/// `∂c` nowhere; `u` and `v` are NaN), its last vertex joined to its first.
 struct Chain {
     u: f64,
     v: f64,
     path: Vec<Coord<f64>>,
+    piece: usize,
+    closed: bool,
+}
+
+impl Chain {
+    /// The number of segments.
+    fn segments(&self) -> usize {
+        if self.closed {
+            self.path.len()
+        } else {
+            self.path.len().saturating_sub(1)
+        }
+    }
+
+    /// Segment `k`.
+    fn segment(&self, k: usize) -> (Coord<f64>, Coord<f64>) {
+        let next = if k + 1 == self.path.len() { 0 } else { k + 1 };
+        (self.path[k], self.path[next])
+    }
+}
+
+/// Most inclusion–exclusion terms for the area that [`assemble_overlapping`] checks its result
+/// against; beyond it (very many mutually overlapping pieces) the difference is not assembled.
+const MAX_CHECK_TERMS: usize = 4096;
+
+/// Where chain `a` crosses chain `b` of another piece: at position `pos` along `a` (segment index
+/// plus the fraction along it), at position `other_pos` along `b`, at `point` (solved once, so
+/// both chains share it).
+#[derive(Debug, Clone, Copy)]
+struct Crossing {
+    pos: f64,
+    other: usize,
+    other_pos: f64,
+    point: Coord<f64>,
+}
+
+/// The axis-aligned box of a segment.
+fn segment_box(p: Coord<f64>, q: Coord<f64>) -> (Coord<f64>, Coord<f64>) {
+    (
+        Coord {
+            x: p.x.min(q.x),
+            y: p.y.min(q.y),
+        },
+        Coord {
+            x: p.x.max(q.x),
+            y: p.y.max(q.y),
+        },
+    )
+}
+
+/// Whether two closed boxes meet.
+fn boxes_meet(a: (Coord<f64>, Coord<f64>), b: (Coord<f64>, Coord<f64>)) -> bool {
+    a.0.x <= b.1.x && b.0.x <= a.1.x && a.0.y <= b.1.y && b.0.y <= a.1.y
+}
+
+/// The crossings of every chain with the chains of the other pieces, each chain's sorted by
+/// position. A crossing at a shared vertex of two consecutive segments is counted on the first
+/// segment only (fractions in `[0, 1)` on both), so no crossing is seen twice.
+fn chain_crossings(chains: &[Chain]) -> Vec<Vec<Crossing>> {
+    let boxes: Vec<Option<(Coord<f64>, Coord<f64>)>> =
+        chains.iter().map(|ch| ring_bounds(&ch.path)).collect();
+    let mut out: Vec<Vec<Crossing>> = vec![Vec::new(); chains.len()];
+    for a in 0..chains.len() {
+        for b in a + 1..chains.len() {
+            if chains[a].piece == chains[b].piece {
+                continue;
+            }
+            let (Some(ba), Some(bb)) = (boxes[a], boxes[b]) else {
+                continue;
+            };
+            if !boxes_meet(ba, bb) {
+                continue;
+            }
+            // Only the segments of each chain that meet the other chain's box can cross it.
+            let near = |ch: &Chain, other: (Coord<f64>, Coord<f64>)| -> Vec<usize> {
+                (0..ch.segments())
+                    .filter(|&k| {
+                        let (p, q) = ch.segment(k);
+                        boxes_meet(segment_box(p, q), other)
+                    })
+                    .collect()
+            };
+            let (sa, sb) = (near(&chains[a], bb), near(&chains[b], ba));
+            for &i in &sa {
+                let (p0, p1) = chains[a].segment(i);
+                let pbox = segment_box(p0, p1);
+                let d = p1 - p0;
+                for &k in &sb {
+                    let (q0, q1) = chains[b].segment(k);
+                    if !boxes_meet(pbox, segment_box(q0, q1)) {
+                        continue;
+                    }
+                    let e = q1 - q0;
+                    let denom = d.x * e.y - d.y * e.x;
+                    if denom == 0.0 || !denom.is_finite() {
+                        continue;
+                    }
+                    let w = q0 - p0;
+                    let s = (w.x * e.y - w.y * e.x) / denom;
+                    let r = (w.x * d.y - w.y * d.x) / denom;
+                    if !((0.0..1.0).contains(&s) && (0.0..1.0).contains(&r)) {
+                        continue;
+                    }
+                    let point = Coord {
+                        x: p0.x + s * d.x,
+                        y: p0.y + s * d.y,
+                    };
+                    #[allow(clippy::cast_precision_loss)]
+                    let (ia, kb) = (i as f64, k as f64);
+                    out[a].push(Crossing {
+                        pos: ia + s,
+                        other: b,
+                        other_pos: kb + r,
+                        point,
+                    });
+                    out[b].push(Crossing {
+                        pos: kb + r,
+                        other: a,
+                        other_pos: ia + s,
+                        point,
+                    });
+                }
+            }
+        }
+    }
+    for list in &mut out {
+        list.sort_by(|x, y| x.pos.total_cmp(&y.pos));
+    }
+    out
+}
+
+/// Calls `f` with the vertex indices of a chain of `m` vertices strictly between the positions
+/// `to` and `from`, walking backwards from `from`; with `wrap` (a closed chain, `to ≥ from`) the
+/// walk passes vertex `0` and goes on from `m − 1`.
+fn vertices_back(from: f64, to: f64, m: usize, wrap: bool, mut f: impl FnMut(usize)) {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let top = (from.ceil() as usize).min(m);
+    for v in (0..top).rev() {
+        #[allow(clippy::cast_precision_loss)]
+        let vf = v as f64;
+        if vf >= from {
+            continue;
+        }
+        if !wrap && vf <= to {
+            return;
+        }
+        f(v);
+    }
+    if wrap {
+        for v in (0..m).rev() {
+            #[allow(clippy::cast_precision_loss)]
+            let vf = v as f64;
+            if vf <= to {
+                return;
+            }
+            f(v);
+        }
+    }
+}
+
+/// Whether `p` lies inside the ring (non-zero winding number; the ring need not be convex).
+fn in_ring(ring: &[Coord<f64>], p: Coord<f64>) -> bool {
+    let n = ring.len();
+    let mut winding = 0_i32;
+    for k in 0..n {
+        let (a, b) = (ring[k], ring[(k + 1) % n]);
+        if a.y <= p.y {
+            if b.y > p.y && crate::orient2d(a, b, p) > 0.0 {
+                winding += 1;
+            }
+        } else if b.y <= p.y && crate::orient2d(a, b, p) < 0.0 {
+            winding -= 1;
+        }
+    }
+    winding != 0
+}
+
+/// `c \ ∪ L` for pieces `L` that overlap one another or lie inside `c`, from their chains: the
+/// boundary of the difference is walked with the difference on the left, along `∂c`
+/// counter-clockwise up to the next chain end `v` (where a piece begins), then backwards along
+/// that chain (the piece on the right) up to its first crossing with another piece's chain, where
+/// the walk turns onto that chain, backwards again (around a closed chain, cyclically), and so on
+/// until a chain's start `u` returns it to `∂c`. Every crossing is solved once on the two segments
+/// and shared by both chains, so the rings close exactly. A walk starts at each chain start that
+/// no other piece covers. A piece inside `c` that crosses no other is a hole of the part holding
+/// it, unless another piece holds it. `None` when a walk does not close, or when the area of what
+/// the rings bound is not `expected` (the area of `c` minus that of the pieces' union, by
+/// inclusion–exclusion), as where crossings are degenerate or a part of the difference touches no
+/// `∂c` (both rare): the caller then takes the boolean difference.
+fn assemble_overlapping(
+    c: &[Coord<f64>],
+    expected: f64,
+    c_area: f64,
+    chains: &[Chain],
+    lenses: &[(&ConvexPiece, PieceOwner)],
+    tol: &Tolerance,
+) -> Option<MultiPolygon<f64>> {
+    let n = c.len();
+    #[allow(clippy::cast_precision_loss)]
+    let nf = n as f64;
+    let ahead = |from: f64, to: f64| (to - from).rem_euclid(nf);
+    let crossings = chain_crossings(chains);
+    // A point at position `x` of `∂c` is left uncovered by a piece that reaches `∂c` when it lies
+    // strictly inside the stretch `(u, v)` of one of the piece's chains (elsewhere the piece runs
+    // along `∂c`); a piece inside `c` covers no point of `∂c`.
+    let covered_by_other = |x: f64, own: usize| {
+        (0..lenses.len()).filter(|&m| m != own).any(|m| {
+            let mut open = chains.iter().filter(|ch| ch.piece == m && !ch.closed);
+            let mut any = false;
+            let uncovered = open.any(|ch| {
+                any = true;
+                ahead(ch.u, x) > 0.0 && ahead(ch.u, x) < ahead(ch.u, ch.v)
+            });
+            any && !uncovered
+        })
+    };
+    let limit = 4 * (n + chains.iter().map(|ch| ch.path.len()).sum::<usize>());
+    let mut started = vec![false; chains.len()];
+    let mut parts: Vec<(f64, Vec<Coord<f64>>)> = Vec::new();
+    for first in 0..chains.len() {
+        if chains[first].closed
+            || started[first]
+            || covered_by_other(chains[first].u, chains[first].piece)
+        {
+            continue;
+        }
+        let mut ring: Vec<Coord<f64>> = Vec::new();
+        let mut cur = first;
+        'ring: loop {
+            started[cur] = true;
+            let from = chains[cur].u;
+            // Along `∂c` to the nearest chain end ahead.
+            let (mut b, dist) = chains
+                .iter()
+                .enumerate()
+                .filter(|(_, ch)| !ch.closed)
+                .map(|(j, ch)| (j, ahead(from, ch.v)))
+                .min_by(|x, y| x.1.total_cmp(&y.1))?;
+            ring.push(chains[cur].path[0]);
+            let mut k = from.floor() + 1.0;
+            while k <= from + dist {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let idx = (k as usize) % n;
+                ring.push(c[idx]);
+                k += 1.0;
+            }
+            // Backwards along chain `b` from its end, turning at crossings.
+            let end = chains[b].path.len() - 1;
+            #[allow(clippy::cast_precision_loss)]
+            let mut pos = end as f64;
+            ring.push(chains[b].path[end]);
+            loop {
+                if ring.len() > limit {
+                    return None;
+                }
+                let ch = &chains[b];
+                let mut next = crossings[b].iter().rev().find(|x| x.pos < pos);
+                let mut wrap = false;
+                if next.is_none() && ch.closed {
+                    // Around the closed chain, past its first vertex.
+                    next = crossings[b].last();
+                    wrap = true;
+                }
+                let stop = next.map_or(0.0, |x| x.pos);
+                vertices_back(pos, stop, ch.path.len(), wrap, |v| ring.push(ch.path[v]));
+                match next {
+                    Some(x) => {
+                        ring.push(x.point);
+                        b = x.other;
+                        pos = x.other_pos;
+                    }
+                    None => {
+                        // Back on `∂c` at the chain's start (pushed by the next stretch).
+                        if b == first {
+                            break 'ring;
+                        }
+                        if started[b] {
+                            return None;
+                        }
+                        cur = b;
+                        continue 'ring;
+                    }
+                }
+            }
+        }
+        ring.dedup();
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() < 3 {
+            continue;
+        }
+        let area = signed_area(&ring);
+        if !(area >= 0.0) {
+            return None;
+        }
+        if area > tol.sliver_m2 {
+            parts.push((area, ring));
+        }
+    }
+    // Pieces inside `c` that cross no other: holes, unless another piece holds them.
+    let mut holes: Vec<Vec<Vec<Coord<f64>>>> = vec![Vec::new(); parts.len()];
+    let mut hole_area = 0.0;
+    for (j, ch) in chains.iter().enumerate() {
+        if !ch.closed || !crossings[j].is_empty() {
+            continue;
+        }
+        let p = ch.path[0];
+        let held = lenses
+            .iter()
+            .enumerate()
+            .any(|(m, l)| m != ch.piece && point_in_convex(&l.0.polygon.points, p));
+        if held {
+            continue;
+        }
+        let part = parts.iter().position(|(_, r)| in_ring(r, p))?;
+        let mut hole = ch.path.clone();
+        hole_area += signed_area(&hole);
+        hole.reverse();
+        holes[part].push(hole);
+    }
+    let got: f64 = parts.iter().map(|(a, _)| a).sum::<f64>() - hole_area;
+    if !((got - expected).abs() <= 1e-9 * c_area + tol.sliver_m2 * (parts.len() + 1) as f64) {
+        return None;
+    }
+    Some(MultiPolygon::new(
+        parts
+            .into_iter()
+            .zip(holes)
+            .map(|((_, r), hs)| {
+                Polygon::new(
+                    LineString::new(closed(r)),
+                    hs.into_iter().map(|h| LineString::new(closed(h))).collect(),
+                )
+            })
+            .collect(),
+    ))
 }
 
 /// The position along the ring `c` of a point on its edge `edge`: `edge + t`, `t ∈ [0, 1]`.
@@ -844,6 +1210,77 @@ mod tests {
         assert!(
             answered > 140 && multi > 70,
             "{answered} answered, {multi} with several blockers"
+        );
+    }
+
+    /// Blockers whose pieces overlap one another, or lie inside `c` (alone, overlapping others,
+    /// or inside another blocker): the walk over crossing chains answers almost all of them, and
+    /// every answer equals the boolean difference to below its snapping.
+    #[test]
+    fn overlapping_and_inner_blockers_match_the_boolean_difference() {
+        use crate::boolean::difference;
+        let tol = Tolerance::for_extent(4.0);
+        let mut state = 0x51_7cc1_b727_220a_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut answered, mut with_holes, cases) = (0, 0, 300);
+        for case in 0..cases {
+            let (ca, cb) = (u(0.5, 1.0), u(0.4, 1.0));
+            let c = ellipse(0.0, 0.0, ca, cb, u(0.0, 3.2), &tol);
+            let count = 2 + case % 4;
+            let mut blockers: Vec<CurvedPolygon> = Vec::new();
+            // A cluster around a point near `∂c`, so that the pieces overlap one another.
+            let t = u(0.0, std::f64::consts::TAU);
+            let (x0, y0) = (0.9 * ca * t.cos(), 0.9 * cb * t.sin());
+            for k in 0..count {
+                let b = match (case + k) % 4 {
+                    // Small, and inside `c` for most draws.
+                    0 => ellipse(
+                        u(-0.3, 0.3),
+                        u(-0.3, 0.3),
+                        u(0.03, 0.15),
+                        u(0.03, 0.15),
+                        u(0.0, 3.2),
+                        &tol,
+                    ),
+                    _ => ellipse(
+                        x0 + u(-0.3, 0.3),
+                        y0 + u(-0.3, 0.3),
+                        u(0.2, 0.6),
+                        u(0.1, 0.5),
+                        u(0.0, 3.2),
+                        &tol,
+                    ),
+                };
+                blockers.push(b);
+            }
+            let rings: Vec<&[Coord<f64>]> = blockers.iter().map(|b| &b.points[..]).collect();
+            let polys: Vec<_> = blockers.iter().map(CurvedPolygon::to_polygon).collect();
+            let reference = difference(
+                &MultiPolygon::new(vec![c.to_polygon()]),
+                &union_all(polys.iter()),
+            );
+            let Ok(got) = convex_difference(&c.points, &rings, &tol) else {
+                continue;
+            };
+            answered += 1;
+            with_holes += usize::from(got.0.iter().any(|p| !p.interiors().is_empty()));
+            let apart = multi_area(&difference(&got, &reference))
+                + multi_area(&difference(&reference, &got));
+            assert!(
+                apart <= 1e-8 * c.area(),
+                "case {case}: {} vs {} (apart {apart})",
+                multi_area(&got),
+                multi_area(&reference)
+            );
+        }
+        assert!(
+            answered >= cases * 9 / 10 && with_holes > 10,
+            "{answered} of {cases} answered, {with_holes} with holes"
         );
     }
 

@@ -9,10 +9,11 @@
 //!
 //! **Cost.** All work is local: a footprint meets only the few footprints that overlap it, and
 //! those are found by exact convex intersection, not by bounding boxes alone. For a convex `Ω`,
-//! `W_i` of an agent whose better or tied neighbours overlap `C_i ∩ Ω` in disjoint pieces is
-//! built exactly from the pieces' boundaries ([`convex_difference`]). Boolean operations (geo's
-//! i_overlay) remain for the rest: `W_i` where those pieces overlap one another, the tie regions,
-//! and everything that meets a non-convex `Ω`. The
+//! `W_i` is built exactly from the boundaries of the pieces its better or tied neighbours take
+//! from `C_i ∩ Ω` ([`convex_difference`]), whether the pieces are disjoint, overlap one another or
+//! lie inside it. Boolean operations (geo's i_overlay) remain for the rest: the tie regions,
+//! everything that meets a non-convex `Ω`, and a cell whose exact assembly does not pass its area
+//! check (degenerate crossings). The
 //! neutral zone is never built: its measure is `∫_Ω φ` minus the covered measure, which is summed
 //! per agent over `(C_i ∩ Ω) \ ∪_{j < i} C_j` by inclusion–exclusion of exact convex
 //! intersections (no boolean union of all footprints, which grew faster than linearly with the
@@ -72,8 +73,8 @@ const MAX_UNION_TERMS: usize = 4096;
 /// - the overlapping pairs by exact convex intersection ([`convex_piece`]) of the
 ///   candidates whose bounding boxes meet; the lens `C_i ∩ C_j` is kept;
 /// - `W_i = (C_i ∩ Ω) \ ∪ C_j` over the overlapping `j` of a class at least as good: nothing to
-///   do when there is none, an exact difference when their pieces of `C_i ∩ Ω` are disjoint and
-///   `Ω` is convex, one boolean difference otherwise;
+///   do when there is none, an exact difference when `Ω` is convex ([`convex_difference`]), one
+///   boolean difference where that does not answer or `Ω` is not convex;
 /// - the neutral measure from the covered one, `Σ_i ∫ (C_i ∩ Ω) \ ∪_{j < i} C_j`, each term by
 ///   inclusion–exclusion of exact convex intersections of the lenses, measured within `Ω`.
 pub fn quality_partition(
