@@ -112,21 +112,19 @@ impl CurvedPolygon {
         let Some((arc, period)) = boundary_knots(region, tol) else {
             return Self::empty();
         };
-        let n = arc.len();
-        let mut poly = Self {
-            points: Vec::with_capacity(n),
-            edges: Vec::with_capacity(n),
-        };
-        for k in 0..n {
-            let t1 = if k + 1 < n { arc[k + 1].1 } else { period };
-            poly.points.push(arc[k].0);
-            poly.edges.push(EdgeTag {
-                curve: id,
-                t0: arc[k].1,
-                t1,
-            });
-        }
-        poly
+        // Two exact-size collections rather than pushes: this runs for every footprint of every
+        // evaluation, and the pushes' capacity checks cost more than the copies.
+        let points = arc.iter().map(|&(p, _)| p).collect();
+        let ends = arc[1..]
+            .iter()
+            .map(|&(_, t)| t)
+            .chain(std::iter::once(period));
+        let edges = arc
+            .iter()
+            .zip(ends)
+            .map(|(&(_, t0), t1)| EdgeTag { curve: id, t0, t1 })
+            .collect();
+        Self { points, edges }
     }
 
     /// The area (the polygon is counter-clockwise, so it is non-negative).

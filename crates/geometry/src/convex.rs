@@ -14,6 +14,7 @@
 //! difference ([`convex_difference`]) is assembled from the pieces' boundaries and the polygon's
 //! own, so it needs no boolean operation either.
 
+#[cfg(test)]
 use std::collections::VecDeque;
 
 use geo::{Coord, LineString, MultiPolygon, Polygon};
@@ -121,11 +122,12 @@ fn intersect_labelled(
         let d = b - a;
         d.x * d.x + d.y * d.y <= merge2
     };
-    // A double-ended ring: a cut removes a run of vertices and appends the two crossings at the
-    // back, and the next cut is near the back (or wraps to the front), so rotating the run to the
-    // front costs little. It is made at the first cut; until then `p` itself is read.
-    let mut ring: VecDeque<Coord<f64>> = VecDeque::new();
-    let mut side: VecDeque<Side> = VecDeque::new();
+    // A cyclic ring stored from an offset ([`Ring`]): a cut removes a run of vertices and
+    // appends the two crossings at the back, and the next cut is near the back (or wraps to the
+    // front), so removing the run mostly moves the offset or the end. It is made at the first
+    // cut; until then `p` itself is read.
+    let mut ring: Ring<Coord<f64>> = Ring::default();
+    let mut side: Ring<Side> = Ring::default();
     let mut cut = false;
     let m = q.len();
     // Index of the vertex farthest along the current normal; `None` until the first edge.
@@ -144,7 +146,7 @@ fn intersect_labelled(
         let offset = normal.x * a.x + normal.y * a.y;
         let n = if cut { ring.len() } else { p.len() };
         let level = |i: usize| {
-            let c = if cut { ring[i] } else { p[i] };
+            let c = if cut { ring.get(i) } else { p[i] };
             normal.x * c.x + normal.y * c.y - offset
         };
         let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
@@ -186,14 +188,14 @@ fn intersect_labelled(
             return None;
         }
         if !cut {
-            ring = p.iter().copied().collect();
+            ring = Ring::from_slice(p, 2 * m);
             if labels {
-                side = (0..n).map(Side::P).collect();
+                side = Ring::from_iter((0..n).map(Side::P), n + 2 * m);
             }
             cut = true;
         }
         let level = |c: Coord<f64>| normal.x * c.x + normal.y * c.y - offset;
-        let (before, after) = (ring[prev(s)], ring[next(e)]);
+        let (before, after) = (ring.get(prev(s)), ring.get(next(e)));
         let crossing = |a: Coord<f64>, b: Coord<f64>| {
             let (la, lb) = (level(a), level(b));
             let t = (la / (la - lb)).clamp(0.0, 1.0);
@@ -202,54 +204,39 @@ fn intersect_labelled(
                 y: a.y + t * (b.y - a.y),
             }
         };
-        let entry_out = crossing(before, ring[s]);
-        let exit_out = crossing(ring[e], after);
-        let exit_side = if labels { side[e] } else { Side::Q(k) };
+        let entry_out = crossing(before, ring.get(s));
+        let exit_out = crossing(ring.get(e), after);
+        let exit_side = if labels { side.get(e) } else { Side::Q(k) };
         // The inside vertices from `after` to `before`, then the two crossings: the edge from the
         // entry runs along `q`'s edge `k`, the edge from the exit on along the edge it cut.
-        if s <= n - s {
-            ring.rotate_left(s);
-            if labels {
-                side.rotate_left(s);
-            }
-        } else {
-            ring.rotate_right(n - s);
-            if labels {
-                side.rotate_right(n - s);
-            }
-        }
-        for _ in 0..run {
-            ring.pop_front();
-        }
+        ring.remove_run(s, e);
         if labels {
-            for _ in 0..run {
-                side.pop_front();
-            }
+            side.remove_run(s, e);
         }
         match ring.back() {
-            Some(&l) if close(l, entry_out) => {
+            Some(l) if close(l, entry_out) => {
                 if let Some(last) = side.back_mut() {
                     *last = Side::Q(k);
                 }
             }
             _ => {
-                ring.push_back(entry_out);
+                ring.push(entry_out);
                 if labels {
-                    side.push_back(Side::Q(k));
+                    side.push(Side::Q(k));
                 }
             }
         }
         match ring.back() {
-            Some(&l) if close(l, exit_out) => {
+            Some(l) if close(l, exit_out) => {
                 if let Some(last) = side.back_mut() {
                     *last = exit_side;
                 }
             }
-            _ if ring.front().is_some_and(|&f| close(f, exit_out)) => {}
+            _ if ring.front().is_some_and(|f| close(f, exit_out)) => {}
             _ => {
-                ring.push_back(exit_out);
+                ring.push(exit_out);
                 if labels {
-                    side.push_back(exit_side);
+                    side.push(exit_side);
                 }
             }
         }
@@ -260,7 +247,7 @@ fn intersect_labelled(
         far = Some(ring.len() - 1);
     }
     let (ring, side): (Vec<Coord<f64>>, Vec<Side>) = if cut {
-        (ring.into(), side.into())
+        (ring.into_vec(), side.into_vec())
     } else {
         let side = if labels {
             (0..p.len()).map(Side::P).collect()
@@ -273,6 +260,103 @@ fn intersect_labelled(
         return None;
     }
     Some((ring, side))
+}
+
+/// A cyclic sequence stored as `buf[head..]`, for [`intersect_labelled`]: removing a run of
+/// elements and making the one after it the first only moves `head` or the end when the run
+/// touches either (the usual case there), and otherwise moves the shorter of the two parts that
+/// remain. The logical sequence is the one a `VecDeque` rotated to the run and popped gives.
+#[derive(Debug)]
+struct Ring<T> {
+    buf: Vec<T>,
+    head: usize,
+}
+
+impl<T> Default for Ring<T> {
+    fn default() -> Self {
+        Self {
+            buf: Vec::new(),
+            head: 0,
+        }
+    }
+}
+
+impl<T: Copy> Ring<T> {
+    fn from_slice(items: &[T], spare: usize) -> Self {
+        let mut buf = Vec::with_capacity(items.len() + spare);
+        buf.extend_from_slice(items);
+        Self { buf, head: 0 }
+    }
+
+    fn from_iter(items: impl Iterator<Item = T>, capacity: usize) -> Self {
+        let mut buf = Vec::with_capacity(capacity);
+        buf.extend(items);
+        Self { buf, head: 0 }
+    }
+
+    fn len(&self) -> usize {
+        self.buf.len() - self.head
+    }
+
+    fn get(&self, i: usize) -> T {
+        self.buf[self.head + i]
+    }
+
+    fn front(&self) -> Option<T> {
+        self.buf.get(self.head).copied()
+    }
+
+    fn back(&self) -> Option<T> {
+        if self.len() == 0 {
+            None
+        } else {
+            self.buf.last().copied()
+        }
+    }
+
+    fn back_mut(&mut self) -> Option<&mut T> {
+        if self.len() == 0 {
+            None
+        } else {
+            self.buf.last_mut()
+        }
+    }
+
+    fn push(&mut self, item: T) {
+        self.buf.push(item);
+    }
+
+    /// Removes the cyclic run `s, s + 1, …, e` (not the whole sequence) and makes the element
+    /// after `e` the first.
+    fn remove_run(&mut self, s: usize, e: usize) {
+        let n = self.len();
+        let h = self.head;
+        if s > e {
+            // The run wraps: what is left is contiguous.
+            self.buf.truncate(h + s);
+            self.head = h + e + 1;
+        } else if s == 0 {
+            self.head = h + e + 1;
+        } else if e + 1 == n {
+            self.buf.truncate(h + s);
+        } else {
+            // Left: the tail after `e`, then the prefix before `s`.
+            let tail = n - 1 - e;
+            if tail < s && h >= tail {
+                self.buf.copy_within(h + e + 1..h + n, h - tail);
+                self.buf.truncate(h + s);
+                self.head = h - tail;
+            } else {
+                self.buf.extend_from_within(h..h + s);
+                self.head = h + e + 1;
+            }
+        }
+    }
+
+    fn into_vec(mut self) -> Vec<T> {
+        self.buf.drain(..self.head);
+        self.buf
+    }
 }
 
 /// `c \ ∪_j b_j` for a convex counter-clockwise ring `c` and convex counter-clockwise rings `b_j`,
@@ -958,6 +1042,184 @@ fn ring_bounds(ring: &[Coord<f64>]) -> Option<(Coord<f64>, Coord<f64>)> {
     Some((lo, hi))
 }
 
+/// The implementation with a `VecDeque` that [`intersect_labelled`] replaced, kept to test that
+/// the two agree bit for bit.
+#[cfg(test)]
+fn intersect_labelled_deque(
+    p: &[Coord<f64>],
+    q: &[Coord<f64>],
+    labels: bool,
+    tol: &Tolerance,
+) -> Option<(Vec<Coord<f64>>, Vec<Side>)> {
+    let ((pmin, pmax), (qmin, qmax)) = (ring_bounds(p)?, ring_bounds(q)?);
+    if p.len() < 3
+        || q.len() < 3
+        || pmax.x < qmin.x
+        || qmax.x < pmin.x
+        || pmax.y < qmin.y
+        || qmax.y < pmin.y
+    {
+        return None;
+    }
+    let merge2 = tol.merge_m * tol.merge_m;
+    let close = |a: Coord<f64>, b: Coord<f64>| {
+        let d = b - a;
+        d.x * d.x + d.y * d.y <= merge2
+    };
+    // A double-ended ring: a cut removes a run of vertices and appends the two crossings at the
+    // back, and the next cut is near the back (or wraps to the front), so rotating the run to the
+    // front costs little. It is made at the first cut; until then `p` itself is read.
+    let mut ring: VecDeque<Coord<f64>> = VecDeque::new();
+    let mut side: VecDeque<Side> = VecDeque::new();
+    let mut cut = false;
+    let m = q.len();
+    // Index of the vertex farthest along the current normal; `None` until the first edge.
+    let mut far: Option<usize> = None;
+    for k in 0..m {
+        // The half-plane left of the edge, `ν · x ≤ ν · a` with the edge's right normal `ν`, not
+        // normalised: only the signs of the levels and their ratios (the crossings) are used.
+        let (a, b) = (q[k], q[if k + 1 == m { 0 } else { k + 1 }]);
+        let normal = Coord {
+            x: b.y - a.y,
+            y: a.x - b.x,
+        };
+        if !(normal.x != 0.0 || normal.y != 0.0) {
+            continue;
+        }
+        let offset = normal.x * a.x + normal.y * a.y;
+        let n = if cut { ring.len() } else { p.len() };
+        let level = |i: usize| {
+            let c = if cut { ring[i] } else { p[i] };
+            normal.x * c.x + normal.y * c.y - offset
+        };
+        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
+        let mut f = match far {
+            Some(f) => f,
+            None => (0..n)
+                .max_by(|&a, &b| level(a).total_cmp(&level(b)))
+                .unwrap_or(0),
+        };
+        let mut lf = level(f);
+        for _ in 0..n {
+            let g = next(f);
+            let lg = level(g);
+            if lg > lf {
+                (f, lf) = (g, lg);
+            } else {
+                break;
+            }
+        }
+        far = Some(f);
+        if !(lf > 0.0) {
+            if lf.is_nan() {
+                return None;
+            }
+            continue;
+        }
+        // The run of outside vertices around `f`, from `s` to `e` (cyclic).
+        let (mut s, mut e, mut run) = (f, f, 1);
+        while run < n && level(prev(s)) > 0.0 {
+            s = prev(s);
+            run += 1;
+        }
+        while run < n && level(next(e)) > 0.0 {
+            e = next(e);
+            run += 1;
+        }
+        if run == n {
+            return None;
+        }
+        if !cut {
+            ring = p.iter().copied().collect();
+            if labels {
+                side = (0..n).map(Side::P).collect();
+            }
+            cut = true;
+        }
+        let level = |c: Coord<f64>| normal.x * c.x + normal.y * c.y - offset;
+        let (before, after) = (ring[prev(s)], ring[next(e)]);
+        let crossing = |a: Coord<f64>, b: Coord<f64>| {
+            let (la, lb) = (level(a), level(b));
+            let t = (la / (la - lb)).clamp(0.0, 1.0);
+            Coord {
+                x: a.x + t * (b.x - a.x),
+                y: a.y + t * (b.y - a.y),
+            }
+        };
+        let entry_out = crossing(before, ring[s]);
+        let exit_out = crossing(ring[e], after);
+        let exit_side = if labels { side[e] } else { Side::Q(k) };
+        // The inside vertices from `after` to `before`, then the two crossings: the edge from the
+        // entry runs along `q`'s edge `k`, the edge from the exit on along the edge it cut.
+        if s <= n - s {
+            ring.rotate_left(s);
+            if labels {
+                side.rotate_left(s);
+            }
+        } else {
+            ring.rotate_right(n - s);
+            if labels {
+                side.rotate_right(n - s);
+            }
+        }
+        for _ in 0..run {
+            ring.pop_front();
+        }
+        if labels {
+            for _ in 0..run {
+                side.pop_front();
+            }
+        }
+        match ring.back() {
+            Some(&l) if close(l, entry_out) => {
+                if let Some(last) = side.back_mut() {
+                    *last = Side::Q(k);
+                }
+            }
+            _ => {
+                ring.push_back(entry_out);
+                if labels {
+                    side.push_back(Side::Q(k));
+                }
+            }
+        }
+        match ring.back() {
+            Some(&l) if close(l, exit_out) => {
+                if let Some(last) = side.back_mut() {
+                    *last = exit_side;
+                }
+            }
+            _ if ring.front().is_some_and(|&f| close(f, exit_out)) => {}
+            _ => {
+                ring.push_back(exit_out);
+                if labels {
+                    side.push_back(exit_side);
+                }
+            }
+        }
+        if ring.len() < 3 {
+            return None;
+        }
+        // The farthest vertex along the next normal is the exit crossing or after it.
+        far = Some(ring.len() - 1);
+    }
+    let (ring, side): (Vec<Coord<f64>>, Vec<Side>) = if cut {
+        (ring.into(), side.into())
+    } else {
+        let side = if labels {
+            (0..p.len()).map(Side::P).collect()
+        } else {
+            Vec::new()
+        };
+        (p.to_vec(), side)
+    };
+    if ring.len() < 3 || signed_area(&ring) <= tol.sliver_m2 {
+        return None;
+    }
+    Some((ring, side))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1007,6 +1269,118 @@ mod tests {
                 got.area()
             );
         }
+    }
+
+    /// Every run of every short ring, from rings with and without an offset: `remove_run` leaves
+    /// what a `VecDeque` rotated to the run and popped leaves, in the same order.
+    #[test]
+    fn ring_run_removal_matches_the_deque() {
+        for n in 2..9 {
+            for offset in 0..4 {
+                for s in 0..n {
+                    for run in 1..n {
+                        let e = (s + run - 1) % n;
+                        // A ring whose stored prefix is `offset` elements removed before.
+                        let mut ring =
+                            Ring::from_slice(&(0..n + offset).collect::<Vec<usize>>(), 4);
+                        if offset > 0 {
+                            ring.remove_run(0, offset - 1);
+                        }
+                        let start: Vec<usize> = (0..ring.len()).map(|i| ring.get(i)).collect();
+                        let mut deque: VecDeque<usize> = start.iter().copied().collect();
+                        if s <= n - s {
+                            deque.rotate_left(s);
+                        } else {
+                            deque.rotate_right(n - s);
+                        }
+                        for _ in 0..run {
+                            deque.pop_front();
+                        }
+                        ring.remove_run(s, e);
+                        let got: Vec<usize> = (0..ring.len()).map(|i| ring.get(i)).collect();
+                        let want: Vec<usize> = deque.into_iter().collect();
+                        assert_eq!(got, want, "n {n} offset {offset} s {s} run {run}");
+                        assert_eq!(ring.into_vec(), want);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The ring stored from an offset gives, bit for bit, what the `VecDeque` it replaced gave:
+    /// the same vertices in the same order from the same first one, and the same labels, on
+    /// random pairs of flattened ellipses (overlapping, nested, identical, disjoint) and
+    /// rectangles, and on footprint-sized pairs as the quality partition meets them.
+    #[test]
+    fn offset_ring_matches_the_deque_bit_for_bit() {
+        let tol = Tolerance::for_extent(4.0);
+        let mut state = 0x1234_5678_9abc_def1_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut cut = 0;
+        for case in 0..600 {
+            let a = ellipse(
+                u(-0.5, 0.5),
+                u(-0.5, 0.5),
+                u(0.1, 1.0),
+                u(0.05, 1.0),
+                u(0.0, 3.2),
+                &tol,
+            );
+            let b = match case % 5 {
+                0 => a.clone(),
+                1 => ellipse(
+                    u(-0.5, 0.5),
+                    u(-0.5, 0.5),
+                    u(0.01, 0.3),
+                    u(0.01, 0.3),
+                    u(0.0, 3.2),
+                    &tol,
+                ),
+                2 => CurvedPolygon::rectangle(
+                    Coord {
+                        x: u(-1.5, 0.0),
+                        y: u(-1.5, 0.0),
+                    },
+                    Coord {
+                        x: u(0.0, 1.5),
+                        y: u(0.0, 1.5),
+                    },
+                ),
+                3 => {
+                    // Nearly the same footprint: many short runs.
+                    ellipse(
+                        u(-0.5, 0.5),
+                        u(-0.5, 0.5),
+                        u(0.1, 1.0),
+                        u(0.05, 1.0),
+                        u(0.0, 3.2),
+                        &tol,
+                    )
+                }
+                _ => ellipse(
+                    u(-1.5, 1.5),
+                    u(-1.5, 1.5),
+                    u(0.1, 1.0),
+                    u(0.05, 1.0),
+                    u(0.0, 3.2),
+                    &tol,
+                ),
+            };
+            for (p, q) in [(&a, &b), (&b, &a)] {
+                for labels in [false, true] {
+                    let got = intersect_labelled(&p.points, &q.points, labels, &tol);
+                    let want = intersect_labelled_deque(&p.points, &q.points, labels, &tol);
+                    cut += usize::from(got.as_ref().is_some_and(|g| g.0 != p.points));
+                    assert_eq!(got, want, "case {case}, labels {labels}");
+                }
+            }
+        }
+        assert!(cut > 500, "only {cut} intersections cut anything");
     }
 
     /// Random pairs of flattened ellipses and polygons, including identical, nested, disjoint and
