@@ -433,14 +433,23 @@ pub(crate) fn weighted_knots(
     let mut wa = weight_at(pa);
     ts.push(first);
     ws.push(wa);
+    // The cutters that may meet the current group: a chord of the group lies in the group's box,
+    // so a cutter that provably misses that box (outside its bounding box, or with the box
+    // strictly inside or outside it) has no crossing on any of its chords, and the refinement
+    // below needs only the rest. With `group = 1` the group is the chord itself.
+    let mut near: Vec<&Cutter> = Vec::with_capacity(cutters.len());
     let mut k0 = 0;
     while k0 + 1 < knots.len() {
         let k1 = (k0 + group).min(knots.len() - 1);
         let pb = point(knots[k1]);
-        let clean = group > 1 && {
+        near.clear();
+        if group > 1 {
             let arc = Aabb::of_segment(pa, pb, arc_pad + pad);
-            !cutters.iter().any(|c| c.may_meet(&arc))
-        };
+            near.extend(cutters.iter().filter(|c| c.may_meet(&arc)));
+        } else {
+            near.extend(cutters.iter());
+        }
+        let clean = group > 1 && near.is_empty();
         if clean && (wa == 0.0 || !keep_fine) {
             ts.push(knots[k1]);
             ws.push(wa);
@@ -456,10 +465,10 @@ pub(crate) fn weighted_knots(
             for k in k0..k1 {
                 let (t0, t1) = (knots[k], knots[k + 1]);
                 let b = if k + 1 == k1 { pb } else { point(t1) };
-                if !cutters.is_empty() {
+                if !near.is_empty() {
                     let chord = Aabb::of_segment(prev, b, pad);
                     cross.clear();
-                    for c in cutters {
+                    for c in &near {
                         c.crossings(prev, b, &chord, &mut cross);
                     }
                     if cross.len() >= 2 {

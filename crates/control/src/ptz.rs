@@ -266,9 +266,21 @@ impl Shape {
         }
     }
 
-    /// The boundary point at parameter `s` (see [`Shape::at`]).
+    /// The boundary point at parameter `s` (see [`Shape::at`]); for the paper's erosion without
+    /// the normal and speed, which the weight tests do not need (the point is computed as `at`
+    /// computes it, to the bit).
     fn point(&self, s: f64) -> Coord<f64> {
-        self.at(s).p
+        if self.offset_m != 0.0 || !matches!(self.shape, FootprintShape::Ellipse(_)) {
+            return self.at(s).p;
+        }
+        let (sin, cos) = s.sin_cos();
+        let e = &self.drawn;
+        let (es, ec) = self.drawn_rotation;
+        let (u, v) = (e.a * cos, e.b * sin);
+        Coord {
+            x: e.center.x + (ec * u - es * v),
+            y: e.center.y + (es * u + ec * v),
+        }
     }
 }
 
@@ -451,10 +463,11 @@ fn assemble(
     measures: &[f64],
     tol: &Tolerance,
 ) -> Vec<PtzGradient> {
+    let boxes = BoxIndex::new(geo);
     (0..agents.len())
         .into_par_iter()
         .map(|i| {
-            let mut v = boundary_term(region, density, geo, i, tol);
+            let mut v = boundary_term(region, density, geo, &boxes, i, tol);
             let df = quality_gradient(&camera.limits, &agents[i].pose, &agents[i].uncertainty);
             let m = measures.get(i).copied().unwrap_or(0.0);
             v[2] += df.dz * m;
@@ -469,11 +482,56 @@ fn assemble(
 /// boundary ([`weighted_knots`]).
 const GROUP: usize = 8;
 
+/// The agents' boxes sorted by their left edge, to find the boxes that overlap a given one
+/// without scanning every agent: those start at most the widest box's width left of its left
+/// edge and no further right than its right edge.
+struct BoxIndex {
+    /// `(min.x, index)` of every agent with a box, increasing.
+    by_left: Vec<(f64, usize)>,
+    /// The largest box width.
+    widest: f64,
+}
+
+impl BoxIndex {
+    fn new(geo: &[AgentGeometry]) -> Self {
+        let mut by_left: Vec<(f64, usize)> = geo
+            .iter()
+            .enumerate()
+            .filter_map(|(j, g)| g.bbox.map(|b| (b.min.x, j)))
+            .collect();
+        by_left.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let widest = geo
+            .iter()
+            .filter_map(|g| g.bbox.map(|b| b.max.x - b.min.x))
+            .fold(0.0, f64::max);
+        Self { by_left, widest }
+    }
+
+    /// The agents other than `i` with a guaranteed footprint whose boxes overlap `bbox`, in
+    /// increasing index order (the order a scan of every agent gives).
+    fn overlapping(&self, geo: &[AgentGeometry], i: usize, bbox: &Aabb) -> Vec<usize> {
+        let from = self
+            .by_left
+            .partition_point(|&(x, _)| x < bbox.min.x - self.widest);
+        let mut out: Vec<usize> = self.by_left[from..]
+            .iter()
+            .take_while(|&&(x, _)| x <= bbox.max.x)
+            .map(|&(_, j)| j)
+            .filter(|&j| {
+                j != i && geo[j].shapes.is_some() && geo[j].bbox.is_some_and(|b| b.overlaps(bbox))
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+}
+
 /// `∮_{∂C_i ∩ Ω} max(0, f_i − g_i) φ (∂γ/∂ξ · n) ds` for the six components.
 fn boundary_term(
     region: &Region,
     density: &Density,
     geo: &[AgentGeometry],
+    boxes: &BoxIndex,
     i: usize,
     tol: &Tolerance,
 ) -> [f64; STATE_DIM] {
@@ -482,11 +540,10 @@ fn boundary_term(
         return total;
     };
     let fi = geo[i].quality;
-    let others: Vec<&AgentGeometry> = geo
-        .iter()
-        .enumerate()
-        .filter(|&(j, g)| j != i && g.shapes.is_some() && g.bbox.is_some_and(|b| b.overlaps(&bbox)))
-        .map(|(_, g)| g)
+    let others: Vec<&AgentGeometry> = boxes
+        .overlapping(geo, i, &bbox)
+        .into_iter()
+        .map(|j| &geo[j])
         .collect();
     let mut cutters = region_cutters(region, &bbox);
     // The weight tests membership in Ω only at points of `∂C_i` (inside both extreme footprints),
