@@ -669,6 +669,97 @@ mod tests {
 
     use super::*;
 
+    /// A random swarm of both erosion modes as `prepare` builds it.
+    fn random_geometry(erosion: ErosionMode, n: usize, seed: u64) -> Vec<AgentGeometry> {
+        use gvcover_sensing::{FootprintModel, PtzLimits, PtzPose, Uncertainty};
+        let camera = PtzCamera {
+            limits: PtzLimits {
+                z_min_m: 0.3,
+                z_max_m: 2.3,
+                tilt_max_rad: 0.5,
+                half_fov_min_rad: 0.26,
+                half_fov_max_rad: 0.61,
+            },
+            footprint: FootprintModel::Paper,
+            erosion,
+        };
+        let mut state = seed;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let side = (n as f64).sqrt();
+        let agents: Vec<PtzAgent> = (0..n)
+            .map(|k| PtzAgent {
+                pose: PtzPose {
+                    q: Coord {
+                        x: u(0.0, side),
+                        y: u(0.0, side),
+                    },
+                    // A few agents far above the others, whose boxes are the widest.
+                    z_m: if k % 17 == 0 {
+                        u(2.0, 3.0)
+                    } else {
+                        u(0.2, 1.5)
+                    },
+                    pan_rad: u(-3.2, 3.2),
+                    tilt_rad: u(-0.4, 0.4),
+                    half_fov_rad: u(0.27, 0.6),
+                },
+                uncertainty: Uncertainty {
+                    horizontal_m: 0.05,
+                    vertical_m: if k % 5 == 0 { 0.0 } else { 0.05 },
+                },
+            })
+            .collect();
+        prepare(&camera, &agents, None, &Tolerance::for_extent(side))
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The sorted-box index finds exactly the agents, in the order, that a scan of every agent
+    /// finds.
+    #[test]
+    fn box_index_finds_what_a_scan_finds() {
+        let geo = random_geometry(ErosionMode::Paper, 300, 0x9e37_79b9_7f4a_7c15);
+        let boxes = BoxIndex::new(&geo);
+        let mut found = 0;
+        for (i, g) in geo.iter().enumerate() {
+            let Some(bbox) = g.bbox else { continue };
+            let scan: Vec<usize> = (0..geo.len())
+                .filter(|&j| {
+                    j != i
+                        && geo[j].shapes.is_some()
+                        && geo[j].bbox.is_some_and(|b| b.overlaps(&bbox))
+                })
+                .collect();
+            found += scan.len();
+            assert_eq!(boxes.overlapping(&geo, i, &bbox), scan, "agent {i}");
+        }
+        assert!(found > 300, "only {found} overlapping boxes");
+    }
+
+    /// The weight's boundary point is the integrand's, to the bit, for both erosion modes.
+    #[test]
+    fn boundary_point_is_the_integrands_point() {
+        for erosion in [ErosionMode::Paper, ErosionMode::Exact] {
+            for g in random_geometry(erosion, 40, 0x2545_f491_4f6c_dd1d) {
+                let Some(shapes) = &g.shapes else { continue };
+                for shape in shapes {
+                    for k in 0..500 {
+                        let t = TAU * k as f64 / 499.0 + 1e-3 * (k % 7) as f64;
+                        let (p, q) = (shape.point(t), shape.at(t).p);
+                        assert!(
+                            p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits(),
+                            "{erosion:?} at {t}: {p:?} vs {q:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
     /// The shrunk-axes ellipse holds the exact erosion, and the scaled one lies in it, so they can
     /// reject and accept points for it.
     #[test]
