@@ -510,9 +510,9 @@ impl BoxIndex {
     /// The agents other than `i` with a guaranteed footprint whose boxes overlap `bbox`, in
     /// increasing index order (the order a scan of every agent gives).
     fn overlapping(&self, geo: &[AgentGeometry], i: usize, bbox: &Aabb) -> Vec<usize> {
-        let from = self
-            .by_left
-            .partition_point(|&(x, _)| x < bbox.min.x - self.widest);
+        // A margin of `1e-9` relative over the rounding of the widths and the difference.
+        let reach = bbox.min.x - self.widest - 1e-9 * (bbox.min.x.abs() + self.widest);
+        let from = self.by_left.partition_point(|&(x, _)| x < reach);
         let mut out: Vec<usize> = self.by_left[from..]
             .iter()
             .take_while(|&&(x, _)| x <= bbox.max.x)

@@ -690,13 +690,101 @@ fn chain_crossings(chains: &[Chain]) -> Vec<Vec<Crossing>> {
                     .collect()
             };
             let (sa, sb) = (near(&chains[a], bb), near(&chains[b], ba));
+            // `b`'s segments by the left edge of their boxes: those whose boxes can meet a
+            // segment's box start at most the widest box's width left of it, so each segment of
+            // `a` is tested against a few, taken in increasing index as a scan of all would.
+            let mut by_left: Vec<(f64, usize)> = sb
+                .iter()
+                .map(|&k| {
+                    let (q0, q1) = chains[b].segment(k);
+                    (q0.x.min(q1.x), k)
+                })
+                .collect();
+            by_left.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            let widest = sb
+                .iter()
+                .map(|&k| {
+                    let (q0, q1) = chains[b].segment(k);
+                    (q0.x - q1.x).abs()
+                })
+                .fold(0.0, f64::max);
+            let mut candidates: Vec<usize> = Vec::new();
             for &i in &sa {
                 let (p0, p1) = chains[a].segment(i);
                 let pbox = segment_box(p0, p1);
                 let d = p1 - p0;
-                for &k in &sb {
+                // A margin of `1e-9` relative over the rounding of the widths and the difference.
+                let reach = pbox.0.x - widest - 1e-9 * (pbox.0.x.abs() + widest);
+                let from = by_left.partition_point(|&(x, _)| x < reach);
+                candidates.clear();
+                candidates.extend(
+                    by_left[from..]
+                        .iter()
+                        .take_while(|&&(x, _)| x <= pbox.1.x)
+                        .map(|&(_, k)| k)
+                        .filter(|&k| {
+                            let (q0, q1) = chains[b].segment(k);
+                            boxes_meet(pbox, segment_box(q0, q1))
+                        }),
+                );
+                candidates.sort_unstable();
+                for &k in &candidates {
                     let (q0, q1) = chains[b].segment(k);
-                    if !boxes_meet(pbox, segment_box(q0, q1)) {
+                    let e = q1 - q0;
+                    let denom = d.x * e.y - d.y * e.x;
+                    if denom == 0.0 || !denom.is_finite() {
+                        continue;
+                    }
+                    let w = q0 - p0;
+                    let s = (w.x * e.y - w.y * e.x) / denom;
+                    let r = (w.x * d.y - w.y * d.x) / denom;
+                    if !((0.0..1.0).contains(&s) && (0.0..1.0).contains(&r)) {
+                        continue;
+                    }
+                    let point = Coord {
+                        x: p0.x + s * d.x,
+                        y: p0.y + s * d.y,
+                    };
+                    #[allow(clippy::cast_precision_loss)]
+                    let (ia, kb) = (i as f64, k as f64);
+                    out[a].push(Crossing {
+                        pos: ia + s,
+                        other: b,
+                        other_pos: kb + r,
+                        point,
+                    });
+                    out[b].push(Crossing {
+                        pos: kb + r,
+                        other: a,
+                        other_pos: ia + s,
+                        point,
+                    });
+                }
+            }
+        }
+    }
+    for list in &mut out {
+        list.sort_by(|x, y| x.pos.total_cmp(&y.pos));
+    }
+    out
+}
+
+/// [`chain_crossings`] testing every pair of segments of every two chains of different pieces,
+/// as it did before its segments were sorted by their boxes: the reference it is tested against.
+#[cfg(test)]
+fn chain_crossings_every_pair(chains: &[Chain]) -> Vec<Vec<Crossing>> {
+    let mut out: Vec<Vec<Crossing>> = vec![Vec::new(); chains.len()];
+    for a in 0..chains.len() {
+        for b in a + 1..chains.len() {
+            if chains[a].piece == chains[b].piece {
+                continue;
+            }
+            for i in 0..chains[a].segments() {
+                let (p0, p1) = chains[a].segment(i);
+                let d = p1 - p0;
+                for k in 0..chains[b].segments() {
+                    let (q0, q1) = chains[b].segment(k);
+                    if !boxes_meet(segment_box(p0, p1), segment_box(q0, q1)) {
                         continue;
                     }
                     let e = q1 - q0;
@@ -714,7 +802,6 @@ fn chain_crossings(chains: &[Chain]) -> Vec<Vec<Crossing>> {
                         x: p0.x + s * d.x,
                         y: p0.y + s * d.y,
                     };
-                    #[allow(clippy::cast_precision_loss)]
                     let (ia, kb) = (i as f64, k as f64);
                     out[a].push(Crossing {
                         pos: ia + s,
@@ -1269,6 +1356,67 @@ mod tests {
                 got.area()
             );
         }
+    }
+
+    /// The crossings found through segments sorted by their boxes are the ones every pair of
+    /// segments gives, in the same order, on random open and closed polylines (zigzags that cross
+    /// one another many times, with segments of very different lengths).
+    #[test]
+    fn chain_crossings_match_every_pair() {
+        let mut state = 0x0bad_5eed_1234_5678_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut total = 0;
+        for case in 0..200 {
+            let chains: Vec<Chain> = (0..2 + case % 4)
+                .map(|c| {
+                    let len = 2 + (case * 7 + c * 3) % 40;
+                    let step = if c % 2 == 0 { 0.05 } else { 0.6 };
+                    let mut p = Coord {
+                        x: u(-1.0, 1.0),
+                        y: u(-1.0, 1.0),
+                    };
+                    let path = (0..len)
+                        .map(|_| {
+                            p = Coord {
+                                x: p.x + u(-step, step),
+                                y: p.y + u(-step, step),
+                            };
+                            p
+                        })
+                        .collect();
+                    Chain {
+                        u: 0.0,
+                        v: 0.0,
+                        path,
+                        piece: c / 2 + c % 2,
+                        closed: c % 3 == 0,
+                    }
+                })
+                .collect();
+            let (got, want) = (
+                chain_crossings(&chains),
+                chain_crossings_every_pair(&chains),
+            );
+            for (g, w) in got.iter().zip(&want) {
+                total += w.len();
+                assert_eq!(g.len(), w.len(), "case {case}");
+                for (x, y) in g.iter().zip(w) {
+                    assert!(
+                        x.pos.to_bits() == y.pos.to_bits()
+                            && x.other == y.other
+                            && x.other_pos.to_bits() == y.other_pos.to_bits()
+                            && x.point == y.point,
+                        "case {case}: {x:?} vs {y:?}"
+                    );
+                }
+            }
+        }
+        assert!(total > 1000, "only {total} crossings");
     }
 
     /// Every run of every short ring, from rings with and without an offset: `remove_run` leaves
