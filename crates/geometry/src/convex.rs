@@ -153,9 +153,18 @@ fn intersect_labelled(
         let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
         let mut f = match far {
             Some(f) => f,
-            None => (0..n)
-                .max_by(|&a, &b| level(a).total_cmp(&level(b)))
-                .unwrap_or(0),
+            None => {
+                // The last of the vertices farthest along the normal (as `max_by` would choose),
+                // each level evaluated once.
+                let mut best = (0, level(0));
+                for i in 1..n {
+                    let l = level(i);
+                    if l.total_cmp(&best.1) != std::cmp::Ordering::Less {
+                        best = (i, l);
+                    }
+                }
+                best.0
+            }
         };
         let mut lf = level(f);
         for _ in 0..n {
@@ -175,13 +184,30 @@ fn intersect_labelled(
             continue;
         }
         // The run of outside vertices around `f`, from `s` to `e` (cyclic).
+        // The levels at the run's ends and just outside it are kept for the crossings (the same
+        // values evaluating them again would give).
         let (mut s, mut e, mut run) = (f, f, 1);
-        while run < n && level(prev(s)) > 0.0 {
+        let (mut l_s, mut l_e) = (lf, lf);
+        let mut l_before = f64::NAN;
+        while run < n {
+            let l = level(prev(s));
+            if !(l > 0.0) {
+                l_before = l;
+                break;
+            }
             s = prev(s);
+            l_s = l;
             run += 1;
         }
-        while run < n && level(next(e)) > 0.0 {
+        let mut l_after = f64::NAN;
+        while run < n {
+            let l = level(next(e));
+            if !(l > 0.0) {
+                l_after = l;
+                break;
+            }
             e = next(e);
+            l_e = l;
             run += 1;
         }
         if run == n {
@@ -194,18 +220,16 @@ fn intersect_labelled(
             }
             cut = true;
         }
-        let level = |c: Coord<f64>| normal.x * c.x + normal.y * c.y - offset;
         let (before, after) = (ring.get(prev(s)), ring.get(next(e)));
-        let crossing = |a: Coord<f64>, b: Coord<f64>| {
-            let (la, lb) = (level(a), level(b));
+        let crossing = |a: Coord<f64>, b: Coord<f64>, la: f64, lb: f64| {
             let t = (la / (la - lb)).clamp(0.0, 1.0);
             Coord {
                 x: a.x + t * (b.x - a.x),
                 y: a.y + t * (b.y - a.y),
             }
         };
-        let entry_out = crossing(before, ring.get(s));
-        let exit_out = crossing(ring.get(e), after);
+        let entry_out = crossing(before, ring.get(s), l_before, l_s);
+        let exit_out = crossing(ring.get(e), after, l_e, l_after);
         let exit_side = if labels { side.get(e) } else { Side::Q(k) };
         // The inside vertices from `after` to `before`, then the two crossings: the edge from the
         // entry runs along `q`'s edge `k`, the edge from the exit on along the edge it cut.
