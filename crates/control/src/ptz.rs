@@ -307,7 +307,10 @@ fn prepare(
                         } else {
                             None
                         };
-                        (shapes, ring.clone())
+                        // With room for the closing vertex of the polygon below.
+                        let mut owned = Vec::with_capacity(ring.len() + 1);
+                        owned.extend_from_slice(ring);
+                        (shapes, owned)
                     }
                     None => {
                         let g = guaranteed_footprint(camera, &agent.pose, &agent.uncertainty, tol)

@@ -134,7 +134,10 @@ impl CurvedPolygon {
 
     /// As a `geo` polygon (closed ring, counter-clockwise, no holes).
     pub fn to_polygon(&self) -> Polygon<f64> {
-        let mut ring = self.points.clone();
+        // Room for the closing vertex from the start: a clone and a push would copy the ring
+        // twice.
+        let mut ring = Vec::with_capacity(self.points.len() + 1);
+        ring.extend_from_slice(&self.points);
         if let Some(&first) = ring.first() {
             ring.push(first);
         }

@@ -298,14 +298,33 @@ impl Region {
     /// than Ω (a footprint of 1e6 m over a corridor 1e-3 m wide). The margin is wide so that
     /// polygons of Ω's own size, the usual case, pass unchanged and results do not move.
     pub fn frame_clip(&self, poly: &CurvedPolygon, tol: &Tolerance) -> CurvedPolygon {
-        if let Some((min, max)) = poly.bounds()
-            && min.x >= self.min.x - self.extent()
-            && min.y >= self.min.y - self.extent()
-            && max.x <= self.max.x + self.extent()
-            && max.y <= self.max.y + self.extent()
-        {
+        if self.in_frame(poly) {
             return poly.clone();
         }
+        self.clip_to_frame(poly, tol)
+    }
+
+    /// [`Region::frame_clip`] of an owned polygon, which is returned as it is (not copied) when
+    /// it lies in the frame, the usual case.
+    pub fn frame_clip_owned(&self, poly: CurvedPolygon, tol: &Tolerance) -> CurvedPolygon {
+        if self.in_frame(&poly) {
+            return poly;
+        }
+        self.clip_to_frame(&poly, tol)
+    }
+
+    /// Whether `poly` lies in the frame of [`Region::frame_clip`] (so that it passes unchanged).
+    fn in_frame(&self, poly: &CurvedPolygon) -> bool {
+        poly.bounds().is_some_and(|(min, max)| {
+            min.x >= self.min.x - self.extent()
+                && min.y >= self.min.y - self.extent()
+                && max.x <= self.max.x + self.extent()
+                && max.y <= self.max.y + self.extent()
+        })
+    }
+
+    /// `poly` clipped by the four sides of the frame of [`Region::frame_clip`].
+    fn clip_to_frame(&self, poly: &CurvedPolygon, tol: &Tolerance) -> CurvedPolygon {
         let pad = self.extent();
         let (lo, hi) = (
             Coord {

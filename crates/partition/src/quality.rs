@@ -89,7 +89,7 @@ pub fn quality_partition(
     let convex: Vec<CurvedPolygon> = footprints
         .par_iter()
         .map(|p| {
-            let c = region.frame_clip(&CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
+            let c = region.frame_clip_owned(CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
             if c.is_empty() {
                 CurvedPolygon::empty()
             } else {
@@ -118,7 +118,7 @@ pub fn quality_partition(
                 if box_inside_convex(region, c) {
                     return InRegion {
                         polygon: MultiPolygon::new(vec![c.to_polygon()]),
-                        ring: Some(c.points.clone()),
+                        ring: None,
                         whole: true,
                     };
                 }
@@ -161,6 +161,12 @@ pub fn quality_partition(
             if blockers.is_empty() {
                 return own.clone();
             }
+            // A whole footprint's ring is the footprint's own (not copied into `in_region`).
+            let ring = if *whole {
+                Some(&convex[i].points[..])
+            } else {
+                ring.as_deref()
+            };
             if let Some(ring) = ring {
                 // `C_i ∩ Ω = C_i`: the lenses are the pieces; otherwise they are recomputed
                 // within `C_i ∩ Ω`.
@@ -277,7 +283,8 @@ pub fn quality_partition(
 struct InRegion {
     /// The set.
     polygon: MultiPolygon<f64>,
-    /// Its ring when it is convex (for a convex `Ω`).
+    /// Its ring when it is convex (for a convex `Ω`) and not the whole footprint (whose ring is
+    /// the footprint's own).
     ring: Option<Vec<Coord<f64>>>,
     /// Whether it is the whole (frame-clipped) footprint `C_i`, ring for ring.
     whole: bool,
