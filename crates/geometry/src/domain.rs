@@ -103,6 +103,10 @@ pub struct Region {
     max: Coord<f64>,
 }
 
+/// A polygon clipped to the frame of [`Region::frame_clip`], with its bounding box
+/// ([`CurvedPolygon::bounds`]).
+pub type FrameClipped = (CurvedPolygon, Option<(Coord<f64>, Coord<f64>)>);
+
 impl Region {
     /// Validates and normalises the rings (either orientation, closing vertex optional).
     ///
@@ -298,24 +302,29 @@ impl Region {
     /// than Ω (a footprint of 1e6 m over a corridor 1e-3 m wide). The margin is wide so that
     /// polygons of Ω's own size, the usual case, pass unchanged and results do not move.
     pub fn frame_clip(&self, poly: &CurvedPolygon, tol: &Tolerance) -> CurvedPolygon {
-        if self.in_frame(poly) {
+        if self.in_frame(poly.bounds()) {
             return poly.clone();
         }
         self.clip_to_frame(poly, tol)
     }
 
     /// [`Region::frame_clip`] of an owned polygon, which is returned as it is (not copied) when
-    /// it lies in the frame, the usual case.
-    pub fn frame_clip_owned(&self, poly: CurvedPolygon, tol: &Tolerance) -> CurvedPolygon {
-        if self.in_frame(&poly) {
-            return poly;
+    /// it lies in the frame, the usual case, with the result's bounding box
+    /// ([`CurvedPolygon::bounds`]).
+    pub fn frame_clip_with_bounds(&self, poly: CurvedPolygon, tol: &Tolerance) -> FrameClipped {
+        let bounds = poly.bounds();
+        if self.in_frame(bounds) {
+            return (poly, bounds);
         }
-        self.clip_to_frame(&poly, tol)
+        let clipped = self.clip_to_frame(&poly, tol);
+        let bounds = clipped.bounds();
+        (clipped, bounds)
     }
 
-    /// Whether `poly` lies in the frame of [`Region::frame_clip`] (so that it passes unchanged).
-    fn in_frame(&self, poly: &CurvedPolygon) -> bool {
-        poly.bounds().is_some_and(|(min, max)| {
+    /// Whether a polygon with bounding box `bounds` lies in the frame of [`Region::frame_clip`]
+    /// (so that it passes unchanged).
+    fn in_frame(&self, bounds: Option<(Coord<f64>, Coord<f64>)>) -> bool {
+        bounds.is_some_and(|(min, max)| {
             min.x >= self.min.x - self.extent()
                 && min.y >= self.min.y - self.extent()
                 && max.x <= self.max.x + self.extent()

@@ -86,17 +86,20 @@ pub fn quality_partition(
 ) -> QualityPartition {
     // Clipped to a frame around Ω first (exactly; every result lies in Ω): a footprint much larger
     // than Ω would otherwise coarsen the boolean operations' snapping grid.
-    let convex: Vec<CurvedPolygon> = footprints
+    // Each footprint's bounding box comes along, once for the frame, the pair search and the
+    // containment test.
+    let (convex, bounds): (Vec<CurvedPolygon>, Vec<Bounds>) = footprints
         .par_iter()
         .map(|p| {
-            let c = region.frame_clip_owned(CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
+            let (c, b) = region
+                .frame_clip_with_bounds(CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
             if c.is_empty() {
-                CurvedPolygon::empty()
+                (CurvedPolygon::empty(), None)
             } else {
-                c
+                (c, b)
             }
         })
-        .collect();
+        .unzip();
     let polygons: Vec<Polygon<f64>> = convex
         .iter()
         .map(|c| {
@@ -109,13 +112,14 @@ pub fn quality_partition(
         .collect();
     let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
-    let overlaps = overlapping_pairs(&convex, tol);
+    let overlaps = overlapping_pairs(&convex, &bounds, tol);
     // For a convex Ω, `C_i ∩ Ω` is convex and kept as a ring for the exact differences below.
     let in_region: Vec<InRegion> = convex
         .par_iter()
-        .map(|c| {
+        .zip(bounds.par_iter())
+        .map(|(c, b)| {
             if region.is_convex() {
-                if box_inside_convex(region, c) {
+                if box_inside_convex(region, *b) {
                     return InRegion {
                         polygon: MultiPolygon::new(vec![c.to_polygon()]),
                         ring: None,
@@ -279,6 +283,9 @@ pub fn quality_partition(
     }
 }
 
+/// A footprint's bounding box `(min, max)` ([`CurvedPolygon::bounds`]), `None` when empty.
+type Bounds = Option<(Coord<f64>, Coord<f64>)>;
+
 /// `C_i ∩ Ω`.
 struct InRegion {
     /// The set.
@@ -305,9 +312,13 @@ struct Overlap {
 /// For every agent, the agents whose footprints overlap its own, increasing, with the lens:
 /// candidates from an R-tree of bounding boxes, confirmed by exact convex intersection (each pair
 /// once).
-fn overlapping_pairs(convex: &[CurvedPolygon], tol: &Tolerance) -> Vec<Vec<Overlap>> {
+fn overlapping_pairs(
+    convex: &[CurvedPolygon],
+    bounds: &[Bounds],
+    tol: &Tolerance,
+) -> Vec<Vec<Overlap>> {
     let n = convex.len();
-    let boxes: Vec<Option<AABB<[f64; 2]>>> = convex.iter().map(bounding_box).collect();
+    let boxes: Vec<Option<AABB<[f64; 2]>>> = bounds.iter().map(|&b| bounding_box(b)).collect();
     let tree = RTree::bulk_load(
         boxes
             .iter()
@@ -405,12 +416,13 @@ fn tie_groups(class: &[usize], overlaps: &[Vec<Overlap>]) -> Vec<Vec<usize>> {
     groups.into_iter().filter(|g| g.len() >= 2).collect()
 }
 
-/// Whether the bounding box of `p` lies in every half-plane of the convex region's edges, tested
-/// at the box corner farthest along each outward normal (whose level is at least every vertex's,
-/// the products and the sum being monotone in the coordinates): then [`Region::clip_convex`]
-/// would return `p` unchanged, and need not visit its vertices once per edge.
-fn box_inside_convex(region: &Region, p: &CurvedPolygon) -> bool {
-    let Some((lo, hi)) = p.bounds() else {
+/// Whether the bounding box `bounds` of a polygon `p` ([`CurvedPolygon::bounds`], `None` when
+/// empty) lies in every half-plane of the convex region's edges, tested at the box corner
+/// farthest along each outward normal (whose level is at least every vertex's, the products and
+/// the sum being monotone in the coordinates): then [`Region::clip_convex`] would return `p`
+/// unchanged, and need not visit its vertices once per edge.
+fn box_inside_convex(region: &Region, bounds: Bounds) -> bool {
+    let Some((lo, hi)) = bounds else {
         return false;
     };
     let outer = region.outer();
@@ -425,11 +437,10 @@ fn box_inside_convex(region: &Region, p: &CurvedPolygon) -> bool {
     })
 }
 
-fn bounding_box(p: &CurvedPolygon) -> Option<AABB<[f64; 2]>> {
-    if p.is_empty() {
-        return None;
-    }
-    let (min, max) = p.bounds()?;
+/// The R-tree box of a polygon's bounds ([`CurvedPolygon::bounds`], `None` when empty); `None`
+/// when not finite.
+fn bounding_box(bounds: Bounds) -> Option<AABB<[f64; 2]>> {
+    let (min, max) = bounds?;
     (min.x.is_finite() && max.x.is_finite() && min.y.is_finite() && max.y.is_finite())
         .then(|| AABB::from_corners([min.x, min.y], [max.x, max.y]))
 }
