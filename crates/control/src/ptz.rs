@@ -266,9 +266,21 @@ impl Shape {
         }
     }
 
-    /// The boundary point at parameter `s` (see [`Shape::at`]).
+    /// The boundary point at parameter `s` (see [`Shape::at`]); for the paper's erosion without
+    /// the normal and speed, which the weight tests do not need (the point is computed as `at`
+    /// computes it, to the bit).
     fn point(&self, s: f64) -> Coord<f64> {
-        self.at(s).p
+        if self.offset_m != 0.0 || !matches!(self.shape, FootprintShape::Ellipse(_)) {
+            return self.at(s).p;
+        }
+        let (sin, cos) = s.sin_cos();
+        let e = &self.drawn;
+        let (es, ec) = self.drawn_rotation;
+        let (u, v) = (e.a * cos, e.b * sin);
+        Coord {
+            x: e.center.x + (ec * u - es * v),
+            y: e.center.y + (es * u + ec * v),
+        }
     }
 }
 
@@ -451,10 +463,11 @@ fn assemble(
     measures: &[f64],
     tol: &Tolerance,
 ) -> Vec<PtzGradient> {
+    let boxes = BoxIndex::new(geo);
     (0..agents.len())
         .into_par_iter()
         .map(|i| {
-            let mut v = boundary_term(region, density, geo, i, tol);
+            let mut v = boundary_term(region, density, geo, &boxes, i, tol);
             let df = quality_gradient(&camera.limits, &agents[i].pose, &agents[i].uncertainty);
             let m = measures.get(i).copied().unwrap_or(0.0);
             v[2] += df.dz * m;
@@ -469,11 +482,56 @@ fn assemble(
 /// boundary ([`weighted_knots`]).
 const GROUP: usize = 8;
 
+/// The agents' boxes sorted by their left edge, to find the boxes that overlap a given one
+/// without scanning every agent: those start at most the widest box's width left of its left
+/// edge and no further right than its right edge.
+struct BoxIndex {
+    /// `(min.x, index)` of every agent with a box, increasing.
+    by_left: Vec<(f64, usize)>,
+    /// The largest box width.
+    widest: f64,
+}
+
+impl BoxIndex {
+    fn new(geo: &[AgentGeometry]) -> Self {
+        let mut by_left: Vec<(f64, usize)> = geo
+            .iter()
+            .enumerate()
+            .filter_map(|(j, g)| g.bbox.map(|b| (b.min.x, j)))
+            .collect();
+        by_left.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let widest = geo
+            .iter()
+            .filter_map(|g| g.bbox.map(|b| b.max.x - b.min.x))
+            .fold(0.0, f64::max);
+        Self { by_left, widest }
+    }
+
+    /// The agents other than `i` with a guaranteed footprint whose boxes overlap `bbox`, in
+    /// increasing index order (the order a scan of every agent gives).
+    fn overlapping(&self, geo: &[AgentGeometry], i: usize, bbox: &Aabb) -> Vec<usize> {
+        // A margin of `1e-9` relative over the rounding of the widths and the difference.
+        let reach = bbox.min.x - self.widest - 1e-9 * (bbox.min.x.abs() + self.widest);
+        let from = self.by_left.partition_point(|&(x, _)| x < reach);
+        let mut out: Vec<usize> = self.by_left[from..]
+            .iter()
+            .take_while(|&&(x, _)| x <= bbox.max.x)
+            .map(|&(_, j)| j)
+            .filter(|&j| {
+                j != i && geo[j].shapes.is_some() && geo[j].bbox.is_some_and(|b| b.overlaps(bbox))
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+}
+
 /// `∮_{∂C_i ∩ Ω} max(0, f_i − g_i) φ (∂γ/∂ξ · n) ds` for the six components.
 fn boundary_term(
     region: &Region,
     density: &Density,
     geo: &[AgentGeometry],
+    boxes: &BoxIndex,
     i: usize,
     tol: &Tolerance,
 ) -> [f64; STATE_DIM] {
@@ -482,11 +540,10 @@ fn boundary_term(
         return total;
     };
     let fi = geo[i].quality;
-    let others: Vec<&AgentGeometry> = geo
-        .iter()
-        .enumerate()
-        .filter(|&(j, g)| j != i && g.shapes.is_some() && g.bbox.is_some_and(|b| b.overlaps(&bbox)))
-        .map(|(_, g)| g)
+    let others: Vec<&AgentGeometry> = boxes
+        .overlapping(geo, i, &bbox)
+        .into_iter()
+        .map(|j| &geo[j])
         .collect();
     let mut cutters = region_cutters(region, &bbox);
     // The weight tests membership in Ω only at points of `∂C_i` (inside both extreme footprints),
@@ -653,6 +710,97 @@ mod tests {
     use gvcover_sensing::InnerParallelEllipse;
 
     use super::*;
+
+    /// A random swarm of both erosion modes as `prepare` builds it.
+    fn random_geometry(erosion: ErosionMode, n: usize, seed: u64) -> Vec<AgentGeometry> {
+        use gvcover_sensing::{FootprintModel, PtzLimits, PtzPose, Uncertainty};
+        let camera = PtzCamera {
+            limits: PtzLimits {
+                z_min_m: 0.3,
+                z_max_m: 2.3,
+                tilt_max_rad: 0.5,
+                half_fov_min_rad: 0.26,
+                half_fov_max_rad: 0.61,
+            },
+            footprint: FootprintModel::Paper,
+            erosion,
+        };
+        let mut state = seed;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let side = (n as f64).sqrt();
+        let agents: Vec<PtzAgent> = (0..n)
+            .map(|k| PtzAgent {
+                pose: PtzPose {
+                    q: Coord {
+                        x: u(0.0, side),
+                        y: u(0.0, side),
+                    },
+                    // A few agents far above the others, whose boxes are the widest.
+                    z_m: if k % 17 == 0 {
+                        u(2.0, 3.0)
+                    } else {
+                        u(0.2, 1.5)
+                    },
+                    pan_rad: u(-3.2, 3.2),
+                    tilt_rad: u(-0.4, 0.4),
+                    half_fov_rad: u(0.27, 0.6),
+                },
+                uncertainty: Uncertainty {
+                    horizontal_m: 0.05,
+                    vertical_m: if k % 5 == 0 { 0.0 } else { 0.05 },
+                },
+            })
+            .collect();
+        prepare(&camera, &agents, None, &Tolerance::for_extent(side))
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The sorted-box index finds exactly the agents, in the order, that a scan of every agent
+    /// finds.
+    #[test]
+    fn box_index_finds_what_a_scan_finds() {
+        let geo = random_geometry(ErosionMode::Paper, 300, 0x9e37_79b9_7f4a_7c15);
+        let boxes = BoxIndex::new(&geo);
+        let mut found = 0;
+        for (i, g) in geo.iter().enumerate() {
+            let Some(bbox) = g.bbox else { continue };
+            let scan: Vec<usize> = (0..geo.len())
+                .filter(|&j| {
+                    j != i
+                        && geo[j].shapes.is_some()
+                        && geo[j].bbox.is_some_and(|b| b.overlaps(&bbox))
+                })
+                .collect();
+            found += scan.len();
+            assert_eq!(boxes.overlapping(&geo, i, &bbox), scan, "agent {i}");
+        }
+        assert!(found > 300, "only {found} overlapping boxes");
+    }
+
+    /// The weight's boundary point is the integrand's, to the bit, for both erosion modes.
+    #[test]
+    fn boundary_point_is_the_integrands_point() {
+        for erosion in [ErosionMode::Paper, ErosionMode::Exact] {
+            for g in random_geometry(erosion, 40, 0x2545_f491_4f6c_dd1d) {
+                let Some(shapes) = &g.shapes else { continue };
+                for shape in shapes {
+                    for k in 0..500 {
+                        let t = TAU * k as f64 / 499.0 + 1e-3 * (k % 7) as f64;
+                        let (p, q) = (shape.point(t), shape.at(t).p);
+                        assert!(
+                            p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits(),
+                            "{erosion:?} at {t}: {p:?} vs {q:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     /// The shrunk-axes ellipse holds the exact erosion, and the scaled one lies in it, so they can
     /// reject and accept points for it.

@@ -137,21 +137,19 @@ impl CurvedPolygon {
         let Some((arc, period)) = boundary_knots(region, tol) else {
             return Self::empty();
         };
-        let n = arc.len();
-        let mut poly = Self {
-            points: Vec::with_capacity(n),
-            edges: Vec::with_capacity(n),
-        };
-        for k in 0..n {
-            let t1 = if k + 1 < n { arc[k + 1].1 } else { period };
-            poly.points.push(arc[k].0);
-            poly.edges.push(EdgeTag {
-                curve: id,
-                t0: arc[k].1,
-                t1,
-            });
-        }
-        poly
+        // Two exact-size collections rather than pushes: this runs for every footprint of every
+        // evaluation, and the pushes' capacity checks cost more than the copies.
+        let points = arc.iter().map(|&(p, _)| p).collect();
+        let ends = arc[1..]
+            .iter()
+            .map(|&(_, t)| t)
+            .chain(std::iter::once(period));
+        let edges = arc
+            .iter()
+            .zip(ends)
+            .map(|(&(_, t0), t1)| EdgeTag { curve: id, t0, t1 })
+            .collect();
+        Self { points, edges }
     }
 
     /// The area (the polygon is counter-clockwise, so it is non-negative).
@@ -161,7 +159,10 @@ impl CurvedPolygon {
 
     /// As a `geo` polygon (closed ring, counter-clockwise, no holes).
     pub fn to_polygon(&self) -> Polygon<f64> {
-        let mut ring = self.points.clone();
+        // Room for the closing vertex from the start: a clone and a push would copy the ring
+        // twice.
+        let mut ring = Vec::with_capacity(self.points.len() + 1);
+        ring.extend_from_slice(&self.points);
         if let Some(&first) = ring.first() {
             ring.push(first);
         }

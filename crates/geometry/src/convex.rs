@@ -1,6 +1,5 @@
 //! The exact intersection of two convex polygons, the exact difference of a convex polygon and
-//! convex blockers whose pieces are disjoint, and the measure of a union of convex polygons by
-//! inclusion–exclusion.
+//! convex blockers, and the measure of a union of convex polygons by inclusion–exclusion.
 //!
 //! Written by hand: geo's boolean operations (i_overlay) would do the intersection, but they snap
 //! to an integer grid and cost a sweep over both rings, and [`clip_convex`](crate::clip_convex) by each of the second
@@ -15,11 +14,12 @@
 //! difference ([`convex_difference`]) is assembled from the pieces' boundaries and the polygon's
 //! own, so it needs no boolean operation either.
 
+#[cfg(test)]
 use std::collections::VecDeque;
 
 use geo::{Coord, LineString, MultiPolygon, Polygon};
 
-use crate::{CurvedPolygon, EdgeTag, Tolerance, signed_area};
+use crate::{CurvedPolygon, EdgeTag, Tolerance, point_in_convex, signed_area};
 
 /// `p ∩ q` for two convex counter-clockwise rings (no repeated closing vertex), as a polygon with
 /// straight edges (no curve tags).
@@ -102,6 +102,1061 @@ pub fn convex_piece(p: &[Coord<f64>], q: &[Coord<f64>], tol: &Tolerance) -> Opti
 /// [`convex_intersection`] with, if `labels`, for every vertex the boundary its outgoing edge lies
 /// on (otherwise the second list is empty); `None` when empty.
 fn intersect_labelled(
+    p: &[Coord<f64>],
+    q: &[Coord<f64>],
+    labels: bool,
+    tol: &Tolerance,
+) -> Option<(Vec<Coord<f64>>, Vec<Side>)> {
+    let ((pmin, pmax), (qmin, qmax)) = (ring_bounds(p)?, ring_bounds(q)?);
+    if p.len() < 3
+        || q.len() < 3
+        || pmax.x < qmin.x
+        || qmax.x < pmin.x
+        || pmax.y < qmin.y
+        || qmax.y < pmin.y
+    {
+        return None;
+    }
+    let merge2 = tol.merge_m * tol.merge_m;
+    let close = |a: Coord<f64>, b: Coord<f64>| {
+        let d = b - a;
+        d.x * d.x + d.y * d.y <= merge2
+    };
+    // A cyclic ring stored from an offset ([`Ring`]): a cut removes a run of vertices and
+    // appends the two crossings at the back, and the next cut is near the back (or wraps to the
+    // front), so removing the run mostly moves the offset or the end. It is made at the first
+    // cut; until then `p` itself is read.
+    let mut ring: Ring<Coord<f64>> = Ring::default();
+    let mut side: Ring<Side> = Ring::default();
+    let mut cut = false;
+    let m = q.len();
+    // Index of the vertex farthest along the current normal; `None` until the first edge.
+    let mut far: Option<usize> = None;
+    for k in 0..m {
+        // The half-plane left of the edge, `ν · x ≤ ν · a` with the edge's right normal `ν`, not
+        // normalised: only the signs of the levels and their ratios (the crossings) are used.
+        let (a, b) = (q[k], q[if k + 1 == m { 0 } else { k + 1 }]);
+        let normal = Coord {
+            x: b.y - a.y,
+            y: a.x - b.x,
+        };
+        if !(normal.x != 0.0 || normal.y != 0.0) {
+            continue;
+        }
+        let offset = normal.x * a.x + normal.y * a.y;
+        let n = if cut { ring.len() } else { p.len() };
+        let level = |i: usize| {
+            let c = if cut { ring.get(i) } else { p[i] };
+            normal.x * c.x + normal.y * c.y - offset
+        };
+        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
+        let mut f = match far {
+            Some(f) => f,
+            None => {
+                // The last of the vertices farthest along the normal (as `max_by` would choose),
+                // each level evaluated once.
+                let mut best = (0, level(0));
+                for i in 1..n {
+                    let l = level(i);
+                    if l.total_cmp(&best.1) != std::cmp::Ordering::Less {
+                        best = (i, l);
+                    }
+                }
+                best.0
+            }
+        };
+        let mut lf = level(f);
+        for _ in 0..n {
+            let g = next(f);
+            let lg = level(g);
+            if lg > lf {
+                (f, lf) = (g, lg);
+            } else {
+                break;
+            }
+        }
+        far = Some(f);
+        if !(lf > 0.0) {
+            if lf.is_nan() {
+                return None;
+            }
+            continue;
+        }
+        // The run of outside vertices around `f`, from `s` to `e` (cyclic).
+        // The levels at the run's ends and just outside it are kept for the crossings (the same
+        // values evaluating them again would give).
+        let (mut s, mut e, mut run) = (f, f, 1);
+        let (mut l_s, mut l_e) = (lf, lf);
+        let mut l_before = f64::NAN;
+        while run < n {
+            let l = level(prev(s));
+            if !(l > 0.0) {
+                l_before = l;
+                break;
+            }
+            s = prev(s);
+            l_s = l;
+            run += 1;
+        }
+        let mut l_after = f64::NAN;
+        while run < n {
+            let l = level(next(e));
+            if !(l > 0.0) {
+                l_after = l;
+                break;
+            }
+            e = next(e);
+            l_e = l;
+            run += 1;
+        }
+        if run == n {
+            return None;
+        }
+        if !cut {
+            ring = Ring::from_slice(p, 2 * m);
+            if labels {
+                side = Ring::from_iter((0..n).map(Side::P), n + 2 * m);
+            }
+            cut = true;
+        }
+        let (before, after) = (ring.get(prev(s)), ring.get(next(e)));
+        let crossing = |a: Coord<f64>, b: Coord<f64>, la: f64, lb: f64| {
+            let t = (la / (la - lb)).clamp(0.0, 1.0);
+            Coord {
+                x: a.x + t * (b.x - a.x),
+                y: a.y + t * (b.y - a.y),
+            }
+        };
+        let entry_out = crossing(before, ring.get(s), l_before, l_s);
+        let exit_out = crossing(ring.get(e), after, l_e, l_after);
+        let exit_side = if labels { side.get(e) } else { Side::Q(k) };
+        // The inside vertices from `after` to `before`, then the two crossings: the edge from the
+        // entry runs along `q`'s edge `k`, the edge from the exit on along the edge it cut.
+        ring.remove_run(s, e);
+        if labels {
+            side.remove_run(s, e);
+        }
+        match ring.back() {
+            Some(l) if close(l, entry_out) => {
+                if let Some(last) = side.back_mut() {
+                    *last = Side::Q(k);
+                }
+            }
+            _ => {
+                ring.push(entry_out);
+                if labels {
+                    side.push(Side::Q(k));
+                }
+            }
+        }
+        match ring.back() {
+            Some(l) if close(l, exit_out) => {
+                if let Some(last) = side.back_mut() {
+                    *last = exit_side;
+                }
+            }
+            _ if ring.front().is_some_and(|f| close(f, exit_out)) => {}
+            _ => {
+                ring.push(exit_out);
+                if labels {
+                    side.push(exit_side);
+                }
+            }
+        }
+        if ring.len() < 3 {
+            return None;
+        }
+        // The farthest vertex along the next normal is the exit crossing or after it.
+        far = Some(ring.len() - 1);
+    }
+    let (ring, side): (Vec<Coord<f64>>, Vec<Side>) = if cut {
+        (ring.into_vec(), side.into_vec())
+    } else {
+        let side = if labels {
+            (0..p.len()).map(Side::P).collect()
+        } else {
+            Vec::new()
+        };
+        (p.to_vec(), side)
+    };
+    if ring.len() < 3 || signed_area(&ring) <= tol.sliver_m2 {
+        return None;
+    }
+    Some((ring, side))
+}
+
+/// A cyclic sequence stored as `buf[head..]`, for [`intersect_labelled`]: removing a run of
+/// elements and making the one after it the first only moves `head` or the end when the run
+/// touches either (the usual case there), and otherwise moves the shorter of the two parts that
+/// remain. The logical sequence is the one a `VecDeque` rotated to the run and popped gives.
+#[derive(Debug)]
+struct Ring<T> {
+    buf: Vec<T>,
+    head: usize,
+}
+
+impl<T> Default for Ring<T> {
+    fn default() -> Self {
+        Self {
+            buf: Vec::new(),
+            head: 0,
+        }
+    }
+}
+
+impl<T: Copy> Ring<T> {
+    fn from_slice(items: &[T], spare: usize) -> Self {
+        let mut buf = Vec::with_capacity(items.len() + spare);
+        buf.extend_from_slice(items);
+        Self { buf, head: 0 }
+    }
+
+    fn from_iter(items: impl Iterator<Item = T>, capacity: usize) -> Self {
+        let mut buf = Vec::with_capacity(capacity);
+        buf.extend(items);
+        Self { buf, head: 0 }
+    }
+
+    fn len(&self) -> usize {
+        self.buf.len() - self.head
+    }
+
+    fn get(&self, i: usize) -> T {
+        self.buf[self.head + i]
+    }
+
+    fn front(&self) -> Option<T> {
+        self.buf.get(self.head).copied()
+    }
+
+    fn back(&self) -> Option<T> {
+        if self.len() == 0 {
+            None
+        } else {
+            self.buf.last().copied()
+        }
+    }
+
+    fn back_mut(&mut self) -> Option<&mut T> {
+        if self.len() == 0 {
+            None
+        } else {
+            self.buf.last_mut()
+        }
+    }
+
+    fn push(&mut self, item: T) {
+        self.buf.push(item);
+    }
+
+    /// Removes the cyclic run `s, s + 1, …, e` (not the whole sequence) and makes the element
+    /// after `e` the first.
+    fn remove_run(&mut self, s: usize, e: usize) {
+        let n = self.len();
+        let h = self.head;
+        if s > e {
+            // The run wraps: what is left is contiguous.
+            self.buf.truncate(h + s);
+            self.head = h + e + 1;
+        } else if s == 0 {
+            self.head = h + e + 1;
+        } else if e + 1 == n {
+            self.buf.truncate(h + s);
+        } else {
+            // Left: the tail after `e`, then the prefix before `s`.
+            let tail = n - 1 - e;
+            if tail < s && h >= tail {
+                self.buf.copy_within(h + e + 1..h + n, h - tail);
+                self.buf.truncate(h + s);
+                self.head = h - tail;
+            } else {
+                self.buf.extend_from_within(h..h + s);
+                self.head = h + e + 1;
+            }
+        }
+    }
+
+    fn into_vec(mut self) -> Vec<T> {
+        self.buf.drain(..self.head);
+        self.buf
+    }
+}
+
+/// `c \ ∪_j b_j` for a convex counter-clockwise ring `c` and convex counter-clockwise rings `b_j`,
+/// exactly. In the few configurations the construction does not handle (a walk that does not
+/// close, or a result whose area disagrees with `|c|` minus the area of the pieces' union, as
+/// where crossings are degenerate or a part of the difference touches no `∂c`) the error holds
+/// the non-empty pieces `c ∩ b_j`, so that the caller can take the boolean difference of `c` and
+/// their union, which equals `c \ ∪_j b_j` and costs less than one with the whole blockers.
+///
+/// Each piece `L = c ∩ b` is [`convex_intersection`], with every edge labelled by the boundary it
+/// lies on. A maximal chain of `L`'s edges on `∂b` runs inside `c` from a point `u` to a point `v`
+/// of `∂c`; walking `∂c` counter-clockwise from `u` one meets next the end `v'` of some chain,
+/// follows that chain backwards to its start, and walks on, until the walk is back at `u`: that
+/// loop bounds one component of the difference. When the pieces are pairwise disjoint, the
+/// crossings are the ones [`convex_intersection`] solved, so no new rounding enters and nothing
+/// is snapped. When they overlap one another, or some lie inside `c`, the walk backwards along a
+/// chain turns onto another piece's chain where the two cross (each crossing of two chains'
+/// segments solved once, shared by both), and a piece inside `c` that crosses no other is a hole
+/// of the part that holds it; the result's area is checked against `|c|` minus the pieces' union
+/// by inclusion–exclusion of their exact intersections.
+///
+/// ```
+/// use gvcover_geometry::{CurvedPolygon, Tolerance, convex_difference};
+/// use geo::Coord;
+/// let c = CurvedPolygon::rectangle(Coord { x: 0.0, y: 0.0 }, Coord { x: 3.0, y: 1.0 });
+/// let b = CurvedPolygon::rectangle(Coord { x: 1.0, y: -1.0 }, Coord { x: 2.0, y: 2.0 });
+/// let rest = convex_difference(&c.points, &[&b.points], &Tolerance::for_extent(3.0));
+/// let rest = rest.unwrap_or_else(|_| unreachable!("one blocker"));
+/// assert_eq!(rest.0.len(), 2);
+/// assert!((gvcover_geometry::boolean::multi_area(&rest) - 2.0).abs() < 1e-15);
+/// ```
+pub fn convex_difference(
+    c: &[Coord<f64>],
+    blockers: &[&[Coord<f64>]],
+    tol: &Tolerance,
+) -> Result<MultiPolygon<f64>, Vec<Polygon<f64>>> {
+    let c_area = signed_area(c);
+    if c.len() < 3 || !(c_area > tol.sliver_m2) {
+        return Ok(MultiPolygon::new(vec![]));
+    }
+    let pieces: Vec<ConvexPiece> = blockers
+        .iter()
+        .filter_map(|b| convex_piece(c, b, tol))
+        .collect();
+    let refs: Vec<(&ConvexPiece, PieceOwner)> =
+        pieces.iter().map(|p| (p, PieceOwner::First)).collect();
+    difference_by_pieces(c, &refs, tol)
+}
+
+/// [`convex_difference`] from pieces already computed: `c \ ∪ L` for the non-empty pieces
+/// `L = c ∩ b` given as [`convex_piece`]s of `c` (with `owner` saying whether `c` was their first
+/// or their second operand; `c` must be that operand's ring, exactly). Answers, and errs with the
+/// pieces' polygons, as [`convex_difference`] does.
+pub fn difference_by_pieces(
+    c: &[Coord<f64>],
+    pieces: &[(&ConvexPiece, PieceOwner)],
+    tol: &Tolerance,
+) -> Result<MultiPolygon<f64>, Vec<Polygon<f64>>> {
+    let c_area = signed_area(c);
+    if c.len() < 3 || !(c_area > tol.sliver_m2) {
+        return Ok(MultiPolygon::new(vec![]));
+    }
+    assemble_difference(c, c_area, pieces, tol)
+        .ok_or_else(|| pieces.iter().map(|(p, _)| p.polygon.to_polygon()).collect())
+}
+
+/// [`difference_by_pieces`]; `None` where it does not answer.
+fn assemble_difference(
+    c: &[Coord<f64>],
+    c_area: f64,
+    lenses: &[(&ConvexPiece, PieceOwner)],
+    tol: &Tolerance,
+) -> Option<MultiPolygon<f64>> {
+    let n = c.len();
+    let whole = || Polygon::new(LineString::new(closed(c.to_vec())), vec![]);
+    if lenses.is_empty() {
+        return Some(MultiPolygon::new(vec![whole()]));
+    }
+    let overlapping = lenses.iter().enumerate().any(|(a, la)| {
+        lenses[a + 1..].iter().any(|lb| {
+            intersect_labelled(&la.0.polygon.points, &lb.0.polygon.points, false, tol).is_some()
+        })
+    });
+    let lens_area: f64 = if overlapping {
+        // The measure of the pieces' union, by inclusion–exclusion of exact convex intersections:
+        // the area the assembled difference must have.
+        let polygons: Vec<&CurvedPolygon> = lenses.iter().map(|l| &l.0.polygon).collect();
+        union_measure_convex(&polygons, &CurvedPolygon::area, MAX_CHECK_TERMS, tol)?
+    } else {
+        lenses.iter().map(|l| l.0.polygon.area()).sum()
+    };
+    let expected = c_area - lens_area;
+    if expected <= 1e-12 * c_area {
+        // The pieces fill `c` to rounding (a blocker that equals `c`, whose crossings are
+        // rounding noise): what is left is below any accuracy the result is used at.
+        return Some(MultiPolygon::new(vec![]));
+    }
+    let mut chains: Vec<Chain> = Vec::new();
+    let mut interior = false;
+    for (owner_index, &(piece, owner)) in lenses.iter().enumerate() {
+        let (points, side) = (&piece.polygon.points, &piece.sides);
+        let on_c = side.iter().filter(|s| s.on(owner).is_some()).count();
+        if on_c == side.len() {
+            // `c ⊂ b`: nothing is left.
+            return Some(MultiPolygon::new(vec![]));
+        }
+        if on_c == 0 {
+            // `b` inside `c`: a hole when it is the only piece; among others, a closed chain that
+            // the walk over overlapping pieces takes in.
+            if lenses.len() > 1 {
+                interior = true;
+                chains.push(Chain {
+                    u: f64::NAN,
+                    v: f64::NAN,
+                    path: points.clone(),
+                    piece: owner_index,
+                    closed: true,
+                });
+                continue;
+            }
+            let mut hole = points.clone();
+            hole.reverse();
+            return Some(MultiPolygon::new(vec![Polygon::new(
+                LineString::new(closed(c.to_vec())),
+                vec![LineString::new(closed(hole))],
+            )]));
+        }
+        let m = points.len();
+        for s in 0..m {
+            let prev = side[(s + m - 1) % m];
+            let Some(edge_u) = prev.on(owner) else {
+                continue;
+            };
+            if side[s].on(owner).is_some() {
+                continue;
+            }
+            // The chain starts at `s` and runs while the edges are on `b`.
+            let mut path = vec![points[s]];
+            let mut k = s;
+            while side[k].on(owner).is_none() {
+                k = (k + 1) % m;
+                path.push(points[k]);
+                if path.len() > m + 1 {
+                    return None;
+                }
+            }
+            let edge_v = side[k].on(owner)?;
+            let u = position(c, edge_u, points[s]);
+            let v = position(c, edge_v, points[k]);
+            chains.push(Chain {
+                u,
+                v,
+                path,
+                piece: owner_index,
+                closed: false,
+            });
+        }
+    }
+    if overlapping || interior {
+        return assemble_overlapping(c, expected, c_area, &chains, lenses, tol);
+    }
+    let nf = n as f64;
+    let ahead = |from: f64, to: f64| (to - from).rem_euclid(nf);
+    let mut visited = vec![false; chains.len()];
+    let mut parts = Vec::new();
+    for first in 0..chains.len() {
+        if visited[first] {
+            continue;
+        }
+        let mut ring: Vec<Coord<f64>> = Vec::new();
+        let mut cur = first;
+        loop {
+            visited[cur] = true;
+            let from = chains[cur].u;
+            // The next chain end along `∂c`; no chain may start before it.
+            let (b, dist) = chains
+                .iter()
+                .enumerate()
+                .map(|(j, ch)| (j, ahead(from, ch.v)))
+                .min_by(|x, y| x.1.total_cmp(&y.1))?;
+            if chains
+                .iter()
+                .enumerate()
+                .any(|(j, ch)| j != cur && ahead(from, ch.u) > 0.0 && ahead(from, ch.u) < dist)
+            {
+                return None;
+            }
+            ring.push(chains[cur].path[0]);
+            // The vertices of `c` strictly after `from` and up to `from + dist`.
+            let first_vertex = from.floor() + 1.0;
+            let mut k = first_vertex;
+            while k <= from + dist {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let idx = (k as usize) % n;
+                ring.push(c[idx]);
+                k += 1.0;
+            }
+            // The chain's end, then the chain backwards to its start (excluded: it starts the next
+            // stretch of `∂c`).
+            let path = &chains[b].path;
+            ring.extend(path[1..].iter().rev());
+            if b == first {
+                break;
+            }
+            if visited[b]
+                || ring.len()
+                    > 4 * (n + lenses
+                        .iter()
+                        .map(|l| l.0.polygon.points.len())
+                        .sum::<usize>())
+            {
+                return None;
+            }
+            cur = b;
+        }
+        ring.dedup();
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() < 3 {
+            continue;
+        }
+        let area = signed_area(&ring);
+        if !(area >= 0.0) {
+            return None;
+        }
+        if area > tol.sliver_m2 {
+            parts.push((area, ring));
+        }
+    }
+    let got: f64 = parts.iter().map(|(a, _)| a).sum();
+    if !((got - expected).abs() <= 1e-9 * c_area + tol.sliver_m2 * (parts.len() + 1) as f64) {
+        return None;
+    }
+    Some(MultiPolygon::new(
+        parts
+            .into_iter()
+            .map(|(_, r)| Polygon::new(LineString::new(closed(r)), vec![]))
+            .collect(),
+    ))
+}
+
+/// A chain of a piece's boundary on a blocker's boundary, from `u` to `v` on `∂c`, with `u` and
+/// `v` as positions along `∂c` (edge index plus the fraction along the edge), and the index of
+/// the piece it bounds. A *closed* chain is the whole boundary of a piece inside `c` (touching
+/// `∂c` nowhere; `u` and `v` are NaN), its last vertex joined to its first.
+struct Chain {
+    u: f64,
+    v: f64,
+    path: Vec<Coord<f64>>,
+    piece: usize,
+    closed: bool,
+}
+
+impl Chain {
+    /// The number of segments.
+    fn segments(&self) -> usize {
+        if self.closed {
+            self.path.len()
+        } else {
+            self.path.len().saturating_sub(1)
+        }
+    }
+
+    /// Segment `k`.
+    fn segment(&self, k: usize) -> (Coord<f64>, Coord<f64>) {
+        let next = if k + 1 == self.path.len() { 0 } else { k + 1 };
+        (self.path[k], self.path[next])
+    }
+}
+
+/// Most inclusion–exclusion terms for the area that [`assemble_overlapping`] checks its result
+/// against; beyond it (very many mutually overlapping pieces) the difference is not assembled.
+const MAX_CHECK_TERMS: usize = 4096;
+
+/// Where chain `a` crosses chain `b` of another piece: at position `pos` along `a` (segment index
+/// plus the fraction along it), at position `other_pos` along `b`, at `point` (solved once, so
+/// both chains share it).
+#[derive(Debug, Clone, Copy)]
+struct Crossing {
+    pos: f64,
+    other: usize,
+    other_pos: f64,
+    point: Coord<f64>,
+}
+
+/// The axis-aligned box of a segment.
+fn segment_box(p: Coord<f64>, q: Coord<f64>) -> (Coord<f64>, Coord<f64>) {
+    (
+        Coord {
+            x: p.x.min(q.x),
+            y: p.y.min(q.y),
+        },
+        Coord {
+            x: p.x.max(q.x),
+            y: p.y.max(q.y),
+        },
+    )
+}
+
+/// Whether two closed boxes meet.
+fn boxes_meet(a: (Coord<f64>, Coord<f64>), b: (Coord<f64>, Coord<f64>)) -> bool {
+    a.0.x <= b.1.x && b.0.x <= a.1.x && a.0.y <= b.1.y && b.0.y <= a.1.y
+}
+
+/// The crossings of every chain with the chains of the other pieces, each chain's sorted by
+/// position. A crossing at a shared vertex of two consecutive segments is counted on the first
+/// segment only (fractions in `[0, 1)` on both), so no crossing is seen twice.
+fn chain_crossings(chains: &[Chain]) -> Vec<Vec<Crossing>> {
+    let boxes: Vec<Option<(Coord<f64>, Coord<f64>)>> =
+        chains.iter().map(|ch| ring_bounds(&ch.path)).collect();
+    let mut out: Vec<Vec<Crossing>> = vec![Vec::new(); chains.len()];
+    for a in 0..chains.len() {
+        for b in a + 1..chains.len() {
+            if chains[a].piece == chains[b].piece {
+                continue;
+            }
+            let (Some(ba), Some(bb)) = (boxes[a], boxes[b]) else {
+                continue;
+            };
+            if !boxes_meet(ba, bb) {
+                continue;
+            }
+            // Only the segments of each chain that meet the other chain's box can cross it.
+            let near = |ch: &Chain, other: (Coord<f64>, Coord<f64>)| -> Vec<usize> {
+                (0..ch.segments())
+                    .filter(|&k| {
+                        let (p, q) = ch.segment(k);
+                        boxes_meet(segment_box(p, q), other)
+                    })
+                    .collect()
+            };
+            let (sa, sb) = (near(&chains[a], bb), near(&chains[b], ba));
+            // `b`'s segments by the left edge of their boxes: those whose boxes can meet a
+            // segment's box start at most the widest box's width left of it, so each segment of
+            // `a` is tested against a few, taken in increasing index as a scan of all would.
+            let mut by_left: Vec<(f64, usize)> = sb
+                .iter()
+                .map(|&k| {
+                    let (q0, q1) = chains[b].segment(k);
+                    (q0.x.min(q1.x), k)
+                })
+                .collect();
+            by_left.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            let widest = sb
+                .iter()
+                .map(|&k| {
+                    let (q0, q1) = chains[b].segment(k);
+                    (q0.x - q1.x).abs()
+                })
+                .fold(0.0, f64::max);
+            let mut candidates: Vec<usize> = Vec::new();
+            for &i in &sa {
+                let (p0, p1) = chains[a].segment(i);
+                let pbox = segment_box(p0, p1);
+                let d = p1 - p0;
+                // A margin of `1e-9` relative over the rounding of the widths and the difference.
+                let reach = pbox.0.x - widest - 1e-9 * (pbox.0.x.abs() + widest);
+                let from = by_left.partition_point(|&(x, _)| x < reach);
+                candidates.clear();
+                candidates.extend(
+                    by_left[from..]
+                        .iter()
+                        .take_while(|&&(x, _)| x <= pbox.1.x)
+                        .map(|&(_, k)| k)
+                        .filter(|&k| {
+                            let (q0, q1) = chains[b].segment(k);
+                            boxes_meet(pbox, segment_box(q0, q1))
+                        }),
+                );
+                candidates.sort_unstable();
+                for &k in &candidates {
+                    let (q0, q1) = chains[b].segment(k);
+                    let e = q1 - q0;
+                    let denom = d.x * e.y - d.y * e.x;
+                    if denom == 0.0 || !denom.is_finite() {
+                        continue;
+                    }
+                    let w = q0 - p0;
+                    let s = (w.x * e.y - w.y * e.x) / denom;
+                    let r = (w.x * d.y - w.y * d.x) / denom;
+                    if !((0.0..1.0).contains(&s) && (0.0..1.0).contains(&r)) {
+                        continue;
+                    }
+                    let point = Coord {
+                        x: p0.x + s * d.x,
+                        y: p0.y + s * d.y,
+                    };
+                    #[allow(clippy::cast_precision_loss)]
+                    let (ia, kb) = (i as f64, k as f64);
+                    out[a].push(Crossing {
+                        pos: ia + s,
+                        other: b,
+                        other_pos: kb + r,
+                        point,
+                    });
+                    out[b].push(Crossing {
+                        pos: kb + r,
+                        other: a,
+                        other_pos: ia + s,
+                        point,
+                    });
+                }
+            }
+        }
+    }
+    for list in &mut out {
+        list.sort_by(|x, y| x.pos.total_cmp(&y.pos));
+    }
+    out
+}
+
+/// [`chain_crossings`] testing every pair of segments of every two chains of different pieces,
+/// as it did before its segments were sorted by their boxes: the reference it is tested against.
+#[cfg(test)]
+fn chain_crossings_every_pair(chains: &[Chain]) -> Vec<Vec<Crossing>> {
+    let mut out: Vec<Vec<Crossing>> = vec![Vec::new(); chains.len()];
+    for a in 0..chains.len() {
+        for b in a + 1..chains.len() {
+            if chains[a].piece == chains[b].piece {
+                continue;
+            }
+            for i in 0..chains[a].segments() {
+                let (p0, p1) = chains[a].segment(i);
+                let d = p1 - p0;
+                for k in 0..chains[b].segments() {
+                    let (q0, q1) = chains[b].segment(k);
+                    if !boxes_meet(segment_box(p0, p1), segment_box(q0, q1)) {
+                        continue;
+                    }
+                    let e = q1 - q0;
+                    let denom = d.x * e.y - d.y * e.x;
+                    if denom == 0.0 || !denom.is_finite() {
+                        continue;
+                    }
+                    let w = q0 - p0;
+                    let s = (w.x * e.y - w.y * e.x) / denom;
+                    let r = (w.x * d.y - w.y * d.x) / denom;
+                    if !((0.0..1.0).contains(&s) && (0.0..1.0).contains(&r)) {
+                        continue;
+                    }
+                    let point = Coord {
+                        x: p0.x + s * d.x,
+                        y: p0.y + s * d.y,
+                    };
+                    let (ia, kb) = (i as f64, k as f64);
+                    out[a].push(Crossing {
+                        pos: ia + s,
+                        other: b,
+                        other_pos: kb + r,
+                        point,
+                    });
+                    out[b].push(Crossing {
+                        pos: kb + r,
+                        other: a,
+                        other_pos: ia + s,
+                        point,
+                    });
+                }
+            }
+        }
+    }
+    for list in &mut out {
+        list.sort_by(|x, y| x.pos.total_cmp(&y.pos));
+    }
+    out
+}
+
+/// Calls `f` with the vertex indices of a chain of `m` vertices strictly between the positions
+/// `to` and `from`, walking backwards from `from`; with `wrap` (a closed chain, `to ≥ from`) the
+/// walk passes vertex `0` and goes on from `m − 1`.
+fn vertices_back(from: f64, to: f64, m: usize, wrap: bool, mut f: impl FnMut(usize)) {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let top = (from.ceil() as usize).min(m);
+    for v in (0..top).rev() {
+        #[allow(clippy::cast_precision_loss)]
+        let vf = v as f64;
+        if vf >= from {
+            continue;
+        }
+        if !wrap && vf <= to {
+            return;
+        }
+        f(v);
+    }
+    if wrap {
+        for v in (0..m).rev() {
+            #[allow(clippy::cast_precision_loss)]
+            let vf = v as f64;
+            if vf <= to {
+                return;
+            }
+            f(v);
+        }
+    }
+}
+
+/// Whether `p` lies inside the ring (non-zero winding number; the ring need not be convex).
+fn in_ring(ring: &[Coord<f64>], p: Coord<f64>) -> bool {
+    let n = ring.len();
+    let mut winding = 0_i32;
+    for k in 0..n {
+        let (a, b) = (ring[k], ring[(k + 1) % n]);
+        if a.y <= p.y {
+            if b.y > p.y && crate::orient2d(a, b, p) > 0.0 {
+                winding += 1;
+            }
+        } else if b.y <= p.y && crate::orient2d(a, b, p) < 0.0 {
+            winding -= 1;
+        }
+    }
+    winding != 0
+}
+
+/// `c \ ∪ L` for pieces `L` that overlap one another or lie inside `c`, from their chains: the
+/// boundary of the difference is walked with the difference on the left, along `∂c`
+/// counter-clockwise up to the next chain end `v` (where a piece begins), then backwards along
+/// that chain (the piece on the right) up to its first crossing with another piece's chain, where
+/// the walk turns onto that chain, backwards again (around a closed chain, cyclically), and so on
+/// until a chain's start `u` returns it to `∂c`. Every crossing is solved once on the two segments
+/// and shared by both chains, so the rings close exactly. A walk starts at each chain start that
+/// no other piece covers. A piece inside `c` that crosses no other is a hole of the part holding
+/// it, unless another piece holds it. `None` when a walk does not close, or when the area of what
+/// the rings bound is not `expected` (the area of `c` minus that of the pieces' union, by
+/// inclusion–exclusion), as where crossings are degenerate or a part of the difference touches no
+/// `∂c` (both rare): the caller then takes the boolean difference.
+fn assemble_overlapping(
+    c: &[Coord<f64>],
+    expected: f64,
+    c_area: f64,
+    chains: &[Chain],
+    lenses: &[(&ConvexPiece, PieceOwner)],
+    tol: &Tolerance,
+) -> Option<MultiPolygon<f64>> {
+    let n = c.len();
+    #[allow(clippy::cast_precision_loss)]
+    let nf = n as f64;
+    let ahead = |from: f64, to: f64| (to - from).rem_euclid(nf);
+    let crossings = chain_crossings(chains);
+    // A point at position `x` of `∂c` is left uncovered by a piece that reaches `∂c` when it lies
+    // strictly inside the stretch `(u, v)` of one of the piece's chains (elsewhere the piece runs
+    // along `∂c`); a piece inside `c` covers no point of `∂c`.
+    let covered_by_other = |x: f64, own: usize| {
+        (0..lenses.len()).filter(|&m| m != own).any(|m| {
+            let mut open = chains.iter().filter(|ch| ch.piece == m && !ch.closed);
+            let mut any = false;
+            let uncovered = open.any(|ch| {
+                any = true;
+                ahead(ch.u, x) > 0.0 && ahead(ch.u, x) < ahead(ch.u, ch.v)
+            });
+            any && !uncovered
+        })
+    };
+    let limit = 4 * (n + chains.iter().map(|ch| ch.path.len()).sum::<usize>());
+    let mut started = vec![false; chains.len()];
+    let mut parts: Vec<(f64, Vec<Coord<f64>>)> = Vec::new();
+    for first in 0..chains.len() {
+        if chains[first].closed
+            || started[first]
+            || covered_by_other(chains[first].u, chains[first].piece)
+        {
+            continue;
+        }
+        let mut ring: Vec<Coord<f64>> = Vec::new();
+        let mut cur = first;
+        'ring: loop {
+            started[cur] = true;
+            let from = chains[cur].u;
+            // Along `∂c` to the nearest chain end ahead.
+            let (mut b, dist) = chains
+                .iter()
+                .enumerate()
+                .filter(|(_, ch)| !ch.closed)
+                .map(|(j, ch)| (j, ahead(from, ch.v)))
+                .min_by(|x, y| x.1.total_cmp(&y.1))?;
+            ring.push(chains[cur].path[0]);
+            let mut k = from.floor() + 1.0;
+            while k <= from + dist {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let idx = (k as usize) % n;
+                ring.push(c[idx]);
+                k += 1.0;
+            }
+            // Backwards along chain `b` from its end, turning at crossings.
+            let end = chains[b].path.len() - 1;
+            #[allow(clippy::cast_precision_loss)]
+            let mut pos = end as f64;
+            ring.push(chains[b].path[end]);
+            loop {
+                if ring.len() > limit {
+                    return None;
+                }
+                let ch = &chains[b];
+                let mut next = crossings[b].iter().rev().find(|x| x.pos < pos);
+                let mut wrap = false;
+                if next.is_none() && ch.closed {
+                    // Around the closed chain, past its first vertex.
+                    next = crossings[b].last();
+                    wrap = true;
+                }
+                let stop = next.map_or(0.0, |x| x.pos);
+                vertices_back(pos, stop, ch.path.len(), wrap, |v| ring.push(ch.path[v]));
+                match next {
+                    Some(x) => {
+                        ring.push(x.point);
+                        b = x.other;
+                        pos = x.other_pos;
+                    }
+                    None => {
+                        // Back on `∂c` at the chain's start (pushed by the next stretch).
+                        if b == first {
+                            break 'ring;
+                        }
+                        if started[b] {
+                            return None;
+                        }
+                        cur = b;
+                        continue 'ring;
+                    }
+                }
+            }
+        }
+        ring.dedup();
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() < 3 {
+            continue;
+        }
+        let area = signed_area(&ring);
+        if !(area >= 0.0) {
+            return None;
+        }
+        if area > tol.sliver_m2 {
+            parts.push((area, ring));
+        }
+    }
+    // Pieces inside `c` that cross no other: holes, unless another piece holds them.
+    let mut holes: Vec<Vec<Vec<Coord<f64>>>> = vec![Vec::new(); parts.len()];
+    let mut hole_area = 0.0;
+    for (j, ch) in chains.iter().enumerate() {
+        if !ch.closed || !crossings[j].is_empty() {
+            continue;
+        }
+        let p = ch.path[0];
+        let held = lenses
+            .iter()
+            .enumerate()
+            .any(|(m, l)| m != ch.piece && point_in_convex(&l.0.polygon.points, p));
+        if held {
+            continue;
+        }
+        let part = parts.iter().position(|(_, r)| in_ring(r, p))?;
+        let mut hole = ch.path.clone();
+        hole_area += signed_area(&hole);
+        hole.reverse();
+        holes[part].push(hole);
+    }
+    let got: f64 = parts.iter().map(|(a, _)| a).sum::<f64>() - hole_area;
+    if !((got - expected).abs() <= 1e-9 * c_area + tol.sliver_m2 * (parts.len() + 1) as f64) {
+        return None;
+    }
+    Some(MultiPolygon::new(
+        parts
+            .into_iter()
+            .zip(holes)
+            .map(|((_, r), hs)| {
+                Polygon::new(
+                    LineString::new(closed(r)),
+                    hs.into_iter().map(|h| LineString::new(closed(h))).collect(),
+                )
+            })
+            .collect(),
+    ))
+}
+
+/// The position along the ring `c` of a point on its edge `edge`: `edge + t`, `t ∈ [0, 1]`.
+fn position(c: &[Coord<f64>], edge: usize, p: Coord<f64>) -> f64 {
+    let n = c.len();
+    let (a, b) = (c[edge % n], c[(edge + 1) % n]);
+    let d = b - a;
+    let len2 = d.x * d.x + d.y * d.y;
+    let t = if len2 > 0.0 {
+        (((p - a).x * d.x + (p - a).y * d.y) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    #[allow(clippy::cast_precision_loss)]
+    let e = edge as f64;
+    e + t
+}
+
+/// The ring with its first point repeated at the end.
+fn closed(mut ring: Vec<Coord<f64>>) -> Vec<Coord<f64>> {
+    if let Some(&first) = ring.first() {
+        ring.push(first);
+    }
+    ring
+}
+
+/// `∫ φ` over the union of convex polygons, by inclusion–exclusion: `Σ μ(P_a) − Σ μ(P_a ∩ P_b) +
+/// …`, every intersection computed exactly with [`convex_intersection`] and measured by `measure`.
+/// A branch stops at the first empty intersection (its supersets are empty too), so sparse
+/// overlaps cost few terms. `None` when more than `max_terms` non-empty terms would be needed (the
+/// caller then takes another method).
+pub fn union_measure_convex(
+    pieces: &[&CurvedPolygon],
+    measure: &impl Fn(&CurvedPolygon) -> f64,
+    max_terms: usize,
+    tol: &Tolerance,
+) -> Option<f64> {
+    struct Search<'a, F> {
+        pieces: &'a [&'a CurvedPolygon],
+        measure: &'a F,
+        tol: &'a Tolerance,
+        terms: usize,
+        max_terms: usize,
+    }
+    impl<F: Fn(&CurvedPolygon) -> f64> Search<'_, F> {
+        /// `Σ` over the non-empty intersections of `current` with subsets of `pieces[start..]`
+        /// (at least one), each with the sign `sign` times `(−1)^(size − 1)`.
+        fn below(&mut self, current: &CurvedPolygon, start: usize, sign: f64) -> Option<f64> {
+            let mut total = 0.0;
+            for k in start..self.pieces.len() {
+                let next = convex_intersection(&current.points, &self.pieces[k].points, self.tol);
+                if next.is_empty() {
+                    continue;
+                }
+                self.terms += 1;
+                if self.terms > self.max_terms {
+                    return None;
+                }
+                total += sign * (self.measure)(&next);
+                total += self.below(&next, k + 1, -sign)?;
+            }
+            Some(total)
+        }
+    }
+    let mut search = Search {
+        pieces,
+        measure,
+        tol,
+        terms: 0,
+        max_terms,
+    };
+    let mut total = 0.0;
+    for (k, p) in pieces.iter().enumerate() {
+        if p.is_empty() {
+            continue;
+        }
+        search.terms += 1;
+        if search.terms > max_terms {
+            return None;
+        }
+        total += measure(p);
+        total += search.below(p, k + 1, -1.0)?;
+    }
+    Some(total)
+}
+
+fn ring_bounds(ring: &[Coord<f64>]) -> Option<(Coord<f64>, Coord<f64>)> {
+    let first = *ring.first()?;
+    let (mut lo, mut hi) = (first, first);
+    for p in ring {
+        lo.x = lo.x.min(p.x);
+        lo.y = lo.y.min(p.y);
+        hi.x = hi.x.max(p.x);
+        hi.y = hi.y.max(p.y);
+    }
+    Some((lo, hi))
+}
+
+/// The implementation with a `VecDeque` that [`intersect_labelled`] replaced, kept to test that
+/// the two agree bit for bit.
+#[cfg(test)]
+fn intersect_labelled_deque(
     p: &[Coord<f64>],
     q: &[Coord<f64>],
     labels: bool,
@@ -276,322 +1331,6 @@ fn intersect_labelled(
     Some((ring, side))
 }
 
-/// `c \ ∪_j b_j` for a convex counter-clockwise ring `c` and convex counter-clockwise rings `b_j`,
-/// exactly, when the pieces `c ∩ b_j` are pairwise disjoint. Otherwise (and in the few
-/// configurations the construction does not handle, such as a blocker inside `c` together with
-/// others, or a result whose area disagrees with `|c| − Σ |c ∩ b_j|`) the error holds the
-/// non-empty pieces `c ∩ b_j`, so that the caller can take the boolean difference of `c` and
-/// their union, which equals `c \ ∪_j b_j` and costs less than one with the whole blockers.
-///
-/// Each piece `L = c ∩ b` is [`convex_intersection`], with every edge labelled by the boundary it
-/// lies on. A maximal chain of `L`'s edges on `∂b` runs inside `c` from a point `u` to a point `v`
-/// of `∂c`; walking `∂c` counter-clockwise from `u` one meets next the end `v'` of some chain (the
-/// pieces being disjoint), follows that chain backwards to its start, and walks on, until the
-/// walk is back at `u`: that loop bounds one component of the difference. The crossings are the
-/// ones [`convex_intersection`] solved, so no new rounding enters and nothing is snapped.
-///
-/// ```
-/// use gvcover_geometry::{CurvedPolygon, Tolerance, convex_difference};
-/// use geo::Coord;
-/// let c = CurvedPolygon::rectangle(Coord { x: 0.0, y: 0.0 }, Coord { x: 3.0, y: 1.0 });
-/// let b = CurvedPolygon::rectangle(Coord { x: 1.0, y: -1.0 }, Coord { x: 2.0, y: 2.0 });
-/// let rest = convex_difference(&c.points, &[&b.points], &Tolerance::for_extent(3.0));
-/// let rest = rest.unwrap_or_else(|_| unreachable!("one blocker"));
-/// assert_eq!(rest.0.len(), 2);
-/// assert!((gvcover_geometry::boolean::multi_area(&rest) - 2.0).abs() < 1e-15);
-/// ```
-pub fn convex_difference(
-    c: &[Coord<f64>],
-    blockers: &[&[Coord<f64>]],
-    tol: &Tolerance,
-) -> Result<MultiPolygon<f64>, Vec<Polygon<f64>>> {
-    let c_area = signed_area(c);
-    if c.len() < 3 || !(c_area > tol.sliver_m2) {
-        return Ok(MultiPolygon::new(vec![]));
-    }
-    let pieces: Vec<ConvexPiece> = blockers
-        .iter()
-        .filter_map(|b| convex_piece(c, b, tol))
-        .collect();
-    let refs: Vec<(&ConvexPiece, PieceOwner)> =
-        pieces.iter().map(|p| (p, PieceOwner::First)).collect();
-    difference_by_pieces(c, &refs, tol)
-}
-
-/// [`convex_difference`] from pieces already computed: `c \ ∪ L` for the non-empty pieces
-/// `L = c ∩ b` given as [`convex_piece`]s of `c` (with `owner` saying whether `c` was their first
-/// or their second operand; `c` must be that operand's ring, exactly). Answers, and errs with the
-/// pieces' polygons, as [`convex_difference`] does.
-pub fn difference_by_pieces(
-    c: &[Coord<f64>],
-    pieces: &[(&ConvexPiece, PieceOwner)],
-    tol: &Tolerance,
-) -> Result<MultiPolygon<f64>, Vec<Polygon<f64>>> {
-    let c_area = signed_area(c);
-    if c.len() < 3 || !(c_area > tol.sliver_m2) {
-        return Ok(MultiPolygon::new(vec![]));
-    }
-    assemble_difference(c, c_area, pieces, tol)
-        .ok_or_else(|| pieces.iter().map(|(p, _)| p.polygon.to_polygon()).collect())
-}
-
-/// [`difference_by_pieces`]; `None` where it does not answer.
-fn assemble_difference(
-    c: &[Coord<f64>],
-    c_area: f64,
-    lenses: &[(&ConvexPiece, PieceOwner)],
-    tol: &Tolerance,
-) -> Option<MultiPolygon<f64>> {
-    let n = c.len();
-    let whole = || Polygon::new(LineString::new(closed(c.to_vec())), vec![]);
-    if lenses.is_empty() {
-        return Some(MultiPolygon::new(vec![whole()]));
-    }
-    for (a, la) in lenses.iter().enumerate() {
-        for lb in &lenses[a + 1..] {
-            if intersect_labelled(&la.0.polygon.points, &lb.0.polygon.points, false, tol).is_some()
-            {
-                return None;
-            }
-        }
-    }
-    let lens_area: f64 = lenses.iter().map(|l| l.0.polygon.area()).sum();
-    let expected = c_area - lens_area;
-    if expected <= 1e-12 * c_area {
-        // The pieces fill `c` to rounding (a blocker that equals `c`, whose crossings are
-        // rounding noise): what is left is below any accuracy the result is used at.
-        return Some(MultiPolygon::new(vec![]));
-    }
-    let mut chains: Vec<Chain> = Vec::new();
-    for &(piece, owner) in lenses {
-        let (points, side) = (&piece.polygon.points, &piece.sides);
-        let on_c = side.iter().filter(|s| s.on(owner).is_some()).count();
-        if on_c == side.len() {
-            // `c ⊂ b`: nothing is left.
-            return Some(MultiPolygon::new(vec![]));
-        }
-        if on_c == 0 {
-            // `b` inside `c`: a hole, handled only when it is the only piece.
-            if lenses.len() > 1 {
-                return None;
-            }
-            let mut hole = points.clone();
-            hole.reverse();
-            return Some(MultiPolygon::new(vec![Polygon::new(
-                LineString::new(closed(c.to_vec())),
-                vec![LineString::new(closed(hole))],
-            )]));
-        }
-        let m = points.len();
-        for s in 0..m {
-            let prev = side[(s + m - 1) % m];
-            let Some(edge_u) = prev.on(owner) else {
-                continue;
-            };
-            if side[s].on(owner).is_some() {
-                continue;
-            }
-            // The chain starts at `s` and runs while the edges are on `b`.
-            let mut path = vec![points[s]];
-            let mut k = s;
-            while side[k].on(owner).is_none() {
-                k = (k + 1) % m;
-                path.push(points[k]);
-                if path.len() > m + 1 {
-                    return None;
-                }
-            }
-            let edge_v = side[k].on(owner)?;
-            let u = position(c, edge_u, points[s]);
-            let v = position(c, edge_v, points[k]);
-            chains.push(Chain { u, v, path });
-        }
-    }
-    let nf = n as f64;
-    let ahead = |from: f64, to: f64| (to - from).rem_euclid(nf);
-    let mut visited = vec![false; chains.len()];
-    let mut parts = Vec::new();
-    for first in 0..chains.len() {
-        if visited[first] {
-            continue;
-        }
-        let mut ring: Vec<Coord<f64>> = Vec::new();
-        let mut cur = first;
-        loop {
-            visited[cur] = true;
-            let from = chains[cur].u;
-            // The next chain end along `∂c`; no chain may start before it.
-            let (b, dist) = chains
-                .iter()
-                .enumerate()
-                .map(|(j, ch)| (j, ahead(from, ch.v)))
-                .min_by(|x, y| x.1.total_cmp(&y.1))?;
-            if chains
-                .iter()
-                .enumerate()
-                .any(|(j, ch)| j != cur && ahead(from, ch.u) > 0.0 && ahead(from, ch.u) < dist)
-            {
-                return None;
-            }
-            ring.push(chains[cur].path[0]);
-            // The vertices of `c` strictly after `from` and up to `from + dist`.
-            let first_vertex = from.floor() + 1.0;
-            let mut k = first_vertex;
-            while k <= from + dist {
-                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-                let idx = (k as usize) % n;
-                ring.push(c[idx]);
-                k += 1.0;
-            }
-            // The chain's end, then the chain backwards to its start (excluded: it starts the next
-            // stretch of `∂c`).
-            let path = &chains[b].path;
-            ring.extend(path[1..].iter().rev());
-            if b == first {
-                break;
-            }
-            if visited[b]
-                || ring.len()
-                    > 4 * (n + lenses
-                        .iter()
-                        .map(|l| l.0.polygon.points.len())
-                        .sum::<usize>())
-            {
-                return None;
-            }
-            cur = b;
-        }
-        ring.dedup();
-        while ring.len() > 1 && ring.first() == ring.last() {
-            ring.pop();
-        }
-        if ring.len() < 3 {
-            continue;
-        }
-        let area = signed_area(&ring);
-        if !(area >= 0.0) {
-            return None;
-        }
-        if area > tol.sliver_m2 {
-            parts.push((area, ring));
-        }
-    }
-    let got: f64 = parts.iter().map(|(a, _)| a).sum();
-    if !((got - expected).abs() <= 1e-9 * c_area + tol.sliver_m2 * (parts.len() + 1) as f64) {
-        return None;
-    }
-    Some(MultiPolygon::new(
-        parts
-            .into_iter()
-            .map(|(_, r)| Polygon::new(LineString::new(closed(r)), vec![]))
-            .collect(),
-    ))
-}
-
-/// A chain of a piece's boundary on a blocker's boundary, from `u` to `v` on `∂c`, with `u` and
-/// `v` as positions along `∂c` (edge index plus the fraction along the edge).
-struct Chain {
-    u: f64,
-    v: f64,
-    path: Vec<Coord<f64>>,
-}
-
-/// The position along the ring `c` of a point on its edge `edge`: `edge + t`, `t ∈ [0, 1]`.
-fn position(c: &[Coord<f64>], edge: usize, p: Coord<f64>) -> f64 {
-    let n = c.len();
-    let (a, b) = (c[edge % n], c[(edge + 1) % n]);
-    let d = b - a;
-    let len2 = d.x * d.x + d.y * d.y;
-    let t = if len2 > 0.0 {
-        (((p - a).x * d.x + (p - a).y * d.y) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    #[allow(clippy::cast_precision_loss)]
-    let e = edge as f64;
-    e + t
-}
-
-/// The ring with its first point repeated at the end.
-fn closed(mut ring: Vec<Coord<f64>>) -> Vec<Coord<f64>> {
-    if let Some(&first) = ring.first() {
-        ring.push(first);
-    }
-    ring
-}
-
-/// `∫ φ` over the union of convex polygons, by inclusion–exclusion: `Σ μ(P_a) − Σ μ(P_a ∩ P_b) +
-/// …`, every intersection computed exactly with [`convex_intersection`] and measured by `measure`.
-/// A branch stops at the first empty intersection (its supersets are empty too), so sparse
-/// overlaps cost few terms. `None` when more than `max_terms` non-empty terms would be needed (the
-/// caller then takes another method).
-pub fn union_measure_convex(
-    pieces: &[&CurvedPolygon],
-    measure: &impl Fn(&CurvedPolygon) -> f64,
-    max_terms: usize,
-    tol: &Tolerance,
-) -> Option<f64> {
-    struct Search<'a, F> {
-        pieces: &'a [&'a CurvedPolygon],
-        measure: &'a F,
-        tol: &'a Tolerance,
-        terms: usize,
-        max_terms: usize,
-    }
-    impl<F: Fn(&CurvedPolygon) -> f64> Search<'_, F> {
-        /// `Σ` over the non-empty intersections of `current` with subsets of `pieces[start..]`
-        /// (at least one), each with the sign `sign` times `(−1)^(size − 1)`.
-        fn below(&mut self, current: &CurvedPolygon, start: usize, sign: f64) -> Option<f64> {
-            let mut total = 0.0;
-            for k in start..self.pieces.len() {
-                let next = convex_intersection(&current.points, &self.pieces[k].points, self.tol);
-                if next.is_empty() {
-                    continue;
-                }
-                self.terms += 1;
-                if self.terms > self.max_terms {
-                    return None;
-                }
-                total += sign * (self.measure)(&next);
-                total += self.below(&next, k + 1, -sign)?;
-            }
-            Some(total)
-        }
-    }
-    let mut search = Search {
-        pieces,
-        measure,
-        tol,
-        terms: 0,
-        max_terms,
-    };
-    let mut total = 0.0;
-    for (k, p) in pieces.iter().enumerate() {
-        if p.is_empty() {
-            continue;
-        }
-        search.terms += 1;
-        if search.terms > max_terms {
-            return None;
-        }
-        total += measure(p);
-        total += search.below(p, k + 1, -1.0)?;
-    }
-    Some(total)
-}
-
-fn ring_bounds(ring: &[Coord<f64>]) -> Option<(Coord<f64>, Coord<f64>)> {
-    let first = *ring.first()?;
-    let (mut lo, mut hi) = (first, first);
-    for p in ring {
-        lo.x = lo.x.min(p.x);
-        lo.y = lo.y.min(p.y);
-        hi.x = hi.x.max(p.x);
-        hi.y = hi.y.max(p.y);
-    }
-    Some((lo, hi))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -641,6 +1380,179 @@ mod tests {
                 got.area()
             );
         }
+    }
+
+    /// The crossings found through segments sorted by their boxes are the ones every pair of
+    /// segments gives, in the same order, on random open and closed polylines (zigzags that cross
+    /// one another many times, with segments of very different lengths).
+    #[test]
+    fn chain_crossings_match_every_pair() {
+        let mut state = 0x0bad_5eed_1234_5678_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut total = 0;
+        for case in 0..200 {
+            let chains: Vec<Chain> = (0..2 + case % 4)
+                .map(|c| {
+                    let len = 2 + (case * 7 + c * 3) % 40;
+                    let step = if c % 2 == 0 { 0.05 } else { 0.6 };
+                    let mut p = Coord {
+                        x: u(-1.0, 1.0),
+                        y: u(-1.0, 1.0),
+                    };
+                    let path = (0..len)
+                        .map(|_| {
+                            p = Coord {
+                                x: p.x + u(-step, step),
+                                y: p.y + u(-step, step),
+                            };
+                            p
+                        })
+                        .collect();
+                    Chain {
+                        u: 0.0,
+                        v: 0.0,
+                        path,
+                        piece: c / 2 + c % 2,
+                        closed: c % 3 == 0,
+                    }
+                })
+                .collect();
+            let (got, want) = (
+                chain_crossings(&chains),
+                chain_crossings_every_pair(&chains),
+            );
+            for (g, w) in got.iter().zip(&want) {
+                total += w.len();
+                assert_eq!(g.len(), w.len(), "case {case}");
+                for (x, y) in g.iter().zip(w) {
+                    assert!(
+                        x.pos.to_bits() == y.pos.to_bits()
+                            && x.other == y.other
+                            && x.other_pos.to_bits() == y.other_pos.to_bits()
+                            && x.point == y.point,
+                        "case {case}: {x:?} vs {y:?}"
+                    );
+                }
+            }
+        }
+        assert!(total > 1000, "only {total} crossings");
+    }
+
+    /// Every run of every short ring, from rings with and without an offset: `remove_run` leaves
+    /// what a `VecDeque` rotated to the run and popped leaves, in the same order.
+    #[test]
+    fn ring_run_removal_matches_the_deque() {
+        for n in 2..9 {
+            for offset in 0..4 {
+                for s in 0..n {
+                    for run in 1..n {
+                        let e = (s + run - 1) % n;
+                        // A ring whose stored prefix is `offset` elements removed before.
+                        let mut ring =
+                            Ring::from_slice(&(0..n + offset).collect::<Vec<usize>>(), 4);
+                        if offset > 0 {
+                            ring.remove_run(0, offset - 1);
+                        }
+                        let start: Vec<usize> = (0..ring.len()).map(|i| ring.get(i)).collect();
+                        let mut deque: VecDeque<usize> = start.iter().copied().collect();
+                        if s <= n - s {
+                            deque.rotate_left(s);
+                        } else {
+                            deque.rotate_right(n - s);
+                        }
+                        for _ in 0..run {
+                            deque.pop_front();
+                        }
+                        ring.remove_run(s, e);
+                        let got: Vec<usize> = (0..ring.len()).map(|i| ring.get(i)).collect();
+                        let want: Vec<usize> = deque.into_iter().collect();
+                        assert_eq!(got, want, "n {n} offset {offset} s {s} run {run}");
+                        assert_eq!(ring.into_vec(), want);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The ring stored from an offset gives, bit for bit, what the `VecDeque` it replaced gave:
+    /// the same vertices in the same order from the same first one, and the same labels, on
+    /// random pairs of flattened ellipses (overlapping, nested, identical, disjoint) and
+    /// rectangles, and on footprint-sized pairs as the quality partition meets them.
+    #[test]
+    fn offset_ring_matches_the_deque_bit_for_bit() {
+        let tol = Tolerance::for_extent(4.0);
+        let mut state = 0x1234_5678_9abc_def1_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut cut = 0;
+        for case in 0..600 {
+            let a = ellipse(
+                u(-0.5, 0.5),
+                u(-0.5, 0.5),
+                u(0.1, 1.0),
+                u(0.05, 1.0),
+                u(0.0, 3.2),
+                &tol,
+            );
+            let b = match case % 5 {
+                0 => a.clone(),
+                1 => ellipse(
+                    u(-0.5, 0.5),
+                    u(-0.5, 0.5),
+                    u(0.01, 0.3),
+                    u(0.01, 0.3),
+                    u(0.0, 3.2),
+                    &tol,
+                ),
+                2 => CurvedPolygon::rectangle(
+                    Coord {
+                        x: u(-1.5, 0.0),
+                        y: u(-1.5, 0.0),
+                    },
+                    Coord {
+                        x: u(0.0, 1.5),
+                        y: u(0.0, 1.5),
+                    },
+                ),
+                3 => {
+                    // Nearly the same footprint: many short runs.
+                    ellipse(
+                        u(-0.5, 0.5),
+                        u(-0.5, 0.5),
+                        u(0.1, 1.0),
+                        u(0.05, 1.0),
+                        u(0.0, 3.2),
+                        &tol,
+                    )
+                }
+                _ => ellipse(
+                    u(-1.5, 1.5),
+                    u(-1.5, 1.5),
+                    u(0.1, 1.0),
+                    u(0.05, 1.0),
+                    u(0.0, 3.2),
+                    &tol,
+                ),
+            };
+            for (p, q) in [(&a, &b), (&b, &a)] {
+                for labels in [false, true] {
+                    let got = intersect_labelled(&p.points, &q.points, labels, &tol);
+                    let want = intersect_labelled_deque(&p.points, &q.points, labels, &tol);
+                    cut += usize::from(got.as_ref().is_some_and(|g| g.0 != p.points));
+                    assert_eq!(got, want, "case {case}, labels {labels}");
+                }
+            }
+        }
+        assert!(cut > 500, "only {cut} intersections cut anything");
     }
 
     /// Random pairs of flattened ellipses and polygons, including identical, nested, disjoint and
@@ -844,6 +1756,77 @@ mod tests {
         assert!(
             answered > 140 && multi > 70,
             "{answered} answered, {multi} with several blockers"
+        );
+    }
+
+    /// Blockers whose pieces overlap one another, or lie inside `c` (alone, overlapping others,
+    /// or inside another blocker): the walk over crossing chains answers almost all of them, and
+    /// every answer equals the boolean difference to below its snapping.
+    #[test]
+    fn overlapping_and_inner_blockers_match_the_boolean_difference() {
+        use crate::boolean::difference;
+        let tol = Tolerance::for_extent(4.0);
+        let mut state = 0x51_7cc1_b727_220a_u64;
+        let mut u = |lo: f64, hi: f64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut answered, mut with_holes, cases) = (0, 0, 300);
+        for case in 0..cases {
+            let (ca, cb) = (u(0.5, 1.0), u(0.4, 1.0));
+            let c = ellipse(0.0, 0.0, ca, cb, u(0.0, 3.2), &tol);
+            let count = 2 + case % 4;
+            let mut blockers: Vec<CurvedPolygon> = Vec::new();
+            // A cluster around a point near `∂c`, so that the pieces overlap one another.
+            let t = u(0.0, std::f64::consts::TAU);
+            let (x0, y0) = (0.9 * ca * t.cos(), 0.9 * cb * t.sin());
+            for k in 0..count {
+                let b = match (case + k) % 4 {
+                    // Small, and inside `c` for most draws.
+                    0 => ellipse(
+                        u(-0.3, 0.3),
+                        u(-0.3, 0.3),
+                        u(0.03, 0.15),
+                        u(0.03, 0.15),
+                        u(0.0, 3.2),
+                        &tol,
+                    ),
+                    _ => ellipse(
+                        x0 + u(-0.3, 0.3),
+                        y0 + u(-0.3, 0.3),
+                        u(0.2, 0.6),
+                        u(0.1, 0.5),
+                        u(0.0, 3.2),
+                        &tol,
+                    ),
+                };
+                blockers.push(b);
+            }
+            let rings: Vec<&[Coord<f64>]> = blockers.iter().map(|b| &b.points[..]).collect();
+            let polys: Vec<_> = blockers.iter().map(CurvedPolygon::to_polygon).collect();
+            let reference = difference(
+                &MultiPolygon::new(vec![c.to_polygon()]),
+                &union_all(polys.iter()),
+            );
+            let Ok(got) = convex_difference(&c.points, &rings, &tol) else {
+                continue;
+            };
+            answered += 1;
+            with_holes += usize::from(got.0.iter().any(|p| !p.interiors().is_empty()));
+            let apart = multi_area(&difference(&got, &reference))
+                + multi_area(&difference(&reference, &got));
+            assert!(
+                apart <= 1e-8 * c.area(),
+                "case {case}: {} vs {} (apart {apart})",
+                multi_area(&got),
+                multi_area(&reference)
+            );
+        }
+        assert!(
+            answered >= cases * 9 / 10 && with_holes > 10,
+            "{answered} of {cases} answered, {with_holes} with holes"
         );
     }
 

@@ -9,10 +9,11 @@
 //!
 //! **Cost.** All work is local: a footprint meets only the few footprints that overlap it, and
 //! those are found by exact convex intersection, not by bounding boxes alone. For a convex `Ω`,
-//! `W_i` of an agent whose better or tied neighbours overlap `C_i ∩ Ω` in disjoint pieces is
-//! built exactly from the pieces' boundaries ([`convex_difference`]). Boolean operations (geo's
-//! i_overlay) remain for the rest: `W_i` where those pieces overlap one another, the tie regions,
-//! and everything that meets a non-convex `Ω`. The
+//! `W_i` is built exactly from the boundaries of the pieces its better or tied neighbours take
+//! from `C_i ∩ Ω` ([`convex_difference`]), whether the pieces are disjoint, overlap one another or
+//! lie inside it. Boolean operations (geo's i_overlay) remain for the rest: the tie regions,
+//! everything that meets a non-convex `Ω`, and a cell whose exact assembly does not pass its area
+//! check (degenerate crossings). The
 //! neutral zone is never built: its measure is `∫_Ω φ` minus the covered measure, which is summed
 //! per agent over `(C_i ∩ Ω) \ ∪_{j < i} C_j` by inclusion–exclusion of exact convex
 //! intersections (no boolean union of all footprints, which grew faster than linearly with the
@@ -72,8 +73,8 @@ const MAX_UNION_TERMS: usize = 4096;
 /// - the overlapping pairs by exact convex intersection ([`convex_piece`]) of the
 ///   candidates whose bounding boxes meet; the lens `C_i ∩ C_j` is kept;
 /// - `W_i = (C_i ∩ Ω) \ ∪ C_j` over the overlapping `j` of a class at least as good: nothing to
-///   do when there is none, an exact difference when their pieces of `C_i ∩ Ω` are disjoint and
-///   `Ω` is convex, one boolean difference otherwise;
+///   do when there is none, an exact difference when `Ω` is convex ([`convex_difference`]), one
+///   boolean difference where that does not answer or `Ω` is not convex;
 /// - the neutral measure from the covered one, `Σ_i ∫ (C_i ∩ Ω) \ ∪_{j < i} C_j`, each term by
 ///   inclusion–exclusion of exact convex intersections of the lenses, measured within `Ω`.
 pub fn quality_partition(
@@ -85,17 +86,20 @@ pub fn quality_partition(
 ) -> QualityPartition {
     // Clipped to a frame around Ω first (exactly; every result lies in Ω): a footprint much larger
     // than Ω would otherwise coarsen the boolean operations' snapping grid.
-    let convex: Vec<CurvedPolygon> = footprints
+    // Each footprint's bounding box comes along, once for the frame, the pair search and the
+    // containment test.
+    let (convex, bounds): (Vec<CurvedPolygon>, Vec<Bounds>) = footprints
         .par_iter()
         .map(|p| {
-            let c = region.frame_clip(&CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
+            let (c, b) = region
+                .frame_clip_with_bounds(CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
             if c.is_empty() {
-                CurvedPolygon::empty()
+                (CurvedPolygon::empty(), None)
             } else {
-                c
+                (c, b)
             }
         })
-        .collect();
+        .unzip();
     let polygons: Vec<Polygon<f64>> = convex
         .iter()
         .map(|c| {
@@ -108,16 +112,17 @@ pub fn quality_partition(
         .collect();
     let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
-    let overlaps = overlapping_pairs(&convex, tol);
+    let overlaps = overlapping_pairs(&convex, &bounds, tol);
     // For a convex Ω, `C_i ∩ Ω` is convex and kept as a ring for the exact differences below.
     let in_region: Vec<InRegion> = convex
         .par_iter()
-        .map(|c| {
+        .zip(bounds.par_iter())
+        .map(|(c, b)| {
             if region.is_convex() {
-                if box_inside_convex(region, c) {
+                if box_inside_convex(region, *b) {
                     return InRegion {
                         polygon: MultiPolygon::new(vec![c.to_polygon()]),
-                        ring: Some(c.points.clone()),
+                        ring: None,
                         whole: true,
                     };
                 }
@@ -160,6 +165,12 @@ pub fn quality_partition(
             if blockers.is_empty() {
                 return own.clone();
             }
+            // A whole footprint's ring is the footprint's own (not copied into `in_region`).
+            let ring = if *whole {
+                Some(&convex[i].points[..])
+            } else {
+                ring.as_deref()
+            };
             if let Some(ring) = ring {
                 // `C_i ∩ Ω = C_i`: the lenses are the pieces; otherwise they are recomputed
                 // within `C_i ∩ Ω`.
@@ -272,11 +283,15 @@ pub fn quality_partition(
     }
 }
 
+/// A footprint's bounding box `(min, max)` ([`CurvedPolygon::bounds`]), `None` when empty.
+type Bounds = Option<(Coord<f64>, Coord<f64>)>;
+
 /// `C_i ∩ Ω`.
 struct InRegion {
     /// The set.
     polygon: MultiPolygon<f64>,
-    /// Its ring when it is convex (for a convex `Ω`).
+    /// Its ring when it is convex (for a convex `Ω`) and not the whole footprint (whose ring is
+    /// the footprint's own).
     ring: Option<Vec<Coord<f64>>>,
     /// Whether it is the whole (frame-clipped) footprint `C_i`, ring for ring.
     whole: bool,
@@ -297,9 +312,13 @@ struct Overlap {
 /// For every agent, the agents whose footprints overlap its own, increasing, with the lens:
 /// candidates from an R-tree of bounding boxes, confirmed by exact convex intersection (each pair
 /// once).
-fn overlapping_pairs(convex: &[CurvedPolygon], tol: &Tolerance) -> Vec<Vec<Overlap>> {
+fn overlapping_pairs(
+    convex: &[CurvedPolygon],
+    bounds: &[Bounds],
+    tol: &Tolerance,
+) -> Vec<Vec<Overlap>> {
     let n = convex.len();
-    let boxes: Vec<Option<AABB<[f64; 2]>>> = convex.iter().map(bounding_box).collect();
+    let boxes: Vec<Option<AABB<[f64; 2]>>> = bounds.iter().map(|&b| bounding_box(b)).collect();
     let tree = RTree::bulk_load(
         boxes
             .iter()
@@ -397,12 +416,13 @@ fn tie_groups(class: &[usize], overlaps: &[Vec<Overlap>]) -> Vec<Vec<usize>> {
     groups.into_iter().filter(|g| g.len() >= 2).collect()
 }
 
-/// Whether the bounding box of `p` lies in every half-plane of the convex region's edges, tested
-/// at the box corner farthest along each outward normal (whose level is at least every vertex's,
-/// the products and the sum being monotone in the coordinates): then [`Region::clip_convex`]
-/// would return `p` unchanged, and need not visit its vertices once per edge.
-fn box_inside_convex(region: &Region, p: &CurvedPolygon) -> bool {
-    let Some((lo, hi)) = p.bounds() else {
+/// Whether the bounding box `bounds` of a polygon `p` ([`CurvedPolygon::bounds`], `None` when
+/// empty) lies in every half-plane of the convex region's edges, tested at the box corner
+/// farthest along each outward normal (whose level is at least every vertex's, the products and
+/// the sum being monotone in the coordinates): then [`Region::clip_convex`] would return `p`
+/// unchanged, and need not visit its vertices once per edge.
+fn box_inside_convex(region: &Region, bounds: Bounds) -> bool {
+    let Some((lo, hi)) = bounds else {
         return false;
     };
     let outer = region.outer();
@@ -417,11 +437,10 @@ fn box_inside_convex(region: &Region, p: &CurvedPolygon) -> bool {
     })
 }
 
-fn bounding_box(p: &CurvedPolygon) -> Option<AABB<[f64; 2]>> {
-    if p.is_empty() {
-        return None;
-    }
-    let (min, max) = p.bounds()?;
+/// The R-tree box of a polygon's bounds ([`CurvedPolygon::bounds`], `None` when empty); `None`
+/// when not finite.
+fn bounding_box(bounds: Bounds) -> Option<AABB<[f64; 2]>> {
+    let (min, max) = bounds?;
     (min.x.is_finite() && max.x.is_finite() && min.y.is_finite() && max.y.is_finite())
         .then(|| AABB::from_corners([min.x, min.y], [max.x, max.y]))
 }
