@@ -101,10 +101,13 @@ proptest! {
         let fd: Vec<f64> = [0, 1, 2].iter().map(|&k| ptz_fd(&region, &Density::Uniform, &cam, &agents, 0, k, STEP, &tol)).collect();
         let scale = fd.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         // A configuration that is not smooth at the scale of the step (a near-tangency with ∂Ω or
-        // another footprint, a tie threshold) shows as two steps disagreeing: only finiteness is
-        // checked there.
+        // another footprint, a tie threshold) shows as steps disagreeing: only finiteness is
+        // checked there. Twice and half the step: a kink inside both the step and its double can
+        // leave those two in agreement.
         let smooth = [0, 1, 2].iter().all(|&k| {
-            close(fd[k], ptz_fd(&region, &Density::Uniform, &cam, &agents, 0, k, 2.0 * STEP, &tol), scale)
+            [2.0 * STEP, 0.5 * STEP].iter().all(|&e| {
+                close(fd[k], ptz_fd(&region, &Density::Uniform, &cam, &agents, 0, k, e, &tol), scale)
+            })
         });
         if !smooth {
             return Ok(());
@@ -123,10 +126,15 @@ proptest! {
         prop_assert!(g.iter().all(|v| v.x.is_finite() && v.y.is_finite()), "{:?}", g);
         let fd = disk_fd(&region, &Density::Uniform, &agents, kind, 0, STEP, &tol);
         let scale = fd.x.abs().max(fd.y.abs());
-        // See the PTZ property: skip configurations that are not smooth at the step's scale.
-        let fd2 = disk_fd(&region, &Density::Uniform, &agents, kind, 0, 2.0 * STEP, &tol);
-        if !(close(fd.x, fd2.x, scale) && close(fd.y, fd2.y, scale)) {
-            return Ok(());
+        // See the PTZ property: skip configurations that are not smooth at the step's scale (one
+        // seen: a corner of Ω 0.7 mm inside the guaranteed disk, where the differences over 1 and
+        // 2 mm agree with each other and differ from the gradient by 12 %, and those over 0.5 mm
+        // and less approach it).
+        for e in [2.0 * STEP, 0.5 * STEP] {
+            let other = disk_fd(&region, &Density::Uniform, &agents, kind, 0, e, &tol);
+            if !(close(fd.x, other.x, scale) && close(fd.y, other.y, scale)) {
+                return Ok(());
+            }
         }
         prop_assert!(close(g[0].x, fd.x, scale) && close(g[0].y, fd.y, scale), "{:?} vs {:?}", g[0], fd);
     }
