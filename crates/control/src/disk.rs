@@ -28,8 +28,9 @@ use gvcover_geometry::region::fast_hypot;
 use gvcover_geometry::{
     ConvexRegion, Coord, CurveId, CurvedPolygon, Density, HyperbolicHalfPlane, Region, Tolerance,
 };
+use gvcover_partition::gv::convex_cells;
 use gvcover_partition::gv::partition_radius;
-use gvcover_partition::{DiskPartitionKind, PartitionError, gv_cells};
+use gvcover_partition::{DiskPartitionKind, PartitionError};
 use gvcover_sensing::DiskAgent;
 use rayon::prelude::*;
 
@@ -63,14 +64,11 @@ pub fn disk_gradient(
     tol: &Tolerance,
 ) -> Result<Vec<Coord<f64>>, ControlError> {
     check_agents(agents)?;
-    let cells = gv_cells(region, agents, kind, tol);
+    // The tagged cells before the intersection with Ω are all the gradient reads (Ω enters
+    // through the weights), so that intersection is not computed.
+    let convex = convex_cells(region, agents, kind, tol);
     Ok(disk_gradient_with_cells(
-        region,
-        density,
-        agents,
-        kind,
-        &cells.convex,
-        tol,
+        region, density, agents, kind, &convex, tol,
     ))
 }
 
