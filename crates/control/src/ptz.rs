@@ -54,8 +54,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, for_each_piece, integrate_weighted_pieces,
-    region_cutters, weighted_knots,
+    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, for_each_piece, illinois_root,
+    integrate_weighted_pieces, region_cutters, weighted_knots,
 };
 use crate::jacobian::{FootprintJacobian, NormalVelocityIntegral, STATE_DIM};
 
@@ -600,6 +600,28 @@ fn boundary_term(
             if g >= fi - tol.quality { 0.0 } else { fi - g }
         };
         let weight = |t: f64| weight_at(curve.point(t));
+        // The weight switches where the curve crosses the other extreme footprint or another
+        // agent's (Ω is not in play when it holds the box). A guess from the one ellipse that
+        // changes side between the piece's ends: exact for the paper's erosion, whose shapes are
+        // these ellipses; for the exact erosion the ellipse only bounds the shape, the guess fails
+        // the check on the exact weight (`for_each_piece`), and the switch is bisected.
+        let locate = |a: f64, b: f64| {
+            if !inside_region {
+                return None;
+            }
+            let (pa, pb) = (curve.point(a), curve.point(b));
+            own_cutters
+                .iter()
+                .filter_map(|c| match c {
+                    Cutter::Ellipse(e, _) => {
+                        let (la, lb) = (e.level(pa), e.level(pb));
+                        ((la <= 0.0) != (lb <= 0.0))
+                            .then(|| illinois_root(|t| e.level(curve.point(t)), a, b, la, lb))
+                    }
+                    _ => None,
+                })
+                .reduce(f64::min)
+        };
         let integrand = |t: f64| {
             let b = curve.at(t);
             let v = curve
@@ -666,23 +688,17 @@ fn boundary_term(
                 let phi = density.value(curve.drawn.center);
                 let mut last: Option<(f64, [f64; STATE_DIM])> = None;
                 let mut sum = [0.0; STATE_DIM];
-                for_each_piece(
-                    &knots,
-                    &knot_weights,
-                    weight,
-                    |_, _| None,
-                    |_, t0, t1, w| {
-                        let g0 = match last {
-                            Some((t, g)) if t == t0 => g,
-                            _ => closed.at(t0),
-                        };
-                        let g1 = closed.at(t1);
-                        last = Some((t1, g1));
-                        for k in 0..STATE_DIM {
-                            sum[k] += w * phi * (g1[k] - g0[k]);
-                        }
-                    },
-                );
+                for_each_piece(&knots, &knot_weights, weight, locate, |_, t0, t1, w| {
+                    let g0 = match last {
+                        Some((t, g)) if t == t0 => g,
+                        _ => closed.at(t0),
+                    };
+                    let g1 = closed.at(t1);
+                    last = Some((t1, g1));
+                    for k in 0..STATE_DIM {
+                        sum[k] += w * phi * (g1[k] - g0[k]);
+                    }
+                });
                 sum
             }
             _ => integrate_weighted_pieces(
@@ -692,7 +708,7 @@ fn boundary_term(
                 &GAUSS3,
                 &GAUSS5,
                 weight,
-                |_, _| None,
+                locate,
                 integrand,
             ),
         };
