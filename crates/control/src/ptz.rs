@@ -293,8 +293,10 @@ fn prepare(
     evaluation: Option<&Evaluation>,
     tol: &Tolerance,
 ) -> Result<Vec<AgentGeometry>, ControlError> {
-    agents
-        .iter()
+    // Per agent and independent: in parallel, collected in index order, so that the error
+    // reported is the first in index order whatever the number of threads.
+    let per_agent: Vec<Result<AgentGeometry, ControlError>> = agents
+        .par_iter()
         .enumerate()
         .map(|(index, agent)| {
             let wrap = |source| ControlError::Partition(PartitionError::Agent { index, source });
@@ -380,7 +382,8 @@ fn prepare(
                 quality: f,
             })
         })
-        .collect()
+        .collect();
+    per_agent.into_iter().collect()
 }
 
 /// The bounding box of a ring grown by `pad`, `None` for fewer than three points.
