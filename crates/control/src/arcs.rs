@@ -687,6 +687,32 @@ pub(crate) fn integrate_weighted_pieces<const K: usize>(
     total
 }
 
+/// `Σ w (F(b) − F(a))` over the pieces `[a, b]` of constant weight `w` ([`for_each_piece`]): the
+/// weighted integral of an integrand whose antiderivative `F` has a closed form. Consecutive
+/// pieces share an end, where `F` is evaluated once.
+pub(crate) fn integrate_closed<const K: usize>(
+    knots: &[f64],
+    knot_weights: &[f64],
+    weight: impl Fn(f64) -> f64,
+    locate: impl Fn(f64, f64) -> Option<f64>,
+    antiderivative: impl Fn(f64) -> [f64; K],
+) -> [f64; K] {
+    let mut last: Option<(f64, [f64; K])> = None;
+    let mut sum = [0.0; K];
+    for_each_piece(knots, knot_weights, weight, locate, |_, a, b, w| {
+        let fa = match last {
+            Some((t, f)) if t == a => f,
+            _ => antiderivative(a),
+        };
+        let fb = antiderivative(b);
+        last = Some((b, fb));
+        for k in 0..K {
+            sum[k] += w * (fb[k] - fa[k]);
+        }
+    });
+    sum
+}
+
 /// The pieces of constant weight of [`integrate_weighted_pieces`], in order, switches located as
 /// there: `piece(k, a, b, w)` for each subinterval `[a, b]` of the knot piece `k` on which the
 /// weight is `w`, skipping empty pieces and those of weight zero (or not finite). For integrands

@@ -36,8 +36,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, for_each_piece,
-    illinois_root, integrate_weighted_pieces, refine_knots_with_points, region_cutters,
+    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, illinois_root,
+    integrate_closed, integrate_weighted_pieces, refine_knots_with_points, region_cutters,
     subdivide_long, weighted_knots,
 };
 
@@ -233,25 +233,14 @@ fn agent_terms(
         };
         terms.own = if density.is_uniform() {
             // `∫ φ (γ'_y, −γ'_x) dt = φ (Δγ_y, −Δγ_x)`: the chord between the ends of each piece
-            // of weight one, turned clockwise. Consecutive pieces share an end, whose point is
-            // kept.
+            // of weight one, turned clockwise (points taken from the centre, whose coordinates
+            // are smaller than the world's).
             let phi = density.value(disk.center);
-            let mut last: Option<(f64, Coord<f64>)> = None;
-            let mut sum = Coord { x: 0.0, y: 0.0 };
-            for_each_piece(&knots, &knot_weights, weight, locate, |_, a, b, w| {
-                let pa = match last {
-                    Some((s, p)) if s == a => p,
-                    _ => disk.point(a),
-                };
-                let pb = disk.point(b);
-                last = Some((b, pb));
-                sum = sum
-                    + Coord {
-                        x: w * phi * (pb.y - pa.y),
-                        y: w * phi * (pa.x - pb.x),
-                    };
+            let [gx, gy] = integrate_closed(&knots, &knot_weights, weight, locate, |t| {
+                let d = disk.point(t) - disk.center;
+                [phi * d.y, -phi * d.x]
             });
-            sum
+            Coord { x: gx, y: gy }
         } else {
             let [gx, gy] = integrate_weighted_pieces(
                 &knots,
@@ -385,20 +374,9 @@ fn agent_terms(
         };
         let v = if density.is_uniform() {
             let phi = density.value(qj);
-            let mut last: Option<(f64, [f64; 4])> = None;
-            let mut sum = [0.0; 4];
-            for_each_piece(&knots, &knot_weights, weight, locate, |_, a, b, w| {
-                let ga = match last {
-                    Some((s, g)) if s == a => g,
-                    _ => focal_antiderivative(&h, a),
-                };
-                let gb = focal_antiderivative(&h, b);
-                last = Some((b, gb));
-                for k in 0..4 {
-                    sum[k] += w * phi * (gb[k] - ga[k]);
-                }
-            });
-            sum
+            integrate_closed(&knots, &knot_weights, weight, locate, |t| {
+                focal_antiderivative(&h, t).map(|g| phi * g)
+            })
         } else {
             integrate_weighted_pieces(
                 &knots,

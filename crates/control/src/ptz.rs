@@ -54,7 +54,7 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, for_each_piece, illinois_root,
+    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, illinois_root, integrate_closed,
     integrate_weighted_pieces, region_cutters, weighted_knots,
 };
 use crate::jacobian::{FootprintJacobian, NormalVelocityIntegral, STATE_DIM};
@@ -689,20 +689,9 @@ fn boundary_term(
                     },
                 );
                 let phi = density.value(curve.drawn.center);
-                let mut last: Option<(f64, [f64; STATE_DIM])> = None;
-                let mut sum = [0.0; STATE_DIM];
-                for_each_piece(&knots, &knot_weights, weight, locate, |_, t0, t1, w| {
-                    let g0 = match last {
-                        Some((t, g)) if t == t0 => g,
-                        _ => closed.at(t0),
-                    };
-                    let g1 = closed.at(t1);
-                    last = Some((t1, g1));
-                    for k in 0..STATE_DIM {
-                        sum[k] += w * phi * (g1[k] - g0[k]);
-                    }
-                });
-                sum
+                integrate_closed(&knots, &knot_weights, weight, locate, |t| {
+                    closed.at(t).map(|g| phi * g)
+                })
             }
             _ => integrate_weighted_pieces(
                 &knots,
