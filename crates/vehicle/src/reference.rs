@@ -225,11 +225,6 @@ impl Quintic {
         } else {
             SHORTEST_DURATION_S
         };
-        let excess = |duration_s: f64| {
-            let q = Self::new(start, end_position_m, end_velocity_m_s, duration_s);
-            let e = (q.peak_speed_m_s() / v_max).max(q.peak_acceleration_m_s2() / a_max);
-            (e, q)
-        };
         // From rest to rest the bounds are exact: both peaks are known in closed form.
         let first_s = if rest_to_rest {
             min_duration_s
@@ -240,6 +235,77 @@ impl Quintic {
             // speed cap: start there, so that the lengthenings below span 10⁴ times a duration
             // that can matter (from a tiny `T_min` they would stop short of any feasible one).
             min_duration_s.max(distance_m / v_max)
+        };
+        Self::shortest(first_s, v_max, a_max, |duration_s| {
+            Self::new(start, end_position_m, end_velocity_m_s, duration_s)
+        })
+    }
+
+    /// The shortest segment from `start` to rest, with zero acceleration, lasting at least
+    /// `min_duration_s` (which bounds its jerk and snap, as it does [`Quintic::plan`]'s), whose
+    /// peak speed and acceleration stay within `limits` (raised to the start speed and
+    /// acceleration where those exceed them), or `None` if no duration the search tries meets
+    /// them.
+    ///
+    /// Of the quintics that stop in `T`, it takes the one whose velocity is the cubic Hermite
+    /// blend of `v0` and `a0` (`c5 = 0`): it stops at `p0 + v0 T / 2 + a0 T² / 12`, and without a
+    /// start acceleration its velocity `v0 (1 − 3s² + 2s³)` only shrinks. The duration is searched
+    /// as in [`Quintic::plan`], from `max(T_min, |v0| / a_max)` (no shorter stop meets the
+    /// acceleration cap).
+    /// From rest it is a zero-length segment. It can decline with a start acceleration along a
+    /// start velocity near the speed cap, which the speed must then overshoot.
+    ///
+    /// ```
+    /// use gvcover_vehicle::{Quintic, ReferenceLimits, ReferencePoint};
+    /// use nalgebra::Vector3;
+    /// let limits = ReferenceLimits { max_speed_m_s: 1.0, max_acceleration_m_s2: 2.0 };
+    /// let moving = ReferencePoint { velocity_m_s: Vector3::x(), ..ReferencePoint::at_rest(Vector3::zeros()) };
+    /// let q = Quintic::brake_within(&moving, 0.2, &limits).unwrap();
+    /// // Peak deceleration 1.5 |v0| / T at mid-stop: T = 0.75 s, 0.375 m on.
+    /// assert!((q.duration_s() - 0.75).abs() < 1e-5);
+    /// assert!((q.end_position_m() - Vector3::new(0.375, 0.0, 0.0)).norm() < 1e-5);
+    /// assert!(q.peak_acceleration_m_s2() <= 2.0 + 1e-9);
+    /// ```
+    pub fn brake_within(
+        start: &ReferencePoint,
+        min_duration_s: f64,
+        limits: &ReferenceLimits,
+    ) -> Option<Self> {
+        let (p0, v0, a0) = (
+            start.position_m,
+            start.velocity_m_s,
+            start.acceleration_m_s2,
+        );
+        if v0 == Vector3::zeros() && a0 == Vector3::zeros() {
+            return Some(Self::hold(p0));
+        }
+        let v_max = limits.max_speed_m_s.max(v0.norm());
+        let a_max = limits.max_acceleration_m_s2.max(a0.norm());
+        let min_duration_s = if min_duration_s > 0.0 && min_duration_s.is_finite() {
+            min_duration_s
+        } else {
+            SHORTEST_DURATION_S
+        };
+        let first_s = min_duration_s.max(v0.norm() / a_max);
+        let (q, meets_caps) = Self::shortest(first_s, v_max, a_max, |t| {
+            Self::new(
+                start,
+                p0 + v0 * (0.5 * t) + a0 * (t * t / 12.0),
+                Vector3::zeros(),
+                t,
+            )
+        });
+        meets_caps.then_some(q)
+    }
+
+    /// The shortest duration from `first_s` at which `build`'s segment meets the caps `v_max`
+    /// and `a_max`: lengthen by 25 % until it does, then bisect back. The segment and `true`,
+    /// or the one that exceeds the caps least and `false`.
+    fn shortest(first_s: f64, v_max: f64, a_max: f64, build: impl Fn(f64) -> Self) -> (Self, bool) {
+        let excess = |duration_s: f64| {
+            let q = build(duration_s);
+            let e = (q.peak_speed_m_s() / v_max).max(q.peak_acceleration_m_s2() / a_max);
+            (e, q)
         };
         let (e, q) = excess(first_s);
         if e <= 1.0 + CAP_TOLERANCE {

@@ -119,6 +119,34 @@ proptest! {
     }
 }
 
+proptest! {
+    /// A stop, where there is one, lasts at least its minimum, ends at rest where it says, and
+    /// meets the caps.
+    #[test]
+    fn brake_stops_within_the_caps_or_declines(
+        p0 in vec3(), v0 in vec3(), a0 in vec3(), t_min in 0.0..0.5f64,
+    ) {
+        let limits = ReferenceLimits { max_speed_m_s: 1.0, max_acceleration_m_s2: 2.0 };
+        let start = ReferencePoint {
+            position_m: p0,
+            velocity_m_s: v0 * 0.25,
+            acceleration_m_s2: a0 * 0.5,
+            ..ReferencePoint::at_rest(p0)
+        };
+        if let Some(q) = Quintic::brake_within(&start, t_min, &limits) {
+            prop_assert!(q.duration_s() >= t_min);
+            prop_assert_eq!(q.end_velocity_m_s(), Vector3::zeros());
+            // The polynomial itself comes to rest at the end position.
+            let end = q.sample(q.duration_s() * (1.0 - 1e-12));
+            prop_assert!((end.position_m - q.end_position_m()).norm() < 1e-9);
+            prop_assert!(end.velocity_m_s.norm() < 1e-9);
+            let (v, a) = sampled_peaks(&q);
+            prop_assert!(v <= 1.0 + 1e-9, "peak speed {}", v);
+            prop_assert!(a <= 2.0 + 1e-9, "peak acceleration {}", a);
+        }
+    }
+}
+
 /// Found by the property above: from rest, a tiny `T_min` and a far end point, the search's
 /// lengthenings (10⁴ times the first duration) stopped short of any duration meeting the caps, and
 /// the best infeasible one (2.9 % over the speed cap) was returned.
