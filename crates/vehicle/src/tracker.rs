@@ -10,15 +10,24 @@
 //!    with;
 //! 2. re-plans the [`Quintic`] reference from the current reference state (position, velocity,
 //!    acceleration) to the set-point, arriving with that velocity, over the coverage step or
-//!    longer if the speed or acceleration cap requires ([`Quintic::plan_within`]). A set-point
-//!    unchanged from the previous call, with the same arrival velocity, keeps the current
-//!    segment; so does a re-plan that no single quintic can make within the caps (it happens
-//!    when the reference is accelerating and the set-point turns back): the current segment
-//!    meets them and ends with zero acceleration, from where a re-plan always can. So the
-//!    reference never exceeds the caps, starting from rest;
+//!    longer if the speed or acceleration cap requires ([`Quintic::plan_within`]). When that
+//!    direct segment takes longer than the coverage step, or no single quintic meets the caps
+//!    (it happens when the reference is accelerating and the set-point turns back), it also
+//!    tries stopping first: a segment to rest ([`Quintic::brake_within`]), then one from rest to
+//!    the set-point ([`Quintic::plan`]), each lasting at least the coverage step, and takes
+//!    whichever arrives sooner. A single quintic from a reference moving away from the
+//!    set-point spends about half the speed cap undoing the start velocity (its velocity is
+//!    `(1 − s)² [30 D/T s² − |v0| (1 + 2s − 15s²)]` with `s = t/T`), so it can take twice as
+//!    long as stopping and starting again. A set-point unchanged from the previous call, with
+//!    the same arrival velocity, keeps the current reference; so does a re-plan that neither
+//!    way can make within the caps (a stop can fail when the acceleration points along a
+//!    velocity near the cap): the current segment meets them and ends with zero acceleration, from where
+//!    a re-plan always can. So the reference never exceeds the caps, starting from rest;
 //! 3. flies `duration / inner_dt` inner steps: at the start of each, the controller computes
 //!    the input from the state and the reference at that instant, and RK4 integrates the
 //!    vehicle over the inner step with the input held.
+
+use std::collections::VecDeque;
 
 use nalgebra::Vector3;
 
@@ -27,7 +36,7 @@ use crate::dynamics::State;
 use crate::error::{VehicleError, all_finite, finite, positive};
 use crate::integrator::rk4_step;
 use crate::params::VehicleParams;
-use crate::reference::{Quintic, ReferenceLimits};
+use crate::reference::{Quintic, ReferenceLimits, ReferencePoint};
 
 /// Relative distance of `duration / inner_dt` from an integer accepted as a whole number of
 /// inner steps (`0.2 / 0.002` is `100.00000000000001` in floating point).
@@ -104,8 +113,10 @@ pub struct TrackStep {
 pub struct Tracker {
     config: TrackerConfig,
     state: State,
-    segment: Quintic,
-    /// Time since the start of `segment`, seconds.
+    /// The reference: the segment being followed, then the ones queued after it, each starting
+    /// from the end state of the one before. Never empty.
+    segments: VecDeque<Quintic>,
+    /// Time since the start of the first segment, seconds.
     segment_time_s: f64,
     last_target: Vector3<f64>,
 }
@@ -118,7 +129,7 @@ impl Tracker {
         Ok(Self {
             config,
             state: State::at_rest(start),
-            segment: Quintic::hold(start),
+            segments: VecDeque::from([Quintic::hold(start)]),
             segment_time_s: 0.0,
             last_target: start,
         })
@@ -143,7 +154,7 @@ impl Tracker {
         let dt = self.config.inner_dt_s;
         let mut max_error_m: f64 = 0.0;
         for _ in 0..steps {
-            let desired = self.segment.sample(self.segment_time_s);
+            let desired = self.desired();
             let control = geometric_control(
                 &self.config.params,
                 &self.config.gains,
@@ -153,6 +164,7 @@ impl Tracker {
             );
             self.state = rk4_step(&self.config.params, &self.state, &control.input, dt);
             self.segment_time_s += dt;
+            self.advance();
             let error = self.state.position_m - self.reference();
             max_error_m = max_error_m.max(error.norm());
         }
@@ -173,7 +185,7 @@ impl Tracker {
 
     /// The smooth reference's position now, metres.
     pub fn reference(&self) -> Vector3<f64> {
-        self.segment.sample(self.segment_time_s).position_m
+        self.desired().position_m
     }
 
     /// The vehicle's full state.
@@ -188,7 +200,26 @@ impl Tracker {
 
     /// The reference segment being followed.
     pub fn segment(&self) -> &Quintic {
-        &self.segment
+        &self.segments[0]
+    }
+
+    /// The segment being followed, then those queued after it (a stop before the way to the
+    /// set-point; see the [module documentation](self)).
+    pub fn segments(&self) -> impl ExactSizeIterator<Item = &Quintic> {
+        self.segments.iter()
+    }
+
+    /// The reference now.
+    fn desired(&self) -> ReferencePoint {
+        self.segments[0].sample(self.segment_time_s)
+    }
+
+    /// Moves on to the next queued segment once the current one has ended.
+    fn advance(&mut self) {
+        while self.segments.len() > 1 && self.segment_time_s >= self.segments[0].duration_s() {
+            self.segment_time_s -= self.segments[0].duration_s();
+            self.segments.pop_front();
+        }
     }
 
     /// `duration_s / inner_dt_s` as a whole number.
@@ -223,16 +254,55 @@ impl Tracker {
             Vector3::zeros()
         };
         self.last_target = target;
-        if target == self.segment.end_position_m() && arrival == self.segment.end_velocity_m_s() {
+        let last = &self.segments[self.segments.len() - 1];
+        if target == last.end_position_m() && arrival == last.end_velocity_m_s() {
             return;
         }
-        let start = self.segment.sample(self.segment_time_s);
+        let start = self.desired();
         let limits = self.config.limits();
-        if let Some(segment) = Quintic::plan_within(&start, target, arrival, duration_s, &limits) {
-            self.segment = segment;
-            self.segment_time_s = 0.0;
-        }
+        let direct = Quintic::plan_within(&start, target, arrival, duration_s, &limits);
+        // Nothing arrives sooner than a direct segment of the coverage step itself.
+        let direct_is_shortest = direct
+            .as_ref()
+            .is_some_and(|q| q.duration_s() <= duration_s);
+        let stop_first = if direct_is_shortest {
+            None
+        } else {
+            stop_then_go(&start, target, arrival, duration_s, &limits)
+        };
+        let plan = match (direct, stop_first) {
+            (Some(q), Some([stop, go]))
+                if stop.duration_s() + go.duration_s() >= q.duration_s() =>
+            {
+                VecDeque::from([q])
+            }
+            (_, Some([stop, go])) => VecDeque::from([stop, go]),
+            (Some(q), None) => VecDeque::from([q]),
+            (None, None) => return,
+        };
+        self.segments = plan;
+        self.segment_time_s = 0.0;
     }
+}
+
+/// The reference brought to rest within the caps in at least `duration_s`
+/// ([`Quintic::brake_within`]), then the shortest segment from there to `target` arriving with
+/// `arrival` ([`Quintic::plan`], which from rest always meets the caps); `None` if no stop meets
+/// the caps, or from rest (the direct segment is the same).
+fn stop_then_go(
+    start: &ReferencePoint,
+    target: Vector3<f64>,
+    arrival: Vector3<f64>,
+    duration_s: f64,
+    limits: &ReferenceLimits,
+) -> Option<[Quintic; 2]> {
+    if start.velocity_m_s == Vector3::zeros() && start.acceleration_m_s2 == Vector3::zeros() {
+        return None;
+    }
+    let stop = Quintic::brake_within(start, duration_s, limits)?;
+    let at_rest = stop.sample(stop.duration_s());
+    let go = Quintic::plan(&at_rest, target, arrival, duration_s, limits);
+    Some([stop, go])
 }
 
 #[cfg(test)]

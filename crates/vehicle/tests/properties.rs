@@ -28,7 +28,9 @@ proptest! {
                 let s = t.track(*p, 0.2).unwrap();
                 prop_assert!(t.state().is_finite());
                 worst = worst.max(s.max_error_m);
-                fastest = fastest.max(t.segment().peak_speed_m_s());
+                for q in t.segments() {
+                    fastest = fastest.max(q.peak_speed_m_s());
+                }
             }
         }
         // The reference keeps to the 1 m/s speed cap through every re-plan.

@@ -150,3 +150,40 @@ fn feed_forward_angular_velocity_matches_the_desired_attitude_rate() {
         "mismatch {worst} rad/s against {largest} rad/s"
     );
 }
+
+/// Holds `a` for `a_steps` coverage steps from hover at (0, 0, 1), then `b` for `b_steps`;
+/// returns the final distance to `b`, the peak tracking error and the peak reference speed.
+fn fly_two_setpoints(
+    a: Vector3<f64>,
+    a_steps: usize,
+    b: Vector3<f64>,
+    b_steps: usize,
+) -> (f64, f64, f64) {
+    let mut t = Tracker::new(TrackerConfig::default(), Vector3::new(0.0, 0.0, 1.0)).unwrap();
+    let (mut worst, mut fastest): (f64, f64) = (0.0, 0.0);
+    for p in std::iter::repeat_n(a, a_steps).chain(std::iter::repeat_n(b, b_steps)) {
+        worst = worst.max(t.track(p, STEP_S).unwrap().max_error_m);
+        for q in t.segments() {
+            fastest = fastest.max(q.peak_speed_m_s());
+        }
+    }
+    ((t.position() - b).norm(), worst, fastest)
+}
+
+/// Found by `random_setpoints_stay_finite_and_settle`: the set-point turns back while the
+/// reference accelerates toward the previous one. No single quintic met the caps for three steps
+/// (the reference flew on toward `a`), and the one that then did, starting at 1 m/s away from
+/// `b`, took 9.1 s: 0.195 m short of `b` after 8.2 s. Stopping first, then flying to `b` from
+/// rest, arrives in about 5 s.
+#[test]
+fn setpoint_turning_back_is_reached_within_the_hold() {
+    let a = Vector3::new(1.3907987263913737, 0.916453284893733, 2.294620279152949);
+    let b = Vector3::new(-1.1543124712382136, -0.8424526351253123, 0.5);
+    let (final_m, worst, fastest) = fly_two_setpoints(a, 7, b, 41);
+    assert!(final_m < 1e-4, "ended {final_m} m from the set-point");
+    assert!(worst < 0.01, "tracking error reached {worst} m");
+    assert!(
+        fastest <= 1.0 + 1e-9,
+        "reference speed reached {fastest} m/s"
+    );
+}
