@@ -5,7 +5,9 @@
 //! with continuous position, velocity and acceleration (the jerk may jump). [`Quintic::plan`]
 //! picks the shortest duration, at least a given one, whose peak speed and peak acceleration
 //! stay within [`ReferenceLimits`]. After its duration a segment continues at its end velocity
-//! with zero acceleration.
+//! with zero acceleration. [`Quintic::brake_within`] brings a moving reference to rest within
+//! the caps, and [`Quintic::cruise`] goes from rest to rest at the speed cap, as a ramp, uniform
+//! motion and a ramp (quintics too, with `c5 = 0` and, for the uniform motion, `c2 = … = 0`).
 
 use nalgebra::Vector3;
 
@@ -51,6 +53,9 @@ pub const REST_TO_REST_PEAK_SPEED: f64 = 15.0 / 8.0;
 /// Peak acceleration of a rest-to-rest quintic is `REST_TO_REST_PEAK_ACCELERATION · D / T²`
 /// (`10 / √3`).
 pub const REST_TO_REST_PEAK_ACCELERATION: f64 = 5.773_502_691_896_258;
+/// A [`Quintic::cruise`] ramp to speed `V` lasts `CRUISE_RAMP_DURATION · V / a_max`: the
+/// smoothstep velocity `V (3s² − 2s³)` peaks in acceleration at `1.5 V / T`.
+pub const CRUISE_RAMP_DURATION: f64 = 1.5;
 /// Relative excess over a cap that [`Quintic::plan`] accepts (rounding).
 pub const CAP_TOLERANCE: f64 = 1e-9;
 /// Factor by which [`Quintic::plan`] lengthens a duration that breaks a cap.
@@ -296,6 +301,55 @@ impl Quintic {
             )
         });
         meets_caps.then_some(q)
+    }
+
+    /// Rest to rest from `from_m` to `to_m` along the straight line, cruising at the speed cap
+    /// `V` in between: a ramp up to `V`, uniform motion, and the mirrored ramp down, or `None`
+    /// if the distance is no longer than the two ramps.
+    ///
+    /// Each ramp is the quintic whose velocity is the smoothstep `V (3s² − 2s³)` (`c5 = 0`),
+    /// lasting `T_a = max(T_min, 1.5 V / a_max)` so that its peak acceleration `1.5 V / T_a` (at
+    /// mid-ramp) meets the acceleration cap, over `V T_a / 2`; the speed never exceeds `V`. Over
+    /// a distance `D` it takes `D / V + T_a` against the single rest-to-rest quintic's
+    /// `15 D / 8 V`: with 1 m/s and 2 m/s², 5.4 s against 8.8 s across a 4.7 m diagonal (the
+    /// quintic averages only 8/15 of its peak speed). Positions, velocities and accelerations
+    /// join continuously; the jerk jumps at the joins.
+    ///
+    /// ```
+    /// use gvcover_vehicle::{Quintic, ReferenceLimits};
+    /// use nalgebra::Vector3;
+    /// let limits = ReferenceLimits { max_speed_m_s: 1.0, max_acceleration_m_s2: 2.0 };
+    /// let [up, cruise, down] = Quintic::cruise(Vector3::zeros(), 3.0 * Vector3::x(), 0.2, &limits).unwrap();
+    /// assert!((up.duration_s() - 0.75).abs() < 1e-12 && (down.duration_s() - 0.75).abs() < 1e-12);
+    /// assert!((cruise.duration_s() - 2.25).abs() < 1e-12);
+    /// assert!(up.peak_speed_m_s() <= 1.0 + 1e-9 && up.peak_acceleration_m_s2() <= 2.0 + 1e-9);
+    /// assert_eq!(down.end_position_m(), 3.0 * Vector3::x());
+    /// assert!(Quintic::cruise(Vector3::zeros(), 0.7 * Vector3::x(), 0.2, &limits).is_none());
+    /// ```
+    pub fn cruise(
+        from_m: Vector3<f64>,
+        to_m: Vector3<f64>,
+        min_duration_s: f64,
+        limits: &ReferenceLimits,
+    ) -> Option<[Self; 3]> {
+        let v = limits.max_speed_m_s;
+        let ramp_s = (CRUISE_RAMP_DURATION * v / limits.max_acceleration_m_s2).max(min_duration_s);
+        let ramp_m = 0.5 * v * ramp_s;
+        let distance_m = (to_m - from_m).norm();
+        let cruise_s = (distance_m - 2.0 * ramp_m) / v;
+        if !(cruise_s > 0.0 && cruise_s.is_finite()) {
+            return None;
+        }
+        let u = (to_m - from_m) / distance_m;
+        let up = Self::new(
+            &ReferencePoint::at_rest(from_m),
+            from_m + u * ramp_m,
+            u * v,
+            ramp_s,
+        );
+        let cruise = Self::new(&up.sample(ramp_s), to_m - u * ramp_m, u * v, cruise_s);
+        let down = Self::new(&cruise.sample(cruise_s), to_m, Vector3::zeros(), ramp_s);
+        Some([up, cruise, down])
     }
 
     /// The shortest duration from `first_s` at which `build`'s segment meets the caps `v_max`
