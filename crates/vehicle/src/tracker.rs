@@ -13,16 +13,20 @@
 //!    longer if the speed or acceleration cap requires ([`Quintic::plan_within`]). When that
 //!    direct segment takes longer than the coverage step, or no single quintic meets the caps
 //!    (it happens when the reference is accelerating and the set-point turns back), it also
-//!    tries stopping first: a segment to rest ([`Quintic::brake_within`]), then one from rest to
-//!    the set-point ([`Quintic::plan`]), each lasting at least the coverage step, and takes
-//!    whichever arrives sooner. A single quintic from a reference moving away from the
+//!    tries stopping first ([`Quintic::brake_within`]; nothing to do from rest), then going
+//!    from rest to the set-point: by one segment ([`Quintic::plan`]) or, to stop there, by a
+//!    cruise at the speed cap between two ramps ([`Quintic::cruise`]), whichever is sooner.
+//!    Each piece but the cruise lasts at least the coverage step, and the tracker flies
+//!    whichever of the direct segment and the stop-and-go arrives sooner, as a queue of
+//!    segments ([`Tracker::segments`]). A single quintic from a reference moving away from the
 //!    set-point spends about half the speed cap undoing the start velocity (its velocity is
 //!    `(1 − s)² [30 D/T s² − |v0| (1 + 2s − 15s²)]` with `s = t/T`), so it can take twice as
-//!    long as stopping and starting again. A set-point unchanged from the previous call, with
-//!    the same arrival velocity, keeps the current reference; so does a re-plan that neither
-//!    way can make within the caps (a stop can fail when the acceleration points along a
-//!    velocity near the cap): the current segment meets them and ends with zero acceleration, from where
-//!    a re-plan always can. So the reference never exceeds the caps, starting from rest;
+//!    long as stopping and starting again; and from rest it averages only 8/15 of the cap. A
+//!    set-point unchanged from the previous call, with the same arrival velocity, keeps the
+//!    current reference; so does a re-plan that neither way can make within the caps (a stop
+//!    can fail when the acceleration points along a velocity near the cap): the current
+//!    segment meets them and ends with zero acceleration, from where a re-plan always can. So
+//!    the reference never exceeds the caps, starting from rest;
 //! 3. flies `duration / inner_dt` inner steps: at the start of each, the controller computes
 //!    the input from the state and the reference at that instant, and RK4 integrates the
 //!    vehicle over the inner step with the input held.
@@ -271,13 +275,9 @@ impl Tracker {
             stop_then_go(&start, target, arrival, duration_s, &limits)
         };
         let plan = match (direct, stop_first) {
-            (Some(q), Some([stop, go]))
-                if stop.duration_s() + go.duration_s() >= q.duration_s() =>
-            {
-                VecDeque::from([q])
-            }
-            (_, Some([stop, go])) => VecDeque::from([stop, go]),
-            (Some(q), None) => VecDeque::from([q]),
+            (Some(q), Some(s)) if total_duration_s(&s) < q.duration_s() => s,
+            (Some(q), _) => VecDeque::from([q]),
+            (None, Some(s)) => s,
             (None, None) => return,
         };
         self.segments = plan;
@@ -286,23 +286,45 @@ impl Tracker {
 }
 
 /// The reference brought to rest within the caps in at least `duration_s`
-/// ([`Quintic::brake_within`]), then the shortest segment from there to `target` arriving with
-/// `arrival` ([`Quintic::plan`], which from rest always meets the caps); `None` if no stop meets
-/// the caps, or from rest (the direct segment is the same).
+/// ([`Quintic::brake_within`]; nothing if it is at rest), then the quickest way from rest to
+/// `target` arriving with `arrival`: a single segment ([`Quintic::plan`], which from rest always
+/// meets the caps) lasting at least `duration_s`, or, to stop there, a cruise at the speed cap
+/// ([`Quintic::cruise`]) if it arrives sooner. `None` if no stop meets the caps.
 fn stop_then_go(
     start: &ReferencePoint,
     target: Vector3<f64>,
     arrival: Vector3<f64>,
     duration_s: f64,
     limits: &ReferenceLimits,
-) -> Option<[Quintic; 2]> {
-    if start.velocity_m_s == Vector3::zeros() && start.acceleration_m_s2 == Vector3::zeros() {
-        return None;
-    }
-    let stop = Quintic::brake_within(start, duration_s, limits)?;
-    let at_rest = stop.sample(stop.duration_s());
+) -> Option<VecDeque<Quintic>> {
+    let mut plan = VecDeque::new();
+    let at_rest =
+        if start.velocity_m_s == Vector3::zeros() && start.acceleration_m_s2 == Vector3::zeros() {
+            ReferencePoint::at_rest(start.position_m)
+        } else {
+            let stop = Quintic::brake_within(start, duration_s, limits)?;
+            let end = stop.sample(stop.duration_s());
+            plan.push_back(stop);
+            end
+        };
     let go = Quintic::plan(&at_rest, target, arrival, duration_s, limits);
-    Some([stop, go])
+    let cruise = if arrival == Vector3::zeros() {
+        Quintic::cruise(at_rest.position_m, target, duration_s, limits)
+    } else {
+        None
+    };
+    match cruise {
+        Some(c) if c.iter().map(Quintic::duration_s).sum::<f64>() < go.duration_s() => {
+            plan.extend(c);
+        }
+        _ => plan.push_back(go),
+    }
+    Some(plan)
+}
+
+/// How long the segments last together, seconds.
+fn total_duration_s(plan: &VecDeque<Quintic>) -> f64 {
+    plan.iter().map(Quintic::duration_s).sum()
 }
 
 #[cfg(test)]
@@ -312,15 +334,44 @@ mod tests {
     #[test]
     fn unchanged_setpoint_keeps_the_segment() {
         let mut t = Tracker::new(TrackerConfig::default(), Vector3::zeros()).unwrap();
-        t.track(Vector3::x(), 0.2).unwrap();
+        let half = Vector3::new(0.5, 0.0, 0.0);
+        t.track(half, 0.2).unwrap();
         let first = t.segment().clone();
-        // A 1 m jump is beyond one step at 1 m/s: the reference stops at the set-point, in the
-        // rest-to-rest time 15/8 s.
+        // A 0.5 m jump is beyond one step at 1 m/s: the reference stops at the set-point, in the
+        // rest-to-rest time √(5.77 D / a_max) = 1.2 s (too short a way for a cruise).
+        assert_eq!(t.segments().len(), 1);
         assert_eq!(first.end_velocity_m_s(), Vector3::zeros());
-        assert!((first.duration_s() - 1.875).abs() < 1e-12);
-        t.track(Vector3::x(), 0.2).unwrap();
+        let expected_s = (crate::reference::REST_TO_REST_PEAK_ACCELERATION * 0.5 / 2.0).sqrt();
+        assert!((first.duration_s() - expected_s).abs() < 1e-12);
+        t.track(half, 0.2).unwrap();
         assert_eq!(t.segment(), &first);
         assert!((t.segment_time_s - 0.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn far_setpoint_is_reached_cruising_at_the_speed_cap() {
+        let mut t = Tracker::new(TrackerConfig::default(), Vector3::zeros()).unwrap();
+        t.track(Vector3::x(), 0.2).unwrap();
+        // 1 m from rest: ramps of 0.75 s to and from 1 m/s (0.375 m each) around 0.25 s of
+        // cruise, 1.75 s against the single quintic's 15/8 s.
+        let durations: Vec<f64> = t.segments().map(Quintic::duration_s).collect();
+        assert_eq!(durations.len(), 3);
+        for (d, expected) in durations.iter().zip([0.75, 0.25, 0.75]) {
+            assert!((d - expected).abs() < 1e-12, "{durations:?}");
+        }
+        let last = t.segments().last().unwrap().clone();
+        assert_eq!(last.end_position_m(), Vector3::x());
+        // The queue moves on as the segments end, and an unchanged set-point keeps it.
+        for _ in 0..3 {
+            t.track(Vector3::x(), 0.2).unwrap();
+        }
+        assert_eq!(t.segments().len(), 2);
+        assert!((t.segment_time_s - 0.05).abs() < 1e-9);
+        for _ in 0..5 {
+            t.track(Vector3::x(), 0.2).unwrap();
+        }
+        assert_eq!(t.segment(), &last);
+        assert!((t.reference() - Vector3::x()).norm() < 1e-12);
     }
 
     #[test]

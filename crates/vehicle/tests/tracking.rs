@@ -50,7 +50,8 @@ fn unit_steps_converge() {
         eprintln!(
             "{name}: peak {peak:.3e} m, below 1 cm after {settled_s} s, final {final_m:.3e} m"
         );
-        // The quintic peaks at 1 m/s and 1.64 m/s²; the feed-forward keeps the error under 1 mm.
+        // Cruising at 1 m/s between ramps peaking at 2 m/s²; the feed-forward keeps the error
+        // under 1 mm.
         assert!(peak < 0.002, "{name}: peak error {peak} m");
         assert!(
             settled_s == 0.0,
@@ -180,6 +181,23 @@ fn setpoint_turning_back_is_reached_within_the_hold() {
     let a = Vector3::new(1.3907987263913737, 0.916453284893733, 2.294620279152949);
     let b = Vector3::new(-1.1543124712382136, -0.8424526351253123, 0.5);
     let (final_m, worst, fastest) = fly_two_setpoints(a, 7, b, 41);
+    assert!(final_m < 1e-4, "ended {final_m} m from the set-point");
+    assert!(worst < 0.01, "tracking error reached {worst} m");
+    assert!(
+        fastest <= 1.0 + 1e-9,
+        "reference speed reached {fastest} m/s"
+    );
+}
+
+/// Within reach of `random_setpoints_stay_finite_and_settle`, though its random cases did not
+/// find it: corner to opposite corner of its box, 4.7 m from rest. The single rest-to-rest
+/// quintic averages 8/15 of the 1 m/s cap and took 8.8 s, 13 mm short of `b` after 8.2 s;
+/// cruising at the cap between two 0.75 s ramps takes 5.4 s.
+#[test]
+fn far_setpoint_from_rest_is_reached_within_the_hold() {
+    let a = Vector3::new(1.4999, 1.4999, 2.4999);
+    let b = Vector3::new(-1.5, -1.5, 0.5);
+    let (final_m, worst, fastest) = fly_two_setpoints(a, 30, b, 41);
     assert!(final_m < 1e-4, "ended {final_m} m from the set-point");
     assert!(worst < 0.01, "tracking error reached {worst} m");
     assert!(
