@@ -5,7 +5,9 @@
 //! with continuous position, velocity and acceleration (the jerk may jump). [`Quintic::plan`]
 //! picks the shortest duration, at least a given one, whose peak speed and peak acceleration
 //! stay within [`ReferenceLimits`]. After its duration a segment continues at its end velocity
-//! with zero acceleration.
+//! with zero acceleration. [`Quintic::brake_within`] brings a moving reference to rest within
+//! the caps, and [`Quintic::cruise`] goes from rest to rest at the speed cap, as a ramp, uniform
+//! motion and a ramp (quintics too, with `c5 = 0` and, for the uniform motion, `c2 = … = 0`).
 
 use nalgebra::Vector3;
 
@@ -51,6 +53,9 @@ pub const REST_TO_REST_PEAK_SPEED: f64 = 15.0 / 8.0;
 /// Peak acceleration of a rest-to-rest quintic is `REST_TO_REST_PEAK_ACCELERATION · D / T²`
 /// (`10 / √3`).
 pub const REST_TO_REST_PEAK_ACCELERATION: f64 = 5.773_502_691_896_258;
+/// A [`Quintic::cruise`] ramp to speed `V` lasts `CRUISE_RAMP_DURATION · V / a_max`: the
+/// smoothstep velocity `V (3s² − 2s³)` peaks in acceleration at `1.5 V / T`.
+pub const CRUISE_RAMP_DURATION: f64 = 1.5;
 /// Relative excess over a cap that [`Quintic::plan`] accepts (rounding).
 pub const CAP_TOLERANCE: f64 = 1e-9;
 /// Factor by which [`Quintic::plan`] lengthens a duration that breaks a cap.
@@ -225,11 +230,6 @@ impl Quintic {
         } else {
             SHORTEST_DURATION_S
         };
-        let excess = |duration_s: f64| {
-            let q = Self::new(start, end_position_m, end_velocity_m_s, duration_s);
-            let e = (q.peak_speed_m_s() / v_max).max(q.peak_acceleration_m_s2() / a_max);
-            (e, q)
-        };
         // From rest to rest the bounds are exact: both peaks are known in closed form.
         let first_s = if rest_to_rest {
             min_duration_s
@@ -240,6 +240,126 @@ impl Quintic {
             // speed cap: start there, so that the lengthenings below span 10⁴ times a duration
             // that can matter (from a tiny `T_min` they would stop short of any feasible one).
             min_duration_s.max(distance_m / v_max)
+        };
+        Self::shortest(first_s, v_max, a_max, |duration_s| {
+            Self::new(start, end_position_m, end_velocity_m_s, duration_s)
+        })
+    }
+
+    /// The shortest segment from `start` to rest, with zero acceleration, lasting at least
+    /// `min_duration_s` (which bounds its jerk and snap, as it does [`Quintic::plan`]'s), whose
+    /// peak speed and acceleration stay within `limits` (raised to the start speed and
+    /// acceleration where those exceed them), or `None` if no duration the search tries meets
+    /// them.
+    ///
+    /// Of the quintics that stop in `T`, it takes the one whose velocity is the cubic Hermite
+    /// blend of `v0` and `a0` (`c5 = 0`): it stops at `p0 + v0 T / 2 + a0 T² / 12`, and without a
+    /// start acceleration its velocity `v0 (1 − 3s² + 2s³)` only shrinks. The duration is searched
+    /// as in [`Quintic::plan`], from `max(T_min, |v0| / a_max)` (no shorter stop meets the
+    /// acceleration cap).
+    /// From rest it is a zero-length segment. It can decline with a start acceleration along a
+    /// start velocity near the speed cap, which the speed must then overshoot.
+    ///
+    /// ```
+    /// use gvcover_vehicle::{Quintic, ReferenceLimits, ReferencePoint};
+    /// use nalgebra::Vector3;
+    /// let limits = ReferenceLimits { max_speed_m_s: 1.0, max_acceleration_m_s2: 2.0 };
+    /// let moving = ReferencePoint { velocity_m_s: Vector3::x(), ..ReferencePoint::at_rest(Vector3::zeros()) };
+    /// let q = Quintic::brake_within(&moving, 0.2, &limits).unwrap();
+    /// // Peak deceleration 1.5 |v0| / T at mid-stop: T = 0.75 s, 0.375 m on.
+    /// assert!((q.duration_s() - 0.75).abs() < 1e-5);
+    /// assert!((q.end_position_m() - Vector3::new(0.375, 0.0, 0.0)).norm() < 1e-5);
+    /// assert!(q.peak_acceleration_m_s2() <= 2.0 + 1e-9);
+    /// ```
+    pub fn brake_within(
+        start: &ReferencePoint,
+        min_duration_s: f64,
+        limits: &ReferenceLimits,
+    ) -> Option<Self> {
+        let (p0, v0, a0) = (
+            start.position_m,
+            start.velocity_m_s,
+            start.acceleration_m_s2,
+        );
+        if v0 == Vector3::zeros() && a0 == Vector3::zeros() {
+            return Some(Self::hold(p0));
+        }
+        let v_max = limits.max_speed_m_s.max(v0.norm());
+        let a_max = limits.max_acceleration_m_s2.max(a0.norm());
+        let min_duration_s = if min_duration_s > 0.0 && min_duration_s.is_finite() {
+            min_duration_s
+        } else {
+            SHORTEST_DURATION_S
+        };
+        let first_s = min_duration_s.max(v0.norm() / a_max);
+        let (q, meets_caps) = Self::shortest(first_s, v_max, a_max, |t| {
+            Self::new(
+                start,
+                p0 + v0 * (0.5 * t) + a0 * (t * t / 12.0),
+                Vector3::zeros(),
+                t,
+            )
+        });
+        meets_caps.then_some(q)
+    }
+
+    /// Rest to rest from `from_m` to `to_m` along the straight line, cruising at the speed cap
+    /// `V` in between: a ramp up to `V`, uniform motion, and the mirrored ramp down, or `None`
+    /// if the distance is no longer than the two ramps.
+    ///
+    /// Each ramp is the quintic whose velocity is the smoothstep `V (3s² − 2s³)` (`c5 = 0`),
+    /// lasting `T_a = max(T_min, 1.5 V / a_max)` so that its peak acceleration `1.5 V / T_a` (at
+    /// mid-ramp) meets the acceleration cap, over `V T_a / 2`; the speed never exceeds `V`. Over
+    /// a distance `D` it takes `D / V + T_a` against the single rest-to-rest quintic's
+    /// `15 D / 8 V`: with 1 m/s and 2 m/s², 5.4 s against 8.8 s across a 4.7 m diagonal (the
+    /// quintic averages only 8/15 of its peak speed). Positions, velocities and accelerations
+    /// join continuously; the jerk jumps at the joins.
+    ///
+    /// ```
+    /// use gvcover_vehicle::{Quintic, ReferenceLimits};
+    /// use nalgebra::Vector3;
+    /// let limits = ReferenceLimits { max_speed_m_s: 1.0, max_acceleration_m_s2: 2.0 };
+    /// let [up, cruise, down] = Quintic::cruise(Vector3::zeros(), 3.0 * Vector3::x(), 0.2, &limits).unwrap();
+    /// assert!((up.duration_s() - 0.75).abs() < 1e-12 && (down.duration_s() - 0.75).abs() < 1e-12);
+    /// assert!((cruise.duration_s() - 2.25).abs() < 1e-12);
+    /// assert!(up.peak_speed_m_s() <= 1.0 + 1e-9 && up.peak_acceleration_m_s2() <= 2.0 + 1e-9);
+    /// assert_eq!(down.end_position_m(), 3.0 * Vector3::x());
+    /// assert!(Quintic::cruise(Vector3::zeros(), 0.7 * Vector3::x(), 0.2, &limits).is_none());
+    /// ```
+    pub fn cruise(
+        from_m: Vector3<f64>,
+        to_m: Vector3<f64>,
+        min_duration_s: f64,
+        limits: &ReferenceLimits,
+    ) -> Option<[Self; 3]> {
+        let v = limits.max_speed_m_s;
+        let ramp_s = (CRUISE_RAMP_DURATION * v / limits.max_acceleration_m_s2).max(min_duration_s);
+        let ramp_m = 0.5 * v * ramp_s;
+        let distance_m = (to_m - from_m).norm();
+        let cruise_s = (distance_m - 2.0 * ramp_m) / v;
+        if !(cruise_s > 0.0 && cruise_s.is_finite()) {
+            return None;
+        }
+        let u = (to_m - from_m) / distance_m;
+        let up = Self::new(
+            &ReferencePoint::at_rest(from_m),
+            from_m + u * ramp_m,
+            u * v,
+            ramp_s,
+        );
+        let cruise = Self::new(&up.sample(ramp_s), to_m - u * ramp_m, u * v, cruise_s);
+        let down = Self::new(&cruise.sample(cruise_s), to_m, Vector3::zeros(), ramp_s);
+        Some([up, cruise, down])
+    }
+
+    /// The shortest duration from `first_s` at which `build`'s segment meets the caps `v_max`
+    /// and `a_max`: lengthen by 25 % until it does, then bisect back. The segment and `true`,
+    /// or the one that exceeds the caps least and `false`.
+    fn shortest(first_s: f64, v_max: f64, a_max: f64, build: impl Fn(f64) -> Self) -> (Self, bool) {
+        let excess = |duration_s: f64| {
+            let q = build(duration_s);
+            let e = (q.peak_speed_m_s() / v_max).max(q.peak_acceleration_m_s2() / a_max);
+            (e, q)
         };
         let (e, q) = excess(first_s);
         if e <= 1.0 + CAP_TOLERANCE {
