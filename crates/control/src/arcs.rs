@@ -18,10 +18,13 @@
 //!    ellipse, whether the run's box is strictly inside or outside it); a run no boundary can
 //!    meet keeps its knots unrefined with one weight, and is a single piece when that weight is
 //!    zero.
-//! 3. **Splitting and quadrature** (`integrate_weighted`). Where the weight differs at the two
-//!    ends of a piece, the switch is found by bisection on the exact weight (to adjacent floating
-//!    point numbers, so crossings are exact whatever the flattening), and every piece of constant
-//!    weight is integrated with Gauss–Legendre: three points (`GAUSS3`, exact for degree 5) on
+//! 3. **Splitting and quadrature** (`integrate_weighted`, `for_each_piece`). Where the weight
+//!    differs at the two ends of a piece, the switch is found on the exact weight to adjacent
+//!    floating point numbers, so crossings are exact whatever the flattening: from a caller's
+//!    guess (`side_change_root`, regula falsi on the one boundary that changes side), accepted
+//!    only if the weight changes within a few ulps of it, else by bisection. Integrands with a
+//!    closed-form antiderivative are summed over the pieces of constant weight
+//!    (`integrate_closed`); the others are integrated with Gauss–Legendre: three points (`GAUSS3`, exact for degree 5) on
 //!    the pieces of footprint and disk boundaries, five (`GAUSS5`, degree 9) on the pieces of GV
 //!    boundaries. The `n`-point rule's error on a piece of length `L` of an integrand varying on
 //!    the scale `R` is about `c_n (L/R)^(2n+1) R f`, `c_3 ≈ 5e-7`, `c_5 ≈ 4e-13`: with the
@@ -113,6 +116,17 @@ impl Aabb {
                 y: f64::NEG_INFINITY,
             },
         }
+    }
+
+    /// The centre and the radius of the smallest disk holding the box.
+    pub(crate) fn circumscribed(&self) -> (Coord<f64>, f64) {
+        (
+            Coord {
+                x: 0.5 * (self.min.x + self.max.x),
+                y: 0.5 * (self.min.y + self.max.y),
+            },
+            0.5 * fast_hypot(self.max.x - self.min.x, self.max.y - self.min.y),
+        )
     }
 
     /// The smallest box holding both.
@@ -378,16 +392,10 @@ impl Cutter {
     fn may_meet(&self, b: &Aabb) -> bool {
         match self {
             Cutter::Ellipse(e, bbox) => bbox.overlaps(b) && !ellipse_clears_box(e, b),
-            // The level changes by at most its Lipschitz bound times the distance: far enough
-            // from the boundary at the box's centre, it keeps its sign over the box's
-            // circumscribed disk.
+            // Over the box's circumscribed disk.
             Cutter::Hyperbola(h) => {
-                let centre = Coord {
-                    x: 0.5 * (b.min.x + b.max.x),
-                    y: 0.5 * (b.min.y + b.max.y),
-                };
-                let half_diagonal = 0.5 * fast_hypot(b.max.x - b.min.x, b.max.y - b.min.y);
-                !(h.level(centre).abs() > h.level_lipschitz() * half_diagonal)
+                let (centre, r) = b.circumscribed();
+                hyperbola_may_meet(h, centre, r)
             }
             Cutter::Segment(u, v) => Aabb::of_segment(*u, *v, 0.0).overlaps(b),
         }
@@ -753,6 +761,29 @@ pub(crate) fn for_each_piece(
         emit(k, left, tb, wl);
         w_prev = wb;
     }
+}
+
+/// Whether the boundary of `h` can meet the closed disk of radius `r` about `centre`: not when the
+/// level there exceeds its Lipschitz bound times `r` in magnitude (the level keeps its sign over
+/// the disk).
+pub(crate) fn hyperbola_may_meet(h: &HyperbolicHalfPlane, centre: Coord<f64>, r: f64) -> bool {
+    !(h.level(centre).abs() > h.level_lipschitz() * r)
+}
+
+/// Where a curve crosses a boundary between parameters `a` and `b` (points `pa`, `pb`), for a
+/// `locate` guess of [`for_each_piece`]: the [`illinois_root`] of `level ∘ point` when the level
+/// is on opposite sides of zero at the two ends, `None` otherwise.
+// Inlined: out of line, its closures' level functions were not, and the two gradients took 1 %
+// (disk) and 2.4 % (PTZ) more instructions.
+#[inline]
+pub(crate) fn side_change_root(
+    level: impl Fn(Coord<f64>) -> f64,
+    point: impl Fn(f64) -> Coord<f64>,
+    (a, pa): (f64, Coord<f64>),
+    (b, pb): (f64, Coord<f64>),
+) -> Option<f64> {
+    let (la, lb) = (level(pa), level(pb));
+    ((la <= 0.0) != (lb <= 0.0)).then(|| illinois_root(|t| level(point(t)), a, b, la, lb))
 }
 
 /// The root in `[a, b]` of a continuous `f` with `f(a) = fa`, `f(b) = fb` on opposite sides of

@@ -36,9 +36,9 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, illinois_root,
+    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, hyperbola_may_meet,
     integrate_closed, integrate_weighted_pieces, refine_knots_with_points, region_cutters,
-    subdivide_long, weighted_knots,
+    side_change_root, subdivide_long, weighted_knots,
 };
 
 /// Pieces of the guaranteed circle tested as one run against the other boundaries
@@ -161,7 +161,7 @@ fn agent_terms(
     // disk lies outside it, `A_j` is empty.
     let (near_halves, far): (Vec<_>, Vec<_>) = halves
         .iter()
-        .partition(|(_, h)| may_meet(h, disk.center, disk.a + pad));
+        .partition(|(_, h)| hyperbola_may_meet(h, disk.center, disk.a + pad));
     if far.iter().any(|(_, h)| h.level(disk.center) > 0.0) {
         return terms;
     }
@@ -221,14 +221,11 @@ fn agent_terms(
             if !box_in_region {
                 return None;
             }
-            let (pa, pb) = (disk.point(a), disk.point(b));
+            let (ea, eb) = ((a, disk.point(a)), (b, disk.point(b)));
+            let point = |t: f64| disk.point(t);
             near_halves
                 .iter()
-                .filter_map(|(_, h)| {
-                    let (la, lb) = (h.level(pa), h.level(pb));
-                    ((la <= 0.0) != (lb <= 0.0))
-                        .then(|| illinois_root(|t| h.level(disk.point(t)), a, b, la, lb))
-                })
+                .filter_map(|(_, h)| side_change_root(|p| h.level(p), point, ea, eb))
                 .reduce(f64::min)
         };
         terms.own = if density.is_uniform() {
@@ -329,19 +326,11 @@ fn agent_terms(
         });
         let mut cutters = region_cutters(region, &knot_box);
         cutters.push(Cutter::Ellipse(disk, disk_box));
-        let centre = Coord {
-            x: 0.5 * (knot_box.min.x + knot_box.max.x),
-            y: 0.5 * (knot_box.min.y + knot_box.max.y),
-        };
-        let half_diagonal = 0.5
-            * fast_hypot(
-                knot_box.max.x - knot_box.min.x,
-                knot_box.max.y - knot_box.min.y,
-            );
+        let (centre, half_diagonal) = knot_box.circumscribed();
         cutters.extend(
             near_halves
                 .iter()
-                .filter(|(k, g)| *k != i && may_meet(g, centre, half_diagonal))
+                .filter(|(k, g)| *k != i && hyperbola_may_meet(g, centre, half_diagonal))
                 .map(|(_, g)| Cutter::Hyperbola(*g)),
         );
         let refined =
@@ -357,18 +346,13 @@ fn agent_terms(
             if !box_in_region {
                 return None;
             }
-            let (pa, pb) = (h.point(a), h.point(b));
-            let (da, db) = (disk.level(pa), disk.level(pb));
-            let disk_root = ((da <= 0.0) != (db <= 0.0))
-                .then(|| illinois_root(|t| disk.level(h.point(t)), a, b, da, db));
+            let (ea, eb) = ((a, h.point(a)), (b, h.point(b)));
+            let point = |t: f64| h.point(t);
+            let disk_root = side_change_root(|p| disk.level(p), point, ea, eb);
             near_halves
                 .iter()
                 .filter(|(k, _)| *k != i)
-                .filter_map(|(_, g)| {
-                    let (la, lb) = (g.level(pa), g.level(pb));
-                    ((la <= 0.0) != (lb <= 0.0))
-                        .then(|| illinois_root(|t| g.level(h.point(t)), a, b, la, lb))
-                })
+                .filter_map(|(_, g)| side_change_root(|p| g.level(p), point, ea, eb))
                 .chain(disk_root)
                 .reduce(f64::min)
         };
@@ -463,12 +447,6 @@ fn focal_antiderivative(h: &HyperbolicHalfPlane, t: f64) -> [f64; 4] {
         along.x - normal.x,
         along.y - normal.y,
     ]
-}
-
-/// Whether the boundary of `h` can meet the closed disk of radius `r` about `centre`: not when the
-/// level there exceeds its Lipschitz bound times `r` in magnitude.
-fn may_meet(h: &HyperbolicHalfPlane, centre: Coord<f64>, r: f64) -> bool {
-    !(h.level(centre).abs() > h.level_lipschitz() * r)
 }
 
 fn unit(v: Coord<f64>) -> Coord<f64> {

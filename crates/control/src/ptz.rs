@@ -54,8 +54,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, illinois_root, integrate_closed,
-    integrate_weighted_pieces, region_cutters, weighted_knots,
+    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, integrate_closed, integrate_weighted_pieces,
+    region_cutters, side_change_root, weighted_knots,
 };
 use crate::jacobian::{FootprintJacobian, NormalVelocityIntegral, STATE_DIM};
 
@@ -612,15 +612,12 @@ fn boundary_term(
             if !inside_region {
                 return None;
             }
-            let (pa, pb) = (curve.point(a), curve.point(b));
+            let (ea, eb) = ((a, curve.point(a)), (b, curve.point(b)));
+            let point = |t: f64| curve.point(t);
             own_cutters
                 .iter()
                 .filter_map(|c| match c {
-                    Cutter::Ellipse(e, _) => {
-                        let (la, lb) = (e.level(pa), e.level(pb));
-                        ((la <= 0.0) != (lb <= 0.0))
-                            .then(|| illinois_root(|t| e.level(curve.point(t)), a, b, la, lb))
-                    }
+                    Cutter::Ellipse(e, _) => side_change_root(|p| e.level(p), point, ea, eb),
                     _ => None,
                 })
                 .reduce(f64::min)
