@@ -591,10 +591,24 @@ fn boundary_term(
     // Without vertical uncertainty the two extreme footprints coincide, and every boundary point
     // would be on both curves: integrate the first over its whole period, once.
     let coincident = shapes[0].shape == shapes[1].shape;
+    // A curve that holds the other extreme footprint in its interior (the higher footprint, as a
+    // rule: the lower is the higher scaled about a nadir inside it) lies outside it, so its weight
+    // is zero everywhere and it contributes nothing; and the other curve, inside it, never meets
+    // it, so it is no cutter there. Proven for the paper's erosion, whose shapes are ellipses.
+    let holds = |k: usize| match (&shapes[k].shape, &shapes[1 - k].shape) {
+        (FootprintShape::Ellipse(e), FootprintShape::Ellipse(f)) => e.holds(f),
+        _ => false,
+    };
+    let outside = [holds(0), holds(1)];
     for k in 0..if coincident { 1 } else { 2 } {
+        if outside[k] {
+            continue;
+        }
         let (curve, other) = (&shapes[k], &shapes[1 - k]);
         let mut own_cutters = cutters.clone();
-        own_cutters.push(Cutter::Ellipse(other.outer, other.outer_box));
+        if !outside[1 - k] {
+            own_cutters.push(Cutter::Ellipse(other.outer, other.outer_box));
+        }
         let weight_at = |p: Coord<f64>| {
             if !(coincident || other.contains(p)) || !(inside_region || region.contains(p)) {
                 return 0.0;

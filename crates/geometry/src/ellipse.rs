@@ -107,7 +107,85 @@ impl Ellipse {
     }
 }
 
+/// Samples of [`Ellipse::holds`] around the inner ellipse.
+const HOLDS_SAMPLES: usize = 64;
+
+/// How far below `1` the bound on `|u|²` must stay for [`Ellipse::holds`]: far above the rounding
+/// of a boundary point and of a level (about `1e-15` relative), so that every computed point of
+/// the inner boundary tests inside.
+const HOLDS_MARGIN: f64 = 1e-9;
+
 impl Ellipse {
+    /// Whether `inner` certainly lies in this ellipse's interior, with a margin far above rounding:
+    /// then every point of `inner`'s boundary, as [`ConvexRegion::point`] or a flattening computes
+    /// it, has a negative [`level`](ConvexRegion::level) here. `false` means "not proven" (the
+    /// ellipses may still be nested, barely); it is always `false` for an empty ellipse.
+    ///
+    /// In this ellipse's normalised frame `inner`'s boundary is `w(t) = D + U cos t + V sin t`, and
+    /// the test is `max_t |w(t)|² < 1`. `Q = |w|²` is sampled at `HOLDS_SAMPLES` equally spaced
+    /// `t`; between two samples `h` apart `Q` exceeds the larger of them by at most `M h² / 8`,
+    /// where `M ≥ |Q''| = 2 |w'|² + 2 w · w''` is bounded by `2 (s² + (|D| + s) s)` with
+    /// `s = |U| + |V|` (`w'' = D − w`). Sixty-four samples cost less than a tenth of the levels of
+    /// a flattened boundary, and settle the nested extreme footprints of a PTZ camera (the
+    /// footprint at the lower altitude is the higher one scaled about the nadir) in one pass.
+    ///
+    /// ```
+    /// use gvcover_geometry::Ellipse;
+    /// use geo::Coord;
+    /// let big = Ellipse::new(Coord { x: 0.0, y: 0.0 }, 2.0, 1.0, 0.3);
+    /// let small = Ellipse::new(Coord { x: 0.2, y: 0.1 }, 1.2, 0.5, 0.5);
+    /// assert!(big.holds(&small));
+    /// assert!(!small.holds(&big));
+    /// assert!(!big.holds(&big));
+    /// ```
+    pub fn holds(&self, inner: &Ellipse) -> bool {
+        if self.is_empty() || inner.is_empty() {
+            return false;
+        }
+        let d = self.to_local(inner.center);
+        // `inner`'s axes in this frame: rotation by the difference of the angles.
+        let (cos, sin) = (
+            self.cos * inner.cos + self.sin * inner.sin,
+            self.cos * inner.sin - self.sin * inner.cos,
+        );
+        let (ia, ib) = (1.0 / self.a, 1.0 / self.b);
+        let dd = Coord {
+            x: d.x * ia,
+            y: d.y * ib,
+        };
+        let u = Coord {
+            x: inner.a * cos * ia,
+            y: inner.a * sin * ib,
+        };
+        let v = Coord {
+            x: -inner.b * sin * ia,
+            y: inner.b * cos * ib,
+        };
+        let s = u.x.hypot(u.y) + v.x.hypot(v.y);
+        let curvature = 2.0 * (s * s + (dd.x.hypot(dd.y) + s) * s);
+        let h = TAU / HOLDS_SAMPLES as f64;
+        let slack = curvature * h * h / 8.0;
+        let limit = 1.0 - HOLDS_MARGIN - slack;
+        if !(limit > 0.0) {
+            return false;
+        }
+        // `(cos t, sin t)` by rotation through `h`; the recurrence's rounding (ulps) moves the
+        // samples by far less than the margin covers.
+        let (step_sin, step_cos) = h.sin_cos();
+        let (mut c, mut sn) = (1.0_f64, 0.0_f64);
+        for _ in 0..HOLDS_SAMPLES {
+            let w = Coord {
+                x: dd.x + u.x * c + v.x * sn,
+                y: dd.y + u.y * c + v.y * sn,
+            };
+            if !(w.x * w.x + w.y * w.y <= limit) {
+                return false;
+            }
+            (c, sn) = (c * step_cos - sn * step_sin, sn * step_cos + c * step_sin);
+        }
+        true
+    }
+
     /// The coefficients `[A, B, C]` of `A s² + B s + C`, which is zero where the point
     /// `a + s (b − a)` lies on the boundary: `|u₀ + s Δu|² − 1` in the ellipse's normalised frame.
     pub fn segment_quadratic(&self, a: Coord<f64>, b: Coord<f64>) -> [f64; 3] {
@@ -231,5 +309,81 @@ impl ConvexRegion for Ellipse {
             lb,
             quadratic_roots(qa, qb, qc),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The largest level in `outer` over `n` points of `inner`'s boundary.
+    fn max_level(outer: &Ellipse, inner: &Ellipse, n: usize) -> f64 {
+        (0..n)
+            .map(|k| outer.level(inner.point(TAU * k as f64 / n as f64)))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    fn ellipse() -> impl Strategy<Value = Ellipse> {
+        (
+            -2.0..2.0_f64,
+            -2.0..2.0_f64,
+            0.05..3.0_f64,
+            0.05..3.0_f64,
+            -PI..PI,
+        )
+            .prop_map(|(x, y, a, b, t)| Ellipse::new(Coord { x, y }, a, b, t))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        /// Sound: a proven inner ellipse has every boundary point inside, by a dense sampling.
+        /// The inner ellipse is a perturbed, scaled copy, so that both answers occur.
+        #[test]
+        fn holds_is_never_wrong(
+            outer in ellipse(),
+            (k, ka, kb, dx, dy, dt) in (0.3..1.1_f64, 0.8..1.25_f64, 0.8..1.25_f64, -0.3..0.3_f64, -0.3..0.3_f64, -0.5..0.5_f64),
+        ) {
+            let inner = Ellipse::new(
+                Coord { x: outer.center.x + dx * outer.a, y: outer.center.y + dy * outer.b },
+                k * ka * outer.a,
+                k * kb * outer.b,
+                outer.angle_rad + dt,
+            );
+            if outer.holds(&inner) {
+                prop_assert!(max_level(&outer, &inner, 20_000) < 0.0);
+            }
+        }
+
+        /// Useful: an ellipse scaled by at most 0.9 about a point of the outer one's inner half
+        /// (the PTZ camera's extreme footprints are so related) is proven inside.
+        #[test]
+        fn holds_proves_scaled_copies(
+            outer in ellipse(),
+            (r, phi) in (0.0..0.5_f64, -PI..PI),
+            k in 0.05..0.9_f64,
+        ) {
+            let q = outer.to_world(Coord { x: r * outer.a * phi.cos(), y: r * outer.b * phi.sin() });
+            let c = Coord { x: q.x + k * (outer.center.x - q.x), y: q.y + k * (outer.center.y - q.y) };
+            let inner = Ellipse::new(c, k * outer.a, k * outer.b, outer.angle_rad);
+            prop_assert!(outer.holds(&inner), "max level {}", max_level(&outer, &inner, 2_000));
+        }
+    }
+
+    #[test]
+    fn holds_rejects_crossing_touching_and_equal_ellipses() {
+        let c = |x, y| Coord { x, y };
+        let e = Ellipse::new(c(0.0, 0.0), 2.0, 1.0, 0.4);
+        assert!(!e.holds(&e));
+        // Internally tangent: the circle of radius 1 about the centre touches the minor axis' ends.
+        assert!(!e.holds(&Ellipse::circle(c(0.0, 0.0), 1.0)));
+        assert!(e.holds(&Ellipse::circle(c(0.0, 0.0), 0.95)));
+        // Crossing, and disjoint.
+        assert!(!e.holds(&Ellipse::new(c(1.5, 0.0), 1.0, 1.0, 0.0)));
+        assert!(!e.holds(&Ellipse::circle(c(10.0, 0.0), 0.1)));
+        // Empty either way.
+        assert!(!e.holds(&Ellipse::circle(c(0.0, 0.0), 0.0)));
+        assert!(!Ellipse::circle(c(0.0, 0.0), f64::NAN).holds(&e));
     }
 }

@@ -137,7 +137,18 @@ pub fn guaranteed_footprint(
         return Ok(GuaranteedFootprint::empty());
     }
     let first = CurvedPolygon::from_region(shapes[0].region(), LOW_CURVE, tol);
-    let polygon = clip_convex(&first, shapes[1].region(), HIGH_CURVE, tol);
+    // Usually the lower footprint is the higher one scaled about a nadir inside it, and after the
+    // paper's erosion it still lies inside: then every vertex of `first` tests inside the other
+    // ellipse, and the clip would return `first` unchanged after levelling all of them.
+    let nested = matches!(
+        shapes,
+        [FootprintShape::Ellipse(lo), FootprintShape::Ellipse(hi)] if hi.holds(&lo)
+    );
+    let polygon = if nested {
+        first
+    } else {
+        clip_convex(&first, shapes[1].region(), HIGH_CURVE, tol)
+    };
     Ok(GuaranteedFootprint {
         shapes: Some(shapes),
         polygon,

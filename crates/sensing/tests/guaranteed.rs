@@ -1,7 +1,8 @@
 use std::f64::consts::TAU;
 
 use approx::assert_abs_diff_eq;
-use gvcover_geometry::{ConvexRegion, Coord, Ellipse, Tolerance};
+use gvcover_geometry::{ConvexRegion, Coord, CurvedPolygon, Ellipse, Tolerance, clip_convex};
+use gvcover_sensing::guaranteed::{HIGH_CURVE, LOW_CURVE};
 use gvcover_sensing::{
     ErosionMode, FootprintModel, InnerParallelEllipse, PtzCamera, PtzLimits, PtzPose, Uncertainty,
     footprint_at, guaranteed_footprint, nearest_on_ellipse,
@@ -99,6 +100,37 @@ proptest! {
                 }
             }
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The guaranteed polygon is the lower eroded footprint clipped by the higher one, vertex for
+    /// vertex, whether or not the nesting shortcut (`Ellipse::holds`) applies; both cases occur
+    /// (tilts beyond the half field of view put the nadir outside the footprint).
+    #[test]
+    fn guaranteed_polygon_is_the_clip_of_the_flattened_extremes(
+        z in 0.4..2.0_f64,
+        rz in 0.0..0.3_f64,
+        rq in 0.0..0.08_f64,
+        pan in -3.2..3.2_f64,
+        tilt in -0.5..0.5_f64,
+        fov in 0.27..0.6_f64,
+        exact_model in any::<bool>(),
+    ) {
+        let model = if exact_model { FootprintModel::Exact } else { FootprintModel::Paper };
+        let p = pose(0.2, -0.1, z, pan, tilt, fov);
+        let u = Uncertainty { horizontal_m: rq, vertical_m: rz };
+        let tol = Tolerance::for_extent(4.0);
+        let g = guaranteed_footprint(&camera(model, ErosionMode::Paper), &p, &u, &tol).unwrap();
+        let Some([lo, hi]) = g.shapes else {
+            prop_assert!(g.is_empty());
+            return Ok(());
+        };
+        let first = CurvedPolygon::from_region(lo.region(), LOW_CURVE, &tol);
+        let clipped = clip_convex(&first, hi.region(), HIGH_CURVE, &tol);
+        prop_assert_eq!(g.polygon, clipped);
     }
 }
 
