@@ -41,11 +41,13 @@
 //! or where a better camera sees) are not visited at all; the knots, weights and integrals are
 //! the same as with every piece refined.
 
+use std::borrow::Cow;
+
 use gvcover_geometry::boolean::intersection;
 use gvcover_geometry::{
     ConvexRegion, Coord, Density, Ellipse, LineString, MultiPolygon, Polygon, Region, Tolerance,
 };
-use gvcover_partition::{Evaluation, PartitionError, PtzAgent, Tie, quality_partition};
+use gvcover_partition::{Evaluation, Footprint, PartitionError, PtzAgent, Tie, quality_partition};
 use gvcover_sensing::{
     ErosionMode, FootprintShape, InnerParallelEllipse, PtzCamera, SensingError, check_pose,
     footprint_at, guaranteed_footprint, quality, quality_gradient,
@@ -115,7 +117,7 @@ pub fn ptz_gradient(
     tol: &Tolerance,
 ) -> Result<Vec<PtzGradient>, ControlError> {
     let geo = prepare(camera, agents, None, tol)?;
-    let polygons: Vec<Polygon<f64>> = geo.iter().map(|g| g.polygon.clone()).collect();
+    let polygons: Vec<Polygon<f64>> = geo.iter().map(|g| closed_ring(&g.ring)).collect();
     let qualities: Vec<f64> = geo.iter().map(|g| g.quality).collect();
     let partition = quality_partition(region, density, &polygons, &qualities, tol);
     let cells: Vec<f64> = partition
@@ -154,11 +156,12 @@ pub fn ptz_gradient_with(
 }
 
 /// One agent's guaranteed footprint and the data its boundary integral needs.
-struct AgentGeometry {
+struct AgentGeometry<'a> {
     /// The two eroded extreme footprints, `None` when the guaranteed footprint is empty.
     shapes: Option<[Shape; 2]>,
-    /// The flattened guaranteed footprint (an empty polygon when empty).
-    polygon: Polygon<f64>,
+    /// The flattened guaranteed footprint's ring, without a closing vertex (empty when the
+    /// footprint is); borrowed from the evaluation when there is one.
+    ring: Cow<'a, [Coord<f64>]>,
     /// Its bounding box, grown to hold the curved set.
     bbox: Option<Aabb>,
     /// `f_i`.
@@ -287,23 +290,26 @@ impl Shape {
 /// The agents' geometry. Without an evaluation the guaranteed footprints are computed with
 /// [`guaranteed_footprint`]; with one, their flattened rings are taken from it and the two eroded
 /// footprints are built directly ([`eroded_footprints`]), which skips the flattening and clipping.
-fn prepare(
+fn prepare<'a>(
     camera: &PtzCamera,
     agents: &[PtzAgent],
-    evaluation: Option<&Evaluation>,
+    evaluation: Option<&'a Evaluation>,
     tol: &Tolerance,
-) -> Result<Vec<AgentGeometry>, ControlError> {
+) -> Result<Vec<AgentGeometry<'a>>, ControlError> {
     // Per agent and independent: in parallel, collected in index order, so that the error
     // reported is the first in index order whatever the number of threads.
-    let per_agent: Vec<Result<AgentGeometry, ControlError>> = agents
+    let per_agent: Vec<Result<AgentGeometry<'a>, ControlError>> = agents
         .par_iter()
         .enumerate()
         .map(|(index, agent)| {
             let wrap = |source| ControlError::Partition(PartitionError::Agent { index, source });
-            let (shapes, ring): (Option<[FootprintShape; 2]>, Vec<Coord<f64>>) =
+            let (shapes, ring): (Option<[FootprintShape; 2]>, Cow<'a, [Coord<f64>]>) =
                 match evaluation.and_then(|e| e.agents.get(index)) {
                     Some(report) => {
-                        let ring = report.guaranteed_footprint.ring(tol);
+                        let ring = match &report.guaranteed_footprint {
+                            Footprint::Ring(points) => Cow::Borrowed(&points[..]),
+                            other => Cow::Owned(other.ring(tol)),
+                        };
                         let shapes = if ring.len() >= 3 {
                             eroded_footprints(camera, agent).map_err(wrap)?
                         } else {
@@ -319,6 +325,7 @@ fn prepare(
                         } else {
                             g.polygon.points
                         };
+                        let ring = Cow::Owned(ring);
                         (g.shapes, ring)
                     }
                 };
@@ -368,22 +375,30 @@ fn prepare(
                 }
                 _ => None,
             };
-            let polygon = if ring.len() >= 3 {
-                let mut closed = ring;
-                closed.push(closed[0]);
-                Polygon::new(LineString::new(closed), vec![])
+            let ring = if ring.len() >= 3 {
+                ring
             } else {
-                Polygon::new(LineString::new(vec![]), vec![])
+                Cow::Owned(Vec::new())
             };
             Ok(AgentGeometry {
                 shapes,
-                polygon,
+                ring,
                 bbox,
                 quality: f,
             })
         })
         .collect();
     per_agent.into_iter().collect()
+}
+
+/// A ring without its closing vertex as a `geo` polygon (empty for an empty ring).
+fn closed_ring(ring: &[Coord<f64>]) -> Polygon<f64> {
+    let mut points = Vec::with_capacity(ring.len() + 1);
+    points.extend_from_slice(ring);
+    if let Some(&first) = ring.first() {
+        points.push(first);
+    }
+    Polygon::new(LineString::new(points), vec![])
 }
 
 /// The bounding box of a ring grown by `pad`, `None` for fewer than three points.
@@ -446,7 +461,7 @@ fn area_measures(
             let part = if tie.agents.len() == 2 {
                 tie.measure
             } else {
-                let own = MultiPolygon::new(vec![g.polygon.clone()]);
+                let own = MultiPolygon::new(vec![closed_ring(&g.ring)]);
                 density.integrate(&intersection(&tie.region, &own))
             };
             if let Some(mi) = m.get_mut(i) {
@@ -731,7 +746,7 @@ mod tests {
     use super::*;
 
     /// A random swarm of both erosion modes as `prepare` builds it.
-    fn random_geometry(erosion: ErosionMode, n: usize, seed: u64) -> Vec<AgentGeometry> {
+    fn random_geometry(erosion: ErosionMode, n: usize, seed: u64) -> Vec<AgentGeometry<'static>> {
         use gvcover_sensing::{FootprintModel, PtzLimits, PtzPose, Uncertainty};
         let camera = PtzCamera {
             limits: PtzLimits {

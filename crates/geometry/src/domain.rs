@@ -107,6 +107,10 @@ pub struct Region {
 /// ([`CurvedPolygon::bounds`]).
 pub type FrameClipped = (CurvedPolygon, Option<(Coord<f64>, Coord<f64>)>);
 
+/// [`Region::frame_clip_if_cut`]'s result: the clipped polygon, `None` when the input passes
+/// unchanged, and the result's bounding box.
+pub type FrameClippedIfCut = (Option<CurvedPolygon>, Option<(Coord<f64>, Coord<f64>)>);
+
 impl Region {
     /// Validates and normalises the rings (either orientation, closing vertex optional).
     ///
@@ -319,6 +323,22 @@ impl Region {
         let clipped = self.clip_to_frame(&poly, tol);
         let bounds = clipped.bounds();
         (clipped, bounds)
+    }
+
+    /// [`Region::frame_clip_with_bounds`] of a borrowed polygon: `None` (nothing to copy) when it
+    /// lies in the frame, the clipped polygon otherwise, and the result's bounding box.
+    pub fn frame_clip_if_cut(
+        &self,
+        poly: &CurvedPolygon,
+        tol: &Tolerance,
+    ) -> FrameClippedIfCut {
+        let bounds = poly.bounds();
+        if self.in_frame(bounds) {
+            return (None, bounds);
+        }
+        let clipped = self.clip_to_frame(poly, tol);
+        let bounds = clipped.bounds();
+        (Some(clipped), bounds)
     }
 
     /// Whether a polygon with bounding box `bounds` lies in the frame of [`Region::frame_clip`]

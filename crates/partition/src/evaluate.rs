@@ -11,7 +11,7 @@ use gvcover_sensing::{
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::{DiskPartitionKind, Footprint, GvCells, Tie, gv_cells, quality_partition};
+use crate::{DiskPartitionKind, Footprint, GvCells, Tie, gv_cells, quality_partition_convex};
 
 /// Why a swarm cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -123,17 +123,7 @@ pub fn evaluate_ptz(
         guaranteed.push(g);
         qualities.push(f);
     }
-    let polygons: Vec<Polygon<f64>> = guaranteed
-        .iter()
-        .map(|g| {
-            if g.is_empty() {
-                empty_polygon()
-            } else {
-                g.to_polygon()
-            }
-        })
-        .collect();
-    let partition = quality_partition(region, density, &polygons, &qualities, tol);
+    let partition = quality_partition_convex(region, density, &guaranteed, &qualities, tol);
 
     let region_measure = density.integrate_polygon(region.polygon());
     let mut h = 0.0;
@@ -265,8 +255,4 @@ pub const SENSING_CURVE: CurveId = CurveId(u32::MAX - 2);
 /// `num / den`, or `0` when the denominator vanishes (nothing to cover).
 fn ratio(num: f64, den: f64) -> f64 {
     if den > 0.0 { num / den } else { 0.0 }
-}
-
-fn empty_polygon() -> Polygon<f64> {
-    Polygon::new(LineString::new(vec![]), vec![])
 }

@@ -19,7 +19,7 @@ pub mod gv;
 pub use gv::{DiskPartitionKind, GvCells, gv_cells};
 
 pub mod quality;
-pub use quality::{QualityPartition, Tie, quality_partition};
+pub use quality::{QualityPartition, Tie, quality_partition, quality_partition_convex};
 
 pub mod union;
 pub use union::disk_union_measure;

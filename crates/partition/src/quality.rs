@@ -24,7 +24,7 @@ use std::sync::Arc;
 use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
     ConvexPiece, Coord, CurvedPolygon, Density, HalfPlane, LineString, MultiPolygon, PieceOwner,
-    Polygon, Region, Tolerance, convex_difference, convex_piece, difference_by_pieces,
+    Polygon, Region, Tolerance, convex_difference, convex_piece, difference_by_pieces, signed_area,
     union_measure_convex,
 };
 use rayon::prelude::*;
@@ -84,31 +84,42 @@ pub fn quality_partition(
     qualities: &[f64],
     tol: &Tolerance,
 ) -> QualityPartition {
+    let convex: Vec<CurvedPolygon> = footprints
+        .par_iter()
+        .map(|p| CurvedPolygon::from_convex_ring(&p.exterior().0))
+        .collect();
+    quality_partition_convex(region, density, &convex, qualities, tol)
+}
+
+/// [`quality_partition`] of convex counter-clockwise polygons without a closing vertex (such as
+/// [`gvcover_sensing::GuaranteedFootprint::polygon`]), which are read where they are: a footprint
+/// is copied only when the frame around `Ω` cuts it or a cell is the whole footprint. Edge tags
+/// are ignored.
+pub fn quality_partition_convex(
+    region: &Region,
+    density: &Density,
+    footprints: &[CurvedPolygon],
+    qualities: &[f64],
+    tol: &Tolerance,
+) -> QualityPartition {
     // Clipped to a frame around Ω first (exactly; every result lies in Ω): a footprint much larger
     // than Ω would otherwise coarsen the boolean operations' snapping grid.
     // Each footprint's bounding box comes along, once for the frame, the pair search and the
     // containment test.
-    let (convex, bounds): (Vec<CurvedPolygon>, Vec<Bounds>) = footprints
+    let (clipped, bounds): (Vec<Option<CurvedPolygon>>, Vec<Bounds>) = footprints
         .par_iter()
         .map(|p| {
-            let (c, b) = region
-                .frame_clip_with_bounds(CurvedPolygon::from_convex_ring(&p.exterior().0), tol);
-            if c.is_empty() {
-                (CurvedPolygon::empty(), None)
-            } else {
-                (c, b)
+            let (c, b) = region.frame_clip_if_cut(p, tol);
+            match c {
+                Some(c) if c.is_empty() => (Some(CurvedPolygon::empty()), None),
+                c => (c, if p.is_empty() { None } else { b }),
             }
         })
         .unzip();
-    let polygons: Vec<Polygon<f64>> = convex
+    let convex: Vec<&CurvedPolygon> = clipped
         .iter()
-        .map(|c| {
-            if c.is_empty() {
-                Polygon::new(LineString::new(vec![]), vec![])
-            } else {
-                c.to_polygon()
-            }
-        })
+        .zip(footprints)
+        .map(|(c, p)| c.as_ref().unwrap_or(p))
         .collect();
     let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
@@ -118,43 +129,51 @@ pub fn quality_partition(
         .par_iter()
         .zip(bounds.par_iter())
         .map(|(c, b)| {
-            if region.is_convex() {
+            if c.is_empty() {
+                InRegion::Empty
+            } else if region.is_convex() {
                 if box_inside_convex(region, *b) {
-                    return InRegion {
-                        polygon: MultiPolygon::new(vec![c.to_polygon()]),
-                        ring: None,
-                        whole: true,
-                    };
+                    return InRegion::Whole;
                 }
                 let a = region.clip_convex(c, tol);
-                InRegion {
-                    polygon: if a.is_empty() {
-                        MultiPolygon::new(vec![])
-                    } else {
-                        MultiPolygon::new(vec![a.to_polygon()])
-                    },
-                    ring: (!a.is_empty()).then_some(a.points),
-                    whole: false,
+                if a.is_empty() {
+                    InRegion::Empty
+                } else {
+                    InRegion::Convex(a.points)
                 }
             } else {
-                InRegion {
-                    polygon: region.intersect_convex(c, tol),
-                    ring: None,
-                    whole: false,
+                let mp = region.intersect_convex(c, tol);
+                if mp.0.is_empty() {
+                    InRegion::Empty
+                } else {
+                    InRegion::General(mp)
                 }
             }
         })
         .collect();
+    // `C_i ∩ Ω` as a multipolygon, built where it is needed (a cell without blockers, a boolean
+    // fallback, a non-uniform density).
+    let own_polygon = |i: usize| match &in_region[i] {
+        InRegion::Empty => MultiPolygon::new(vec![]),
+        InRegion::Whole => MultiPolygon::new(vec![convex[i].to_polygon()]),
+        InRegion::Convex(ring) => MultiPolygon::new(vec![closed(ring)]),
+        InRegion::General(mp) => mp.clone(),
+    };
+    // `∫_{C_i ∩ Ω} φ`; for a uniform density the ring's area, as `Density::integrate` of the
+    // multipolygon computes it, without building it.
+    let own_measure = |i: usize| match (&in_region[i], density.is_uniform()) {
+        (InRegion::Empty, _) => 0.0,
+        (InRegion::Whole, true) => signed_area(&convex[i].points).abs(),
+        (InRegion::Convex(ring), true) => signed_area(ring).abs(),
+        (InRegion::General(mp), _) => density.integrate(mp),
+        _ => density.integrate(&own_polygon(i)),
+    };
+    let polygon = |j: usize| convex[j].to_polygon();
 
     let cells: Vec<MultiPolygon<f64>> = (0..n)
         .into_par_iter()
         .map(|i| {
-            let InRegion {
-                polygon: own,
-                ring,
-                whole,
-            } = &in_region[i];
-            if own.0.is_empty() {
+            if matches!(in_region[i], InRegion::Empty) {
                 return MultiPolygon::new(vec![]);
             }
             let blocking: Vec<&Overlap> = overlaps[i]
@@ -163,18 +182,18 @@ pub fn quality_partition(
                 .collect();
             let blockers: Vec<usize> = blocking.iter().map(|o| o.other).collect();
             if blockers.is_empty() {
-                return own.clone();
+                return own_polygon(i);
             }
             // A whole footprint's ring is the footprint's own (not copied into `in_region`).
-            let ring = if *whole {
-                Some(&convex[i].points[..])
-            } else {
-                ring.as_deref()
+            let (ring, whole) = match &in_region[i] {
+                InRegion::Whole => (Some(&convex[i].points[..]), true),
+                InRegion::Convex(ring) => (Some(&ring[..]), false),
+                _ => (None, false),
             };
             if let Some(ring) = ring {
                 // `C_i ∩ Ω = C_i`: the lenses are the pieces; otherwise they are recomputed
                 // within `C_i ∩ Ω`.
-                let result = if *whole {
+                let result = if whole {
                     let pieces: Vec<(&ConvexPiece, PieceOwner)> =
                         blocking.iter().map(|o| (&*o.lens, o.own)).collect();
                     difference_by_pieces(ring, &pieces, tol)
@@ -186,12 +205,16 @@ pub fn quality_partition(
                 return match result {
                     Ok(cell) => cell,
                     // `(C_i ∩ Ω) \ ∪ (C_i ∩ Ω ∩ C_j)`, smaller operands than the footprints.
-                    Err(pieces) => difference(own, &union_all(pieces.iter())),
+                    Err(pieces) => difference(&own_polygon(i), &union_all(pieces.iter())),
                 };
             }
+            let own = own_polygon(i);
             match blockers.as_slice() {
-                [one] => difference(own, &MultiPolygon::new(vec![polygons[*one].clone()])),
-                _ => difference(own, &union_all(blockers.iter().map(|&j| &polygons[j]))),
+                [one] => difference(&own, &MultiPolygon::new(vec![polygon(*one)])),
+                _ => {
+                    let others: Vec<Polygon<f64>> = blockers.iter().map(|&j| polygon(j)).collect();
+                    difference(&own, &union_all(others.iter()))
+                }
             }
         })
         .collect();
@@ -200,8 +223,7 @@ pub fn quality_partition(
     let covered: Vec<f64> = (0..n)
         .into_par_iter()
         .map(|i| {
-            let own = &in_region[i].polygon;
-            if own.0.is_empty() {
+            if matches!(in_region[i], InRegion::Empty) {
                 return 0.0;
             }
             let earlier: Vec<&CurvedPolygon> = overlaps[i]
@@ -209,7 +231,7 @@ pub fn quality_partition(
                 .filter(|o| o.other < i)
                 .map(|o| o.lens.polygon())
                 .collect();
-            let own = density.integrate(own);
+            let own = own_measure(i);
             if earlier.is_empty() {
                 return own;
             }
@@ -256,7 +278,8 @@ pub fn quality_partition(
             let tie_region = if higher.is_empty() {
                 covered
             } else {
-                difference(&covered, &union_all(higher.iter().map(|&j| &polygons[j])))
+                let higher: Vec<Polygon<f64>> = higher.iter().map(|&j| polygon(j)).collect();
+                difference(&covered, &union_all(higher.iter()))
             };
             if tie_region.0.is_empty() {
                 return None;
@@ -287,14 +310,25 @@ pub fn quality_partition(
 type Bounds = Option<(Coord<f64>, Coord<f64>)>;
 
 /// `C_i ∩ Ω`.
-struct InRegion {
-    /// The set.
-    polygon: MultiPolygon<f64>,
-    /// Its ring when it is convex (for a convex `Ω`) and not the whole footprint (whose ring is
-    /// the footprint's own).
-    ring: Option<Vec<Coord<f64>>>,
-    /// Whether it is the whole (frame-clipped) footprint `C_i`, ring for ring.
-    whole: bool,
+enum InRegion {
+    /// Empty.
+    Empty,
+    /// The whole (frame-clipped) footprint `C_i`, whose ring is the footprint's own.
+    Whole,
+    /// Convex (for a convex `Ω`) and smaller than `C_i`: its ring.
+    Convex(Vec<Coord<f64>>),
+    /// Otherwise (a non-convex `Ω`), from a boolean operation.
+    General(MultiPolygon<f64>),
+}
+
+/// A ring without its closing vertex as a `geo` polygon.
+fn closed(ring: &[Coord<f64>]) -> Polygon<f64> {
+    let mut points = Vec::with_capacity(ring.len() + 1);
+    points.extend_from_slice(ring);
+    if let Some(&first) = ring.first() {
+        points.push(first);
+    }
+    Polygon::new(LineString::new(points), vec![])
 }
 
 /// Another agent whose guaranteed footprint overlaps this one's (with positive area).
@@ -313,7 +347,7 @@ struct Overlap {
 /// candidates from an R-tree of bounding boxes, confirmed by exact convex intersection (each pair
 /// once).
 fn overlapping_pairs(
-    convex: &[CurvedPolygon],
+    convex: &[&CurvedPolygon],
     bounds: &[Bounds],
     tol: &Tolerance,
 ) -> Vec<Vec<Overlap>> {
