@@ -1622,6 +1622,29 @@ mod tests {
                     full.area()
                 );
                 assert!(signed_area(&got.points) >= 0.0, "case {case}: clockwise");
+                // Each labelled edge lies on the edge it names.
+                if let Some((ring, sides)) = intersect_labelled(&p.points, &q.points, true, &tol) {
+                    assert_eq!(ring, got.points, "case {case}");
+                    let n = ring.len();
+                    for (k, side) in sides.iter().enumerate() {
+                        let (owner, i) = match *side {
+                            Side::P(i) => (&p.points, i),
+                            Side::Q(i) => (&q.points, i),
+                        };
+                        let (a, b) = (owner[i], owner[(i + 1) % owner.len()]);
+                        let off = |x: Coord<f64>| {
+                            ((b - a).x * (x - a).y - (b - a).y * (x - a).x)
+                                / (b - a).x.hypot((b - a).y)
+                        };
+                        for x in [ring[k], ring[(k + 1) % n]] {
+                            assert!(
+                                off(x).abs() < 1e-9,
+                                "case {case}: edge {k} off {side:?} by {}",
+                                off(x)
+                            );
+                        }
+                    }
+                }
             }
         }
     }

@@ -327,11 +327,7 @@ impl Region {
 
     /// [`Region::frame_clip_with_bounds`] of a borrowed polygon: `None` (nothing to copy) when it
     /// lies in the frame, the clipped polygon otherwise, and the result's bounding box.
-    pub fn frame_clip_if_cut(
-        &self,
-        poly: &CurvedPolygon,
-        tol: &Tolerance,
-    ) -> FrameClippedIfCut {
+    pub fn frame_clip_if_cut(&self, poly: &CurvedPolygon, tol: &Tolerance) -> FrameClippedIfCut {
         let bounds = poly.bounds();
         if self.in_frame(bounds) {
             return (None, bounds);
