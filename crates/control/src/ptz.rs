@@ -46,6 +46,7 @@ use std::borrow::Cow;
 use gvcover_geometry::boolean::intersection;
 use gvcover_geometry::{
     ConvexRegion, Coord, Density, Ellipse, LineString, MultiPolygon, Polygon, Region, Tolerance,
+    ring_bounds,
 };
 use gvcover_partition::{Evaluation, Footprint, PartitionError, PtzAgent, Tie, quality_partition};
 use gvcover_sensing::{
@@ -403,18 +404,12 @@ fn closed_ring(ring: &[Coord<f64>]) -> Polygon<f64> {
 
 /// The bounding box of a ring grown by `pad`, `None` for fewer than three points.
 fn ring_box(ring: &[Coord<f64>], pad: f64) -> Option<Aabb> {
-    let first = *ring.first()?;
     if ring.len() < 3 {
         return None;
     }
-    let mut b = Aabb::of_segment(first, first, pad);
-    for p in ring {
-        b.min.x = b.min.x.min(p.x - pad);
-        b.min.y = b.min.y.min(p.y - pad);
-        b.max.x = b.max.x.max(p.x + pad);
-        b.max.y = b.max.y.max(p.y + pad);
-    }
-    Some(b)
+    let (lo, hi) = ring_bounds(ring)?;
+    // `min(x) − pad` is `min(x − pad)`, rounding being monotone.
+    Some(Aabb::of_segment(lo, hi, pad))
 }
 
 /// The two eroded extreme footprints of a PTZ agent, as [`guaranteed_footprint`] builds them

@@ -19,7 +19,7 @@ use std::collections::VecDeque;
 
 use geo::{Coord, LineString, MultiPolygon, Polygon};
 
-use crate::{CurvedPolygon, EdgeTag, Tolerance, point_in_convex, signed_area};
+use crate::{CurvedPolygon, EdgeTag, Tolerance, point_in_convex, ring_bounds, signed_area};
 
 /// `p ∩ q` for two convex counter-clockwise rings (no repeated closing vertex), as a polygon with
 /// straight edges (no curve tags).
@@ -1139,18 +1139,6 @@ pub fn union_measure_convex(
         total += search.below(p, k + 1, -1.0)?;
     }
     Some(total)
-}
-
-fn ring_bounds(ring: &[Coord<f64>]) -> Option<(Coord<f64>, Coord<f64>)> {
-    let first = *ring.first()?;
-    let (mut lo, mut hi) = (first, first);
-    for p in ring {
-        lo.x = lo.x.min(p.x);
-        lo.y = lo.y.min(p.y);
-        hi.x = hi.x.max(p.x);
-        hi.y = hi.y.max(p.y);
-    }
-    Some((lo, hi))
 }
 
 /// The implementation with a `VecDeque` that [`intersect_labelled`] replaced, kept to test that
