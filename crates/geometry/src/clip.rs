@@ -205,6 +205,11 @@ fn boundary_knots<R: ConvexRegion + ?Sized>(region: &R, tol: &Tolerance) -> Opti
         if k < 3 {
             arc.push((region.point(t1), t1));
         }
+        if k == 0 {
+            // The other quarters usually take as many knots (an ellipse's do): room for them at
+            // once rather than a reallocation, and a copy, per quarter.
+            arc.reserve(3 * arc.len());
+        }
     }
     Some((arc, period))
 }

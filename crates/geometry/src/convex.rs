@@ -155,10 +155,10 @@ fn intersect_labelled(
             Some(f) => f,
             None => {
                 // The last of the vertices farthest along the normal (as `max_by` would choose),
-                // each level evaluated once.
-                let mut best = (0, level(0));
-                for i in 1..n {
-                    let l = level(i);
+                // each level evaluated once; `p` itself, uncut, in one pass over the slice.
+                let mut best = (0, f64::NEG_INFINITY);
+                for (i, c) in p.iter().enumerate() {
+                    let l = normal.x * c.x + normal.y * c.y - offset;
                     if l.total_cmp(&best.1) != std::cmp::Ordering::Less {
                         best = (i, l);
                     }
