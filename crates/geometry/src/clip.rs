@@ -202,13 +202,13 @@ fn boundary_knots<R: ConvexRegion + ?Sized>(region: &R, tol: &Tolerance) -> Opti
     for k in 0..4 {
         let (t0, t1) = (period * k as f64 / 4.0, period * (k + 1) as f64 / 4.0);
         region.flatten_arc(t0, t1, tol, &mut arc);
-        if k < 3 {
-            arc.push((region.point(t1), t1));
-        }
         if k == 0 {
             // The other quarters usually take as many knots (an ellipse's do): room for them at
             // once rather than a reallocation, and a copy, per quarter.
-            arc.reserve(3 * arc.len());
+            arc.reserve(3 * arc.len() + 3);
+        }
+        if k < 3 {
+            arc.push((region.point(t1), t1));
         }
     }
     Some((arc, period))

@@ -124,12 +124,15 @@ fn intersect_labelled(
     };
     // A cyclic ring stored from an offset ([`Ring`]): a cut removes a run of vertices and
     // appends the two crossings at the back, and the next cut is near the back (or wraps to the
-    // front), so removing the run mostly moves the offset or the end. It is made at the first
-    // cut; until then `p` itself is read.
-    let mut ring: Ring<Coord<f64>> = Ring::default();
-    let mut side: Ring<Side> = Ring::default();
-    let mut cut = false;
+    // front), so removing the run mostly moves the offset or the end. It starts as a copy of `p`
+    // (the result, should nothing cut), so that the levels read one slice without a branch.
     let m = q.len();
+    let mut ring: Ring<Coord<f64>> = Ring::from_slice(p, 2 * m);
+    let mut side: Ring<Side> = if labels {
+        Ring::from_iter((0..p.len()).map(Side::P), p.len() + 2 * m)
+    } else {
+        Ring::default()
+    };
     // Index of the vertex farthest along the current normal; `None` until the first edge.
     let mut far: Option<usize> = None;
     for k in 0..m {
@@ -144,9 +147,10 @@ fn intersect_labelled(
             continue;
         }
         let offset = normal.x * a.x + normal.y * a.y;
-        let n = if cut { ring.len() } else { p.len() };
+        let pts = ring.as_slice();
+        let n = pts.len();
         let level = |i: usize| {
-            let c = if cut { ring.get(i) } else { p[i] };
+            let c = pts[i];
             normal.x * c.x + normal.y * c.y - offset
         };
         let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
@@ -155,9 +159,9 @@ fn intersect_labelled(
             Some(f) => f,
             None => {
                 // The last of the vertices farthest along the normal (as `max_by` would choose),
-                // each level evaluated once; `p` itself, uncut, in one pass over the slice.
+                // each level evaluated once.
                 let mut best = (0, f64::NEG_INFINITY);
-                for (i, c) in p.iter().enumerate() {
+                for (i, c) in pts.iter().enumerate() {
                     let l = normal.x * c.x + normal.y * c.y - offset;
                     if l.total_cmp(&best.1) != std::cmp::Ordering::Less {
                         best = (i, l);
@@ -213,14 +217,6 @@ fn intersect_labelled(
         if run == n {
             return None;
         }
-        if !cut {
-            ring = Ring::from_slice(p, 2 * m);
-            if labels {
-                side = Ring::from_iter((0..n).map(Side::P), n + 2 * m);
-            }
-            cut = true;
-        }
-        let (before, after) = (ring.get(prev(s)), ring.get(next(e)));
         let crossing = |a: Coord<f64>, b: Coord<f64>, la: f64, lb: f64| {
             let t = (la / (la - lb)).clamp(0.0, 1.0);
             Coord {
@@ -228,8 +224,8 @@ fn intersect_labelled(
                 y: a.y + t * (b.y - a.y),
             }
         };
-        let entry_out = crossing(before, ring.get(s), l_before, l_s);
-        let exit_out = crossing(ring.get(e), after, l_e, l_after);
+        let entry_out = crossing(pts[prev(s)], pts[s], l_before, l_s);
+        let exit_out = crossing(pts[e], pts[next(e)], l_e, l_after);
         let exit_side = if labels { side.get(e) } else { Side::Q(k) };
         // The inside vertices from `after` to `before`, then the two crossings: the edge from the
         // entry runs along `q`'s edge `k`, the edge from the exit on along the edge it cut.
@@ -270,16 +266,7 @@ fn intersect_labelled(
         // The farthest vertex along the next normal is the exit crossing or after it.
         far = Some(ring.len() - 1);
     }
-    let (ring, side): (Vec<Coord<f64>>, Vec<Side>) = if cut {
-        (ring.into_vec(), side.into_vec())
-    } else {
-        let side = if labels {
-            (0..p.len()).map(Side::P).collect()
-        } else {
-            Vec::new()
-        };
-        (p.to_vec(), side)
-    };
+    let (ring, side) = (ring.into_vec(), side.into_vec());
     if ring.len() < 3 || signed_area(&ring) <= tol.sliver_m2 {
         return None;
     }
@@ -324,6 +311,10 @@ impl<T: Copy> Ring<T> {
 
     fn get(&self, i: usize) -> T {
         self.buf[self.head + i]
+    }
+
+    fn as_slice(&self) -> &[T] {
+        &self.buf[self.head..]
     }
 
     fn front(&self) -> Option<T> {
@@ -517,16 +508,19 @@ fn assemble_difference(
             if side[s].on(owner).is_some() {
                 continue;
             }
-            // The chain starts at `s` and runs while the edges are on `b`.
-            let mut path = vec![points[s]];
+            // The chain starts at `s` and runs while the edges are on `b`: counted first, so that
+            // the path is allocated once.
+            let mut len = 1;
             let mut k = s;
             while side[k].on(owner).is_none() {
                 k = (k + 1) % m;
-                path.push(points[k]);
-                if path.len() > m + 1 {
+                len += 1;
+                if len > m + 1 {
                     return None;
                 }
             }
+            let mut path = Vec::with_capacity(len);
+            path.extend((0..len).map(|j| points[(s + j) % m]));
             let edge_v = side[k].on(owner)?;
             let u = position(c, edge_u, points[s]);
             let v = position(c, edge_v, points[k]);
@@ -546,11 +540,19 @@ fn assemble_difference(
     let ahead = |from: f64, to: f64| (to - from).rem_euclid(nf);
     let mut visited = vec![false; chains.len()];
     let mut parts = Vec::new();
+    // A part's ring holds at most the vertices of `c` and of the pieces once each (a longer walk
+    // fails below), and the closing vertex: room for them at once.
+    let room = n
+        + lenses
+            .iter()
+            .map(|l| l.0.polygon.points.len())
+            .sum::<usize>()
+        + 1;
     for first in 0..chains.len() {
         if visited[first] {
             continue;
         }
-        let mut ring: Vec<Coord<f64>> = Vec::new();
+        let mut ring: Vec<Coord<f64>> = Vec::with_capacity(room);
         let mut cur = first;
         loop {
             visited[cur] = true;
@@ -585,13 +587,7 @@ fn assemble_difference(
             if b == first {
                 break;
             }
-            if visited[b]
-                || ring.len()
-                    > 4 * (n + lenses
-                        .iter()
-                        .map(|l| l.0.polygon.points.len())
-                        .sum::<usize>())
-            {
+            if visited[b] || ring.len() > 4 * (room - 1) {
                 return None;
             }
             cur = b;
@@ -944,7 +940,8 @@ fn assemble_overlapping(
         {
             continue;
         }
-        let mut ring: Vec<Coord<f64>> = Vec::new();
+        // Room for the vertices of `c` and of the chains once each, and the closing vertex.
+        let mut ring: Vec<Coord<f64>> = Vec::with_capacity(limit / 4 + 1);
         let mut cur = first;
         'ring: loop {
             started[cur] = true;
