@@ -158,12 +158,12 @@ fn bench_steps(c: &mut Criterion, name: &str, make: fn(usize) -> Stepper) {
     configure(&mut group);
     for n in sizes() {
         group.throughput(Throughput::Elements(n as u64));
+        // `iter_batched_ref`: the stepper made by the setup is dropped outside the measurement.
+        // A step drops the evaluation it replaces, as every step of a run does; dropping the
+        // whole stepper (every agent's state, the new evaluation) happens once per run, not per
+        // step, and `iter_batched` timed it with each step.
         group.bench_function(n.to_string(), |b| {
-            b.iter_batched(
-                || make(n),
-                |mut s| black_box(s.step()),
-                BatchSize::LargeInput,
-            )
+            b.iter_batched_ref(|| make(n), |s| black_box(s.step()), BatchSize::LargeInput)
         });
     }
     group.finish();
