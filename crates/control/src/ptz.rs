@@ -121,12 +121,7 @@ pub fn ptz_gradient(
     let polygons: Vec<Polygon<f64>> = geo.iter().map(|g| closed_ring(&g.ring)).collect();
     let qualities: Vec<f64> = geo.iter().map(|g| g.quality).collect();
     let partition = quality_partition(region, density, &polygons, &qualities, tol);
-    let cells: Vec<f64> = partition
-        .cells
-        .iter()
-        .map(|c| density.integrate(c))
-        .collect();
-    let measures = area_measures(density, &geo, &cells, &partition.ties);
+    let measures = area_measures(density, &geo, &partition.cell_measures, &partition.ties);
     Ok(assemble(
         region, density, camera, agents, &geo, &measures, tol,
     ))

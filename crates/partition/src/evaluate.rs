@@ -129,8 +129,12 @@ pub fn evaluate_ptz(
     let mut h = 0.0;
     let mut covered = 0.0;
     let mut reports = Vec::with_capacity(agents.len());
-    for (i, cell) in partition.cells.into_iter().enumerate() {
-        let m = density.integrate(&cell);
+    for (i, (cell, m)) in partition
+        .cells
+        .into_iter()
+        .zip(partition.cell_measures)
+        .enumerate()
+    {
         h += qualities[i] * m;
         covered += m;
         reports.push(AgentReport {

@@ -49,6 +49,8 @@ pub struct Tie {
 pub struct QualityPartition {
     /// `W_i`, in input order.
     pub cells: Vec<MultiPolygon<f64>>,
+    /// `∫_{W_i} φ` ([`Density::integrate`] of each cell), taken while the cell is fresh.
+    pub cell_measures: Vec<f64>,
     /// The tie regions.
     pub ties: Vec<Tie>,
     /// The quality class of each agent: `0` is the best; agents of one class have equal quality.
@@ -170,54 +172,59 @@ pub fn quality_partition_convex(
     };
     let polygon = |j: usize| convex[j].to_polygon();
 
-    let cells: Vec<MultiPolygon<f64>> = (0..n)
+    let cell = |i: usize| -> MultiPolygon<f64> {
+        if matches!(in_region[i], InRegion::Empty) {
+            return MultiPolygon::new(vec![]);
+        }
+        let blocking: Vec<&Overlap> = overlaps[i]
+            .iter()
+            .filter(|o| class[o.other] <= class[i])
+            .collect();
+        let blockers: Vec<usize> = blocking.iter().map(|o| o.other).collect();
+        if blockers.is_empty() {
+            return own_polygon(i);
+        }
+        // A whole footprint's ring is the footprint's own (not copied into `in_region`).
+        let (ring, whole) = match &in_region[i] {
+            InRegion::Whole => (Some(&convex[i].points[..]), true),
+            InRegion::Convex(ring) => (Some(&ring[..]), false),
+            _ => (None, false),
+        };
+        if let Some(ring) = ring {
+            // `C_i ∩ Ω = C_i`: the lenses are the pieces; otherwise they are recomputed
+            // within `C_i ∩ Ω`.
+            let result = if whole {
+                let pieces: Vec<(&ConvexPiece, PieceOwner)> =
+                    blocking.iter().map(|o| (&*o.lens, o.own)).collect();
+                difference_by_pieces(ring, &pieces, tol)
+            } else {
+                let rings: Vec<&[Coord<f64>]> =
+                    blockers.iter().map(|&j| &convex[j].points[..]).collect();
+                convex_difference(ring, &rings, tol)
+            };
+            return match result {
+                Ok(cell) => cell,
+                // `(C_i ∩ Ω) \ ∪ (C_i ∩ Ω ∩ C_j)`, smaller operands than the footprints.
+                Err(pieces) => difference(&own_polygon(i), &union_all(pieces.iter())),
+            };
+        }
+        let own = own_polygon(i);
+        match blockers.as_slice() {
+            [one] => difference(&own, &MultiPolygon::new(vec![polygon(*one)])),
+            _ => {
+                let others: Vec<Polygon<f64>> = blockers.iter().map(|&j| polygon(j)).collect();
+                difference(&own, &union_all(others.iter()))
+            }
+        }
+    };
+    let (cells, cell_measures): (Vec<MultiPolygon<f64>>, Vec<f64>) = (0..n)
         .into_par_iter()
         .map(|i| {
-            if matches!(in_region[i], InRegion::Empty) {
-                return MultiPolygon::new(vec![]);
-            }
-            let blocking: Vec<&Overlap> = overlaps[i]
-                .iter()
-                .filter(|o| class[o.other] <= class[i])
-                .collect();
-            let blockers: Vec<usize> = blocking.iter().map(|o| o.other).collect();
-            if blockers.is_empty() {
-                return own_polygon(i);
-            }
-            // A whole footprint's ring is the footprint's own (not copied into `in_region`).
-            let (ring, whole) = match &in_region[i] {
-                InRegion::Whole => (Some(&convex[i].points[..]), true),
-                InRegion::Convex(ring) => (Some(&ring[..]), false),
-                _ => (None, false),
-            };
-            if let Some(ring) = ring {
-                // `C_i ∩ Ω = C_i`: the lenses are the pieces; otherwise they are recomputed
-                // within `C_i ∩ Ω`.
-                let result = if whole {
-                    let pieces: Vec<(&ConvexPiece, PieceOwner)> =
-                        blocking.iter().map(|o| (&*o.lens, o.own)).collect();
-                    difference_by_pieces(ring, &pieces, tol)
-                } else {
-                    let rings: Vec<&[Coord<f64>]> =
-                        blockers.iter().map(|&j| &convex[j].points[..]).collect();
-                    convex_difference(ring, &rings, tol)
-                };
-                return match result {
-                    Ok(cell) => cell,
-                    // `(C_i ∩ Ω) \ ∪ (C_i ∩ Ω ∩ C_j)`, smaller operands than the footprints.
-                    Err(pieces) => difference(&own_polygon(i), &union_all(pieces.iter())),
-                };
-            }
-            let own = own_polygon(i);
-            match blockers.as_slice() {
-                [one] => difference(&own, &MultiPolygon::new(vec![polygon(*one)])),
-                _ => {
-                    let others: Vec<Polygon<f64>> = blockers.iter().map(|&j| polygon(j)).collect();
-                    difference(&own, &union_all(others.iter()))
-                }
-            }
+            let c = cell(i);
+            let m = density.integrate(&c);
+            (c, m)
         })
-        .collect();
+        .unzip();
 
     let measure_in_region = |p: &CurvedPolygon| density.integrate(&region.intersect_convex(p, tol));
     let covered: Vec<f64> = (0..n)
@@ -300,6 +307,7 @@ pub fn quality_partition_convex(
 
     QualityPartition {
         cells,
+        cell_measures,
         ties,
         class,
         neutral_measure,

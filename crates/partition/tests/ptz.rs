@@ -181,6 +181,10 @@ proptest! {
         let tol = Tolerance::for_extent(region.extent());
         let e = evaluate_ptz(&region, &density, &camera(), &agents, &tol).unwrap();
         let slack = 1e-7 * region.area();
+        for (i, a) in e.agents.iter().enumerate() {
+            // The measure taken with the cell is the cell's.
+            prop_assert_eq!(a.cell_measure, density.integrate(&a.cell), "agent {}", i);
+        }
         for i in 0..agents.len() {
             for j in i + 1..agents.len() {
                 let overlap = multi_area(&intersection(&e.agents[i].cell, &e.agents[j].cell));
