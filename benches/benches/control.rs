@@ -221,9 +221,9 @@ fn main() {
     let mut group = c.benchmark_group("control_step");
     group.measurement_time(Duration::from_secs(5));
     group.bench_function("planning-square", |b| {
-        b.iter_batched(
+        b.iter_batched_ref(
             paper_stepper,
-            |mut s| black_box(s.step()),
+            |s| black_box(s.step()),
             BatchSize::LargeInput,
         )
     });
