@@ -45,8 +45,8 @@ use std::borrow::Cow;
 
 use gvcover_geometry::boolean::intersection;
 use gvcover_geometry::{
-    ConvexRegion, Coord, Density, Ellipse, LineString, MultiPolygon, Polygon, Region, Tolerance,
-    ring_bounds,
+    ConvexRegion, Coord, Density, Ellipse, MultiPolygon, Polygon, Region, Tolerance,
+    closed_polygon, ring_bounds,
 };
 use gvcover_partition::{Evaluation, Footprint, PartitionError, PtzAgent, Tie, quality_partition};
 use gvcover_sensing::{
@@ -118,7 +118,7 @@ pub fn ptz_gradient(
     tol: &Tolerance,
 ) -> Result<Vec<PtzGradient>, ControlError> {
     let geo = prepare(camera, agents, None, tol)?;
-    let polygons: Vec<Polygon<f64>> = geo.iter().map(|g| closed_ring(&g.ring)).collect();
+    let polygons: Vec<Polygon<f64>> = geo.iter().map(|g| closed_polygon(&g.ring)).collect();
     let qualities: Vec<f64> = geo.iter().map(|g| g.quality).collect();
     let partition = quality_partition(region, density, &polygons, &qualities, tol);
     let measures = area_measures(density, &geo, &partition.cell_measures, &partition.ties);
@@ -387,16 +387,6 @@ fn prepare<'a>(
     per_agent.into_iter().collect()
 }
 
-/// A ring without its closing vertex as a `geo` polygon (empty for an empty ring).
-fn closed_ring(ring: &[Coord<f64>]) -> Polygon<f64> {
-    let mut points = Vec::with_capacity(ring.len() + 1);
-    points.extend_from_slice(ring);
-    if let Some(&first) = ring.first() {
-        points.push(first);
-    }
-    Polygon::new(LineString::new(points), vec![])
-}
-
 /// The bounding box of a ring grown by `pad`, `None` for fewer than three points.
 fn ring_box(ring: &[Coord<f64>], pad: f64) -> Option<Aabb> {
     if ring.len() < 3 {
@@ -451,7 +441,7 @@ fn area_measures(
             let part = if tie.agents.len() == 2 {
                 tie.measure
             } else {
-                let own = MultiPolygon::new(vec![closed_ring(&g.ring)]);
+                let own = MultiPolygon::new(vec![closed_polygon(&g.ring)]);
                 density.integrate(&intersection(&tie.region, &own))
             };
             if let Some(mi) = m.get_mut(i) {

@@ -159,14 +159,7 @@ impl CurvedPolygon {
 
     /// As a `geo` polygon (closed ring, counter-clockwise, no holes).
     pub fn to_polygon(&self) -> Polygon<f64> {
-        // Room for the closing vertex from the start: a clone and a push would copy the ring
-        // twice.
-        let mut ring = Vec::with_capacity(self.points.len() + 1);
-        ring.extend_from_slice(&self.points);
-        if let Some(&first) = ring.first() {
-            ring.push(first);
-        }
-        Polygon::new(LineString::new(ring), vec![])
+        closed_polygon(&self.points)
     }
 
     /// The axis-aligned bounding box `(min, max)`, or `None` when empty.
@@ -253,6 +246,18 @@ pub fn ring_bounds(points: &[Coord<f64>]) -> Option<(Coord<f64>, Coord<f64>)> {
         (lo.y, hi.y) = (first.y, first.y);
     }
     Some((lo, hi))
+}
+
+/// A ring given without its closing vertex as a `geo` polygon without holes (closed, so that `geo`
+/// does not add the vertex itself; empty for an empty ring).
+pub fn closed_polygon(ring: &[Coord<f64>]) -> Polygon<f64> {
+    // Room for the closing vertex from the start: a copy and a push would copy the ring twice.
+    let mut points = Vec::with_capacity(ring.len() + 1);
+    points.extend_from_slice(ring);
+    if let Some(&first) = ring.first() {
+        points.push(first);
+    }
+    Polygon::new(LineString::new(points), vec![])
 }
 
 /// Twice-signed shoelace area of a ring given without its closing vertex, halved.

@@ -316,13 +316,8 @@ impl Region {
     /// it lies in the frame, the usual case, with the result's bounding box
     /// ([`CurvedPolygon::bounds`]).
     pub fn frame_clip_with_bounds(&self, poly: CurvedPolygon, tol: &Tolerance) -> FrameClipped {
-        let bounds = poly.bounds();
-        if self.in_frame(bounds) {
-            return (poly, bounds);
-        }
-        let clipped = self.clip_to_frame(&poly, tol);
-        let bounds = clipped.bounds();
-        (clipped, bounds)
+        let (clipped, bounds) = self.frame_clip_if_cut(&poly, tol);
+        (clipped.unwrap_or(poly), bounds)
     }
 
     /// [`Region::frame_clip_with_bounds`] of a borrowed polygon: `None` (nothing to copy) when it

@@ -23,7 +23,8 @@ pub use halfplane::HalfPlane;
 pub mod clip;
 pub use clip::{
     ClipScratch, CurveId, CurvedPolygon, EdgeTag, clip_convex, clip_convex_if_cut,
-    clip_convex_in_place, flattened_ring, point_in_convex, ring_bounds, signed_area,
+    clip_convex_in_place, closed_polygon, flattened_ring, point_in_convex, ring_bounds,
+    signed_area,
 };
 pub mod convex;
 pub use convex::{

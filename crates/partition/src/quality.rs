@@ -23,9 +23,9 @@ use std::sync::Arc;
 
 use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
-    ConvexPiece, Coord, CurvedPolygon, Density, HalfPlane, LineString, MultiPolygon, PieceOwner,
-    Polygon, Region, Tolerance, convex_difference, convex_piece, difference_by_pieces, signed_area,
-    union_measure_convex,
+    ConvexPiece, Coord, CurvedPolygon, Density, HalfPlane, MultiPolygon, PieceOwner, Polygon,
+    Region, Tolerance, closed_polygon, convex_difference, convex_piece, difference_by_pieces,
+    signed_area, union_measure_convex,
 };
 use rayon::prelude::*;
 use rstar::primitives::{GeomWithData, Rectangle};
@@ -158,7 +158,7 @@ pub fn quality_partition_convex(
     let own_polygon = |i: usize| match &in_region[i] {
         InRegion::Empty => MultiPolygon::new(vec![]),
         InRegion::Whole => MultiPolygon::new(vec![convex[i].to_polygon()]),
-        InRegion::Convex(ring) => MultiPolygon::new(vec![closed(ring)]),
+        InRegion::Convex(ring) => MultiPolygon::new(vec![closed_polygon(ring)]),
         InRegion::General(mp) => mp.clone(),
     };
     // `∫_{C_i ∩ Ω} φ`; for a uniform density the ring's area, as `Density::integrate` of the
@@ -327,16 +327,6 @@ enum InRegion {
     Convex(Vec<Coord<f64>>),
     /// Otherwise (a non-convex `Ω`), from a boolean operation.
     General(MultiPolygon<f64>),
-}
-
-/// A ring without its closing vertex as a `geo` polygon.
-fn closed(ring: &[Coord<f64>]) -> Polygon<f64> {
-    let mut points = Vec::with_capacity(ring.len() + 1);
-    points.extend_from_slice(ring);
-    if let Some(&first) = ring.first() {
-        points.push(first);
-    }
-    Polygon::new(LineString::new(points), vec![])
 }
 
 /// Another agent whose guaranteed footprint overlaps this one's (with positive area).
