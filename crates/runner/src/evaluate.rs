@@ -1,6 +1,8 @@
 //! Evaluating a scenario's configuration: the partition, the objective `H` and the coverage figures.
 
-use gvcover_control::{ControlError, disk_gradient, ptz_gradient};
+use gvcover_control::{
+    ControlError, ControlLaw, GradientLaw, Velocities, disk_gradient, ptz_gradient,
+};
 use gvcover_geometry::Tolerance;
 use gvcover_partition::{Evaluation, PartitionError, evaluate_disk, evaluate_ptz};
 use thiserror::Error;
@@ -65,4 +67,40 @@ pub fn gradients(scenario: &Scenario) -> Result<Vec<GradientEntry>, EvaluateErro
                 .collect())
         }
     }
+}
+
+/// [`gradients`] from the evaluation of the same scenario ([`evaluate()`]): its cells (its ties
+/// and measures for PTZ cameras, its tagged GV or Voronoi cells for disk sensors) are reused, so
+/// an evaluation with its gradient partitions once. The result is the same as [`gradients`], bit
+/// for bit.
+pub fn gradients_with(
+    scenario: &Scenario,
+    evaluation: &Evaluation,
+) -> Result<Vec<GradientEntry>, EvaluateError> {
+    let velocities = GradientLaw
+        .velocities_evaluated(
+            scenario.region(),
+            scenario.density(),
+            scenario.swarm(),
+            evaluation,
+            &evaluation.tolerance,
+        )
+        .map_err(EvaluateError::Gradient)?;
+    Ok(match velocities {
+        Velocities::Ptz(g) => g
+            .into_iter()
+            .map(|g| GradientEntry::Ptz {
+                x: g.x,
+                y: g.y,
+                z: g.z,
+                pan: g.pan,
+                tilt: g.tilt,
+                zoom: g.zoom,
+            })
+            .collect(),
+        Velocities::Disk(g) => g
+            .into_iter()
+            .map(|g| GradientEntry::Disk { x: g.x, y: g.y })
+            .collect(),
+    })
 }

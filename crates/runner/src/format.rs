@@ -27,6 +27,9 @@ pub(crate) struct RawScenario {
     pub(crate) uncertainty: Option<Spanned<RawUncertainty>>,
     pub(crate) partition: Option<Spanned<RawPartition>>,
     pub(crate) agents: Option<Spanned<Vec<Spanned<RawAgent>>>>,
+    /// `agents_csv = "agents.csv"`: the agents as the rows of a CSV file, relative to the
+    /// scenario file (`agents_csv.rs`), instead of `[[agents]]`.
+    pub(crate) agents_csv: Option<Spanned<String>>,
     pub(crate) control: Option<Spanned<RawControl>>,
     pub(crate) vehicle: Option<Spanned<RawVehicle>>,
 }

@@ -16,15 +16,19 @@ pub mod control;
 pub use control::{ControlLaw, ControlSpec, Gains, STEP_MULTIPLE_REL_TOL};
 pub mod problem;
 pub use problem::{Problem, ScenarioError};
+pub use write::FINAL_AGENTS_CSV;
+mod agents_csv;
 mod format;
 mod validate;
 mod write;
 
 // Evaluation and output.
 pub mod evaluate;
-pub use evaluate::{EvaluateError, evaluate, gradients};
+pub use evaluate::{EvaluateError, evaluate, gradients, gradients_with};
 pub mod report;
-pub use report::{AgentEntry, GradientEntry, Report, ReportError, TieEntry};
+pub use report::{
+    AgentEntry, Geometry, GradientEntry, Report, ReportError, TieEntry, UnknownGeometry,
+};
 
 // Simulation.
 pub mod flight;

@@ -5,14 +5,16 @@
 //! else (a bug, or an I/O failure on output), 130 for a run stopped by Ctrl-C (its outputs are
 //! complete up to the last step and marked interrupted).
 
-use std::io::{IsTerminal, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
-use gvcover_runner::{Report, RunError, RunOptions, Scenario, evaluate, gradients, run};
+use gvcover_runner::{
+    Geometry, Report, ReportError, RunError, RunOptions, Scenario, evaluate, gradients_with, run,
+};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Cooperative visual area coverage by UAV swarms under position uncertainty (Liu et al., 2022).
@@ -33,9 +35,13 @@ enum Command {
     Eval {
         /// The scenario file (TOML, format version 1).
         scenario: PathBuf,
-        /// Print one JSON object instead of the table.
+        /// Print one JSON object instead of the table (with each agent's gradient).
         #[arg(long)]
         json: bool,
+        /// With --json: the rings in each agent's entry (none: numbers only; footprints: the
+        /// footprint and guaranteed footprint; all: those and the cell).
+        #[arg(long, value_enum, value_name = "WHAT", requires = "json", default_value_t = Geometry::All)]
+        geometry: Geometry,
     },
     /// Simulate a scenario with its `[control]` settings and write the results to a directory:
     /// summary.json, final.toml, final.json, timeseries.csv, trajectory.csv.
@@ -91,24 +97,29 @@ fn chain(error: &dyn std::error::Error) -> String {
     text
 }
 
-fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {
+fn eval(path: &std::path::Path, json: bool, geometry: Geometry) -> Result<(), Failure> {
     let scenario = Scenario::load(path).map_err(Failure::input)?;
-    let evaluation = evaluate(&scenario)
-        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
-    let gradient = gradients(&scenario)
-        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
-    let report = Report::new(&scenario, &evaluation)
-        .and_then(|r| r.with_gradients(gradient))
-        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
-    let text = if json {
-        let mut s = report.to_json().map_err(|e| Failure::internal(chain(&e)))?;
-        s.push('\n');
-        s
+    let failed =
+        |e: &dyn std::error::Error| Failure::internal(format!("{}: {}", path.display(), chain(e)));
+    let evaluation = evaluate(&scenario).map_err(|e| failed(&e))?;
+    let report = Report::new(&scenario, &evaluation).map_err(|e| failed(&e))?;
+    let mut out = BufWriter::new(std::io::stdout().lock());
+    let written = if json {
+        // The gradient reuses the evaluation's cells; the table prints none, so it computes none.
+        let gradient = gradients_with(&scenario, &evaluation).map_err(|e| failed(&e))?;
+        let report = report
+            .with_gradients(gradient)
+            .map_err(|e| failed(&e))?
+            .with_geometry(geometry);
+        match report.write_json(&mut out) {
+            Ok(()) => writeln!(out),
+            Err(ReportError::Write(e)) => Err(e),
+            Err(e) => return Err(failed(&e)),
+        }
     } else {
-        report.table().to_string()
+        write!(out, "{}", report.table())
     };
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+    match written.and_then(|()| out.flush()) {
         Ok(()) => Ok(()),
         // A closed pipe (`gvcover eval … | head`) is not a failure of ours.
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
@@ -223,7 +234,11 @@ fn main() -> ExitCode {
         }
     }
     let result = match &cli.command {
-        Command::Eval { scenario, json } => eval(scenario, *json),
+        Command::Eval {
+            scenario,
+            json,
+            geometry,
+        } => eval(scenario, *json, *geometry),
         Command::Run {
             scenario,
             out,

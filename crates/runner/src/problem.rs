@@ -25,6 +25,9 @@ pub struct Problem {
     pub line: Option<usize>,
     /// Column number in characters, from 1, when the location is known.
     pub column: Option<usize>,
+    /// The file the line and column are in when it is not the scenario file: the scenario's
+    /// `agents_csv` (there the line is the CSV row, the header being line 1).
+    pub file: Option<PathBuf>,
 }
 
 impl fmt::Display for Problem {
@@ -80,7 +83,7 @@ impl ScenarioError {
 fn render_problems(file: &std::path::Path, problems: &[Problem]) -> String {
     let lines: Vec<String> = problems
         .iter()
-        .map(|p| format!("{}:{p}", file.display()))
+        .map(|p| format!("{}:{p}", p.file.as_deref().unwrap_or(file).display()))
         .collect();
     lines.join("\n")
 }
@@ -133,6 +136,7 @@ impl<'a> Source<'a> {
             message: message.into(),
             line,
             column,
+            file: None,
         }
     }
 
@@ -281,6 +285,7 @@ mod tests {
             message: "must lie in [15, 35]".into(),
             line: Some(12),
             column: Some(16),
+            file: None,
         };
         assert_eq!(
             p.to_string(),
@@ -292,6 +297,7 @@ mod tests {
             message: "is required".into(),
             line: None,
             column: None,
+            file: None,
         };
         assert_eq!(q.to_string(), "name: is required");
     }

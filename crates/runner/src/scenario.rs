@@ -74,6 +74,9 @@ pub struct Scenario {
     pub(crate) control: Option<ControlSpec>,
     /// The vehicles that fly the planned set-points, if the file has a `[vehicle]` table.
     pub(crate) vehicle: Option<gvcover_vehicle::TrackerConfig>,
+    /// Whether the agents came from an `agents_csv` file (a run then writes its final agents as
+    /// `final-agents.csv` too).
+    pub(crate) agents_from_csv: bool,
 }
 
 impl Scenario {
@@ -126,7 +129,7 @@ impl Scenario {
         let raw: RawScenario =
             serde::Deserialize::deserialize(toml::de::Deserializer::from(root.clone()))
                 .map_err(|e| invalid(vec![source.toml_problem(&e, Some(root.get_ref()), false)]))?;
-        crate::validate::validate(raw, &source).map_err(invalid)
+        crate::validate::validate(raw, &source, file).map_err(invalid)
     }
 
     /// The scenario's name.

@@ -31,7 +31,7 @@ use thiserror::Error;
 
 use crate::flight::{Fleet, FlightSummary};
 use crate::output::{OutputFile, write_file};
-use crate::{EvaluateError, Report, ReportError, Scenario, gradients};
+use crate::{EvaluateError, Report, ReportError, Scenario, gradients_with};
 
 /// The most step halvings monotone mode tries before it accepts a step that lowers `H`.
 pub const MAX_HALVINGS: u32 = 10;
@@ -372,7 +372,7 @@ pub fn run(
         None => (stepper.swarm(), stepper.evaluation()),
     };
     let final_scenario = scenario.with_swarm(final_swarm.clone());
-    let gradient = gradients(&final_scenario).map_err(RunError::Final)?;
+    let gradient = gradients_with(&final_scenario, e).map_err(RunError::Final)?;
     let report = Report::new(&final_scenario, e)
         .and_then(|r| r.with_gradients(gradient))
         .map_err(RunError::Report)?;
@@ -394,9 +394,8 @@ pub fn run(
         agents: agent_states(final_swarm),
         vehicle: fleet.as_ref().map(|f| f.summary().clone()),
     };
-    let json = report.to_json().map_err(RunError::Report)?;
-    write_file(dir, "final.json", format!("{json}\n").as_bytes()).map_err(io(dir))?;
-    write_file(dir, "final.toml", final_scenario.to_toml().as_bytes()).map_err(io(dir))?;
+    write_final_json(dir, &report)?;
+    crate::write::write_final_scenario(dir, &final_scenario).map_err(io(dir))?;
     let series_path = series.path().to_path_buf();
     series.commit().map_err(io(&series_path))?;
     let trajectory_path = trajectory.path().to_path_buf();
@@ -407,4 +406,21 @@ pub fn run(
     // The summary is written last: its presence says the set is complete.
     write_file(dir, "summary.json", format!("{text}\n").as_bytes()).map_err(io(dir))?;
     Ok(summary)
+}
+
+/// `final.json`, streamed into its [`OutputFile`] (the eval report's one JSON writer).
+fn write_final_json(dir: &Path, report: &Report<'_>) -> Result<(), RunError> {
+    let io = |source| RunError::Io {
+        path: dir.join("final.json"),
+        source,
+    };
+    let mut file = OutputFile::create(dir, "final.json").map_err(io)?;
+    match report.write_json(&mut file) {
+        Ok(()) => {}
+        Err(ReportError::Write(e)) => return Err(io(e)),
+        Err(e) => return Err(RunError::Report(e)),
+    }
+    file.write_all(b"\n").map_err(io)?;
+    file.commit().map_err(io)?;
+    Ok(())
 }

@@ -5,6 +5,7 @@
 //! altitude is not compared with an altitude range that is itself invalid).
 
 use std::ops::Range;
+use std::path::{Path, PathBuf};
 
 use gvcover_geometry::{Coord, Density, Gaussian, Region, RegionError, RingName};
 use gvcover_partition::{DiskPartitionKind, PtzAgent};
@@ -26,7 +27,11 @@ use crate::scenario::{DegreeLimits, MAX_AGENTS, MAX_LENGTH_M};
 use crate::{ControlLaw, ControlSpec, Gains, Scenario, Swarm};
 
 /// Validates a parsed file.
-pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario, Vec<Problem>> {
+pub(crate) fn validate(
+    raw: RawScenario,
+    source: &Source<'_>,
+    file: &Path,
+) -> Result<Scenario, Vec<Problem>> {
     let mut c = Checker {
         source,
         problems: Vec::new(),
@@ -65,7 +70,18 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
         Uncertainty::default(),
     );
     let partition = c.partition(raw.partition.as_ref(), kind);
-    let agents = c.agents(raw.agents.as_ref(), sensor.as_ref(), uncertainty);
+    let csv = raw
+        .agents_csv
+        .as_ref()
+        .map(|name| CsvAgents::read(&mut c, name, raw.agents.is_some(), file));
+    let agents = match &csv {
+        None => c.agents(raw.agents.as_ref(), sensor.as_ref(), uncertainty),
+        Some(csv) => csv.as_ref().and_then(|csv| {
+            csv.check(&mut c, |k| {
+                k.agents(Some(&csv.list), sensor.as_ref(), uncertainty)
+            })
+        }),
+    };
     let control = raw.control.as_ref().and_then(|t| c.control(t, kind));
     let vehicle = match &raw.vehicle {
         None => Some(None),
@@ -75,6 +91,11 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
         (&control, &sensor, &agents, &raw.agents)
     {
         c.altitude_room(camera, agents, list);
+    }
+    if let (Some(_), Some(Sensor::Ptz(camera, _)), Some(Agents::Ptz(agents)), Some(Some(csv))) =
+        (&control, &sensor, &agents, &csv)
+    {
+        csv.check(&mut c, |k| k.altitude_room(camera, agents, &csv.list));
     }
 
     let Checker { problems, .. } = c;
@@ -121,6 +142,7 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
                 degree_limits,
                 control,
                 vehicle,
+                agents_from_csv: csv.is_some(),
             })
         }
         _ if problems.is_empty() => Err(vec![internal(source)]),
@@ -1331,5 +1353,83 @@ impl Checker<'_> {
             zoom: gain(self, "zoom", &g.zoom, true),
         };
         ok.then_some(gains)
+    }
+}
+
+// `agents_csv` (issue 15): the agents as the rows of a CSV file, checked by the same rules as
+// `[[agents]]` tables, with the CSV file's lines and columns in the messages.
+
+/// A scenario's `agents_csv` file, read into raw agents.
+struct CsvAgents {
+    /// The file, relative to the scenario file's directory.
+    path: PathBuf,
+    text: String,
+    list: Spanned<Vec<Spanned<RawAgent>>>,
+}
+
+impl CsvAgents {
+    /// Reads `agents_csv`; `None` (with the problems reported) if it cannot be read or parsed, or
+    /// if the scenario has `[[agents]]` tables too.
+    fn read(
+        c: &mut Checker<'_>,
+        name: &Spanned<String>,
+        has_tables: bool,
+        file: &Path,
+    ) -> Option<CsvAgents> {
+        let value = Some(format!("{:?}", name.get_ref()));
+        if has_tables {
+            c.report(
+                "agents_csv",
+                Some(name.span()),
+                value,
+                "give the agents either as [[agents]] tables or in agents_csv, not both",
+            );
+            return None;
+        }
+        let path = file
+            .parent()
+            .unwrap_or_else(|| Path::new(""))
+            .join(name.get_ref());
+        let text = match std::fs::read_to_string(&path) {
+            Ok(text) => text,
+            Err(e) => {
+                c.report(
+                    "agents_csv",
+                    Some(name.span()),
+                    value,
+                    format!(
+                        "cannot read {}: {e} (the path is relative to the scenario file)",
+                        path.display()
+                    ),
+                );
+                return None;
+            }
+        };
+        let (list, problems) = crate::agents_csv::read_rows(&text);
+        let csv = CsvAgents { path, text, list };
+        if problems.is_empty() {
+            return Some(csv);
+        }
+        csv.check(c, |k| {
+            for p in problems {
+                k.report(p.path, Some(p.span), p.value, p.message);
+            }
+        });
+        None
+    }
+
+    /// Runs `check` against the CSV text and adds its problems, located in the CSV file, to `c`.
+    fn check<T>(&self, c: &mut Checker<'_>, check: impl FnOnce(&mut Checker<'_>) -> T) -> T {
+        let source = Source::new(&self.text);
+        let mut k = Checker {
+            source: &source,
+            problems: Vec::new(),
+        };
+        let result = check(&mut k);
+        c.problems.extend(k.problems.into_iter().map(|p| Problem {
+            file: Some(self.path.clone()),
+            ..p
+        }));
+        result
     }
 }

@@ -60,6 +60,13 @@ impl Scenario {
     /// assert_eq!(back, s);
     /// ```
     pub fn to_toml(&self) -> String {
+        // Serialising a table of plain values cannot fail; an empty string would still be an
+        // invalid scenario rather than a panic.
+        toml::to_string(&self.toml_table()).unwrap_or_default()
+    }
+
+    /// The scenario file as a TOML table, with its agents as `[[agents]]` tables.
+    fn toml_table(&self) -> Table {
         let mut root = Table::new();
         root.insert("name".into(), Value::String(self.name.clone()));
         if let Some(d) = &self.description {
@@ -246,8 +253,101 @@ impl Scenario {
             );
         }
         root.insert("agents".into(), Value::Array(agents));
-        // Serialising a table of plain values cannot fail; an empty string would still be an
-        // invalid scenario rather than a panic.
-        toml::to_string(&root).unwrap_or_default()
+        root
     }
+}
+
+// `agents_csv` (issue 15): a scenario whose agents came from a CSV file is written back as a
+// scenario file naming a CSV file of its agents.
+
+/// The name of the agents' CSV file a run writes beside `final.toml` for a scenario whose agents
+/// came from `agents_csv`.
+pub const FINAL_AGENTS_CSV: &str = "final-agents.csv";
+
+impl Scenario {
+    /// Whether the scenario's agents were read from an `agents_csv` file.
+    pub fn agents_from_csv(&self) -> bool {
+        self.agents_from_csv
+    }
+
+    /// The scenario as the text of a scenario file with `agents_csv = "<csv_name>"`, and the text
+    /// of that CSV file: the agents [`Scenario::to_toml`] writes as `[[agents]]` tables (the same
+    /// values, angles at a limit written as the limit), one row each.
+    ///
+    /// ```
+    /// use gvcover_runner::Scenario;
+    /// let text = "name = \"one\"\n[region]\nouter = [[0, 0], [2, 0], [2, 2], [0, 2]]\n\
+    ///             [sensor]\nkind = \"disk\"\n[[agents]]\nposition = [1, 1]\nradius = 0.5\n";
+    /// let s = Scenario::parse(text, "one.toml".as_ref()).unwrap();
+    /// let (toml, csv) = s.to_toml_with_agents_csv("agents.csv");
+    /// assert!(toml.contains("agents_csv = \"agents.csv\""));
+    /// assert_eq!(csv, "x,y,radius,uncertainty_horizontal\n1,1,0.5,0\n");
+    /// ```
+    pub fn to_toml_with_agents_csv(&self, csv_name: &str) -> (String, String) {
+        let mut table = self.toml_table();
+        let agents = match table.remove("agents") {
+            Some(Value::Array(agents)) => agents,
+            _ => Vec::new(),
+        };
+        let rows: Vec<Vec<(&'static str, f64)>> = agents.iter().map(csv_row).collect();
+        // `agents_csv` is a plain value: it goes before the tables.
+        let mut root = Table::new();
+        for key in ["name", "description"] {
+            if let Some(v) = table.remove(key) {
+                root.insert(key.into(), v);
+            }
+        }
+        root.insert("agents_csv".into(), Value::String(csv_name.into()));
+        root.extend(table);
+        (
+            toml::to_string(&root).unwrap_or_default(),
+            crate::agents_csv::write_rows(&rows),
+        )
+    }
+}
+
+/// One `[[agents]]` table of [`Scenario::toml_table`] as the `(column, value)` pairs of its CSV
+/// row.
+fn csv_row(agent: &Value) -> Vec<(&'static str, f64)> {
+    let number = |v: Option<&Value>| match v {
+        Some(Value::Float(f)) => Some(*f),
+        Some(Value::Integer(i)) => Some(*i as f64),
+        _ => None,
+    };
+    let mut row = Vec::new();
+    let Some(t) = agent.as_table() else {
+        return row;
+    };
+    if let Some(Value::Array(p)) = t.get("position") {
+        for (column, v) in ["x", "y", "z"].into_iter().zip(p) {
+            row.extend(number(Some(v)).map(|v| (column, v)));
+        }
+    }
+    for column in ["pan_deg", "tilt_deg", "half_fov_deg", "radius"] {
+        row.extend(number(t.get(column)).map(|v| (column, v)));
+    }
+    if let Some(u) = t.get("uncertainty").and_then(Value::as_table) {
+        for (column, key) in [
+            ("uncertainty_horizontal", "horizontal"),
+            ("uncertainty_vertical", "vertical"),
+        ] {
+            row.extend(number(u.get(key)).map(|v| (column, v)));
+        }
+    }
+    row
+}
+
+/// Writes `final.toml` (and `final-agents.csv` for agents that came from a CSV file) into `dir`.
+pub(crate) fn write_final_scenario(
+    dir: &std::path::Path,
+    scenario: &Scenario,
+) -> std::io::Result<()> {
+    if scenario.agents_from_csv() {
+        let (toml, csv) = scenario.to_toml_with_agents_csv(FINAL_AGENTS_CSV);
+        crate::output::write_file(dir, FINAL_AGENTS_CSV, csv.as_bytes())?;
+        crate::output::write_file(dir, "final.toml", toml.as_bytes())?;
+    } else {
+        crate::output::write_file(dir, "final.toml", scenario.to_toml().as_bytes())?;
+    }
+    Ok(())
 }

@@ -5,6 +5,7 @@
 
 mod cli;
 mod common;
+mod fast;
 mod flight;
 mod hardening;
 mod run;
