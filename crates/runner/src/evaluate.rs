@@ -46,27 +46,16 @@ pub fn gradients(scenario: &Scenario) -> Result<Vec<GradientEntry>, EvaluateErro
     let region = scenario.region();
     let tol = Tolerance::for_extent(region.extent());
     let density = scenario.density();
-    match scenario.swarm() {
-        Swarm::Ptz { camera, agents } => Ok(ptz_gradient(region, density, camera, agents, &tol)
-            .map_err(EvaluateError::Gradient)?
-            .into_iter()
-            .map(|g| GradientEntry::Ptz {
-                x: g.x,
-                y: g.y,
-                z: g.z,
-                pan: g.pan,
-                tilt: g.tilt,
-                zoom: g.zoom,
-            })
-            .collect()),
-        Swarm::Disk { partition, agents } => {
-            Ok(disk_gradient(region, density, agents, *partition, &tol)
-                .map_err(EvaluateError::Gradient)?
-                .into_iter()
-                .map(|g| GradientEntry::Disk { x: g.x, y: g.y })
-                .collect())
-        }
-    }
+    let velocities = match scenario.swarm() {
+        Swarm::Ptz { camera, agents } => Velocities::Ptz(
+            ptz_gradient(region, density, camera, agents, &tol).map_err(EvaluateError::Gradient)?,
+        ),
+        Swarm::Disk { partition, agents } => Velocities::Disk(
+            disk_gradient(region, density, agents, *partition, &tol)
+                .map_err(EvaluateError::Gradient)?,
+        ),
+    };
+    Ok(entries(velocities))
 }
 
 /// [`gradients`] from the evaluation of the same scenario ([`evaluate()`]): its cells (its ties
@@ -86,7 +75,12 @@ pub fn gradients_with(
             &evaluation.tolerance,
         )
         .map_err(EvaluateError::Gradient)?;
-    Ok(match velocities {
+    Ok(entries(velocities))
+}
+
+/// The report's entries of gradients.
+fn entries(velocities: Velocities) -> Vec<GradientEntry> {
+    match velocities {
         Velocities::Ptz(g) => g
             .into_iter()
             .map(|g| GradientEntry::Ptz {
@@ -102,5 +96,5 @@ pub fn gradients_with(
             .into_iter()
             .map(|g| GradientEntry::Disk { x: g.x, y: g.y })
             .collect(),
-    })
+    }
 }

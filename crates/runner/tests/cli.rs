@@ -15,13 +15,7 @@ fn gvcover(args: &[&str]) -> Output {
 }
 
 fn scenarios() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(workspace().join("scenarios"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
+    crate::common::shipped_scenarios()
 }
 
 fn number(v: &Value, key: &str) -> f64 {

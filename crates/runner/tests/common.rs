@@ -26,3 +26,15 @@ pub fn run_to(scenario: &Scenario, dir: &Path) -> RunSummary {
     )
     .unwrap()
 }
+
+/// The scenario files shipped in `scenarios/`, sorted.
+pub fn shipped_scenarios() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}

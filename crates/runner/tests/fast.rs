@@ -6,14 +6,7 @@ use std::process::Command;
 use gvcover_runner::{GradientEntry, Scenario, evaluate, gradients, gradients_with};
 
 fn shipped() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
+    crate::common::shipped_scenarios()
 }
 
 fn bits(g: &GradientEntry) -> Vec<u64> {
@@ -91,10 +84,9 @@ fn eval_geometry_chooses_the_rings_and_needs_json() {
     assert!(bad.stdout.is_empty());
 }
 
-/// A fresh directory under the system's temporary directory.
+/// A fresh, existing directory under the system's temporary directory.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gvcover-fast-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = crate::common::scratch(&format!("fast-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
