@@ -93,6 +93,7 @@ fn workloads() -> Vec<Workload> {
 /// inside the timing either way).
 fn partition(w: &Workload) -> GvCells {
     gv_cells(&w.region, &w.agents, DiskPartitionKind::Gv, &w.tol)
+        .expect("generated agents are finite with non-negative radii")
 }
 
 fn objective(w: &Workload) -> f64 {

@@ -66,7 +66,8 @@ fn main() {
     report("agents generated", start.elapsed().as_secs_f64());
 
     let start = Instant::now();
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol)
+        .expect("generated agents are finite with non-negative radii");
     let seconds = start.elapsed().as_secs_f64();
     let vertices: usize = cells.convex.iter().map(|c| c.points.len()).sum();
     report("GV partition", seconds);

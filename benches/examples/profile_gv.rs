@@ -22,7 +22,8 @@ fn main() {
         .unwrap_or(1000);
     let (region, agents) = uniform_disk_swarm(n, 42, 0.5, 0.05);
     let tol = Tolerance::for_extent(region.extent());
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol)
+        .expect("generated agents are finite with non-negative radii");
     let vertices: usize = cells.convex.iter().map(|c| c.points.len()).sum();
     eprintln!("{n} agents: {vertices} cell vertices");
     drop(cells);

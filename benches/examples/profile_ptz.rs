@@ -6,7 +6,7 @@
 //! `eval` only the evaluation runs.
 
 use gvcover_benches::random_ptz_swarm;
-use gvcover_control::{Swarm, evaluate, ptz_gradient_with};
+use gvcover_control::{Swarm, evaluate_swarm, ptz_gradient_with};
 use gvcover_geometry::{Density, Tolerance};
 
 fn main() {
@@ -22,7 +22,7 @@ fn main() {
         camera,
         agents: agents.clone(),
     };
-    let e = match evaluate(&region, &density, &swarm, &tol) {
+    let e = match evaluate_swarm(&region, &density, &swarm, &tol) {
         Ok(e) => e,
         Err(err) => {
             eprintln!("{err}");

@@ -27,7 +27,7 @@ pub fn centroid_direction(
     tol: &Tolerance,
 ) -> Result<Vec<Coord<f64>>, ControlError> {
     check_agents(agents)?;
-    let cells = gv_cells(region, agents, kind, tol);
+    let cells = gv_cells(region, agents, kind, tol)?;
     Ok(centroid_direction_in(density, agents, &cells.cells))
 }
 

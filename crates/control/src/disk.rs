@@ -56,6 +56,15 @@ const STRAIGHT_PIECE_FRACTION: f64 = 1.0 / 256.0;
 /// Agents with an empty guaranteed disk or an empty cell get zero from their own terms (they may
 /// still be pushed by a neighbour's cell). Errors only for invalid agent states (non-finite or
 /// negative values).
+///
+/// ```
+/// use gvcover_control::prelude::*;
+/// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+/// // A sensor whose guaranteed disk sticks out of the left edge is pushed inwards (+x).
+/// let agents = [DiskAgent::new([0.2, 2.0], 0.6, 0.1)];
+/// let g = disk_gradient(&region, &Density::Uniform, &agents, DiskPartitionKind::Gv, &Tolerance::for_region(&region)).unwrap();
+/// assert!(g[0].x > 0.0 && g[0].y.abs() < 1e-9);
+/// ```
 pub fn disk_gradient(
     region: &Region,
     density: &Density,

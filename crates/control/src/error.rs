@@ -6,11 +6,12 @@ use thiserror::Error;
 /// Why a gradient, a command or a step cannot be computed.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ControlError {
-    /// An agent's state is outside the domain where its footprint is defined (non-finite values,
-    /// non-positive altitude, `|h| + δ ≥ 90°`, negative radii). Remedy: fix the agent named in the
-    /// source error.
-    #[error("cannot evaluate the swarm")]
-    Partition(#[source] PartitionError),
+    /// An agent's state is outside the domain where its footprint or quality is defined
+    /// (non-finite values, a pose outside the camera's limits, `|h| + δ ≥ 90°`, negative radii).
+    /// Its message is the partition error's, which names the agent; the cause is its source.
+    /// Remedy: fix that agent.
+    #[error(transparent)]
+    Partition(PartitionError),
     /// The law does not apply to this kind of sensor (the centroidal law is defined for disk
     /// sensors only). Remedy: choose a law the sensor supports (`gradient` for PTZ cameras).
     #[error("the {law} law is not defined for {sensor} sensors")]

@@ -120,7 +120,7 @@ pub fn ptz_gradient(
     let geo = prepare(camera, agents, None, tol)?;
     let polygons: Vec<Polygon<f64>> = geo.iter().map(|g| closed_polygon(&g.ring)).collect();
     let qualities: Vec<f64> = geo.iter().map(|g| g.quality).collect();
-    let partition = quality_partition(region, density, &polygons, &qualities, tol);
+    let partition = quality_partition(region, density, &polygons, &qualities, tol)?;
     let measures = area_measures(density, &geo, &partition.cell_measures, &partition.ties);
     Ok(assemble(
         region, density, camera, agents, &geo, &measures, tol,
@@ -325,7 +325,7 @@ fn prepare<'a>(
                         (g.shapes, ring)
                     }
                 };
-            let f = quality(&camera.limits, &agent.pose, &agent.uncertainty);
+            let f = quality(&camera.limits, &agent.pose, &agent.uncertainty).map_err(wrap)?;
             let (rq, rz) = (agent.uncertainty.horizontal_m, agent.uncertainty.vertical_m);
             let pad = 4.0 * tol.chord_m + tol.merge_m;
             let bbox = ring_box(&ring, pad);
@@ -466,7 +466,9 @@ fn assemble(
         .into_par_iter()
         .map(|i| {
             let mut v = boundary_term(region, density, geo, &boxes, i, tol);
-            let df = quality_gradient(&camera.limits, &agents[i].pose, &agents[i].uncertainty);
+            // The state passed the same checks with its quality in the geometry pass.
+            let df = quality_gradient(&camera.limits, &agents[i].pose, &agents[i].uncertainty)
+                .unwrap_or_default();
             let m = measures.get(i).copied().unwrap_or(0.0);
             v[2] += df.dz * m;
             v[4] += df.dtilt * m;
@@ -730,8 +732,8 @@ mod tests {
         use gvcover_sensing::{FootprintModel, PtzLimits, PtzPose, Uncertainty};
         let camera = PtzCamera {
             limits: PtzLimits {
-                z_min_m: 0.3,
-                z_max_m: 2.3,
+                z_min_m: 0.1,
+                z_max_m: 3.0,
                 tilt_max_rad: 0.5,
                 half_fov_min_rad: 0.26,
                 half_fov_max_rad: 0.61,
@@ -846,13 +848,13 @@ mod tests {
     fn eroded_footprints_match_the_guaranteed_footprint() {
         use gvcover_sensing::{FootprintModel, PtzLimits, PtzPose, Uncertainty};
         let limits = PtzLimits {
-            z_min_m: 0.3,
-            z_max_m: 2.3,
+            z_min_m: 0.1,
+            z_max_m: 3.0,
             tilt_max_rad: 0.5,
             half_fov_min_rad: 0.26,
             half_fov_max_rad: 0.61,
         };
-        let tol = Tolerance::default();
+        let tol = Tolerance::for_extent(1.0);
         for footprint in [FootprintModel::Paper, FootprintModel::Exact] {
             for erosion in [ErosionMode::Paper, ErosionMode::Exact] {
                 let camera = PtzCamera {

@@ -32,7 +32,7 @@ use gvcover_geometry::{Coord, Density, Region, Tolerance};
 use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
-use crate::{ControlError, ControlLaw, Gains, Swarm, Velocities};
+use crate::{ControlError, ControlLaw, Gains, PtzGradient, Swarm, Velocities};
 
 /// How far below the horizon the stepper keeps `|h| + δ`, radians.
 pub const HORIZON_MARGIN_RAD: f64 = 1e-6;
@@ -136,7 +136,7 @@ impl Stepper {
                 }
             }
         }
-        let evaluation = evaluate(&region, &density, &swarm, &tol)?;
+        let evaluation = evaluate_swarm(&region, &density, &swarm, &tol)?;
         let velocities = law.velocities_evaluated(&region, &density, &swarm, &evaluation, &tol)?;
         Ok(Self {
             region,
@@ -158,7 +158,7 @@ impl Stepper {
         let mut halvings = 0;
         let (swarm, evaluation) = loop {
             let candidate = advance(&self.swarm, &self.velocities, &self.config.gains, dt);
-            let e = evaluate(&self.region, &self.density, &candidate, &self.tol)?;
+            let e = evaluate_swarm(&self.region, &self.density, &candidate, &self.tol)?;
             if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {
                 dt *= 0.5;
                 halvings += 1;
@@ -238,8 +238,16 @@ impl Stepper {
     }
 }
 
-/// Evaluates a swarm with the partition crate.
-pub fn evaluate(
+/// Evaluates a swarm with the partition crate: [`evaluate_ptz`] or [`evaluate_disk`].
+///
+/// ```
+/// use gvcover_control::prelude::*;
+/// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+/// let swarm = Swarm::disk(DiskPartitionKind::Gv, vec![DiskAgent::new([2.0, 2.0], 1.0, 0.1)]);
+/// let ev = evaluate_swarm(&region, &Density::Uniform, &swarm, &Tolerance::for_region(&region)).unwrap();
+/// assert!((ev.h - std::f64::consts::PI * 0.81).abs() < 1e-3);
+/// ```
+pub fn evaluate_swarm(
     region: &Region,
     density: &Density,
     swarm: &Swarm,
@@ -251,6 +259,18 @@ pub fn evaluate(
             evaluate_disk(region, density, agents, *partition, tol)?
         }
     })
+}
+
+/// The former name of [`evaluate_swarm`] (it clashed with the module
+/// `gvcover_partition::evaluate`).
+#[deprecated(since = "0.2.0", note = "renamed `evaluate_swarm`")]
+pub fn evaluate(
+    region: &Region,
+    density: &Density,
+    swarm: &Swarm,
+    tol: &Tolerance,
+) -> Result<Evaluation, ControlError> {
+    evaluate_swarm(region, density, swarm, tol)
 }
 
 /// `[z_min + r^z, z_max − r^z]` for one agent.
@@ -271,48 +291,92 @@ fn limit(x: f64, lo: f64, hi: f64) -> f64 {
 }
 
 /// The state after moving by `dt · K ⊙ v` and applying the limits (module docs).
+///
+/// Directions of the other kind of swarm move nothing. [`advance_ptz`] and [`advance_disk`] do
+/// the same for a list of agents of one kind, without the enum.
 pub fn advance(swarm: &Swarm, velocities: &Velocities, gains: &Gains, dt_s: f64) -> Swarm {
     match (swarm, velocities) {
         (Swarm::Ptz { camera, agents }, Velocities::Ptz(v)) => Swarm::Ptz {
             camera: *camera,
-            agents: agents
-                .iter()
-                .enumerate()
-                .map(|(i, a)| {
-                    let g = v.get(i).copied().unwrap_or_default();
-                    move_ptz(camera, a, &g, gains, dt_s)
-                })
-                .collect(),
+            agents: advance_ptz(camera, agents, v, gains, dt_s),
         },
         (Swarm::Disk { partition, agents }, Velocities::Disk(v)) => Swarm::Disk {
             partition: *partition,
-            agents: agents
-                .iter()
-                .enumerate()
-                .map(|(i, a)| {
-                    let g = v.get(i).copied().unwrap_or(Coord { x: 0.0, y: 0.0 });
-                    DiskAgent {
-                        q: Coord {
-                            x: a.q.x + dt_s * gains.xy * g.x,
-                            y: a.q.y + dt_s * gains.xy * g.y,
-                        },
-                        ..*a
-                    }
-                })
-                .collect(),
+            agents: advance_disk(agents, v, gains, dt_s),
         },
         // Directions of the other kind of swarm: nothing moves.
         (s, _) => s.clone(),
     }
 }
 
-fn move_ptz(
+/// PTZ agents after one explicit step `ξ + dt · K ⊙ ∂H/∂ξ` along `directions` (one per agent;
+/// a missing one is zero), with the state limits of the module docs applied: the whole altitude
+/// uncertainty interval within `[z_min, z_max]`, `δ` within its range, `|h| ≤ h_max` and
+/// `|h| + δ` below the horizon.
+///
+/// ```
+/// use gvcover_control::prelude::*;
+/// let camera = PtzCamera::new(PtzLimits::paper());
+/// let agents = vec![PtzAgent::new(PtzPose::from_degrees([1.0, 1.0, 2.2], 0.0, 0.0, 20.0), Uncertainty::new(0.05, 0.05))];
+/// let up = PtzGradient { z: 10.0, x: 1.0, ..PtzGradient::default() };
+/// let gains = Gains { xy: 0.5, z: 0.5, ..Gains::default() };
+/// let next = advance_ptz(&camera, &agents, &[up], &gains, 0.2);
+/// assert_eq!(next[0].pose.q.x, 1.1);
+/// assert_eq!(next[0].pose.z_m, 2.3 - 0.05); // clamped so that z + r^z stays within z_max
+/// ```
+pub fn advance_ptz(
     camera: &PtzCamera,
-    a: &PtzAgent,
-    g: &crate::PtzGradient,
-    k: &Gains,
-    dt: f64,
-) -> PtzAgent {
+    agents: &[PtzAgent],
+    directions: &[PtzGradient],
+    gains: &Gains,
+    dt_s: f64,
+) -> Vec<PtzAgent> {
+    agents
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let g = directions.get(i).copied().unwrap_or_default();
+            move_ptz(camera, a, &g, gains, dt_s)
+        })
+        .collect()
+}
+
+/// Disk agents after one explicit step `q + dt · K_xy · v` along `directions` (one per agent; a
+/// missing one is zero).
+///
+/// ```
+/// use gvcover_control::prelude::*;
+/// let agents = [DiskAgent::new([1.0, 1.0], 0.5, 0.05)];
+/// let gains = Gains { xy: 2.0, ..Gains::default() };
+/// let next = advance_disk(&agents, &[Coord { x: 1.0, y: -0.5 }], &gains, 0.1);
+/// assert_eq!((next[0].q.x, next[0].q.y), (1.2, 0.9));
+/// ```
+pub fn advance_disk(
+    agents: &[DiskAgent],
+    directions: &[Coord<f64>],
+    gains: &Gains,
+    dt_s: f64,
+) -> Vec<DiskAgent> {
+    agents
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let g = directions
+                .get(i)
+                .copied()
+                .unwrap_or(Coord { x: 0.0, y: 0.0 });
+            DiskAgent {
+                q: Coord {
+                    x: a.q.x + dt_s * gains.xy * g.x,
+                    y: a.q.y + dt_s * gains.xy * g.y,
+                },
+                ..*a
+            }
+        })
+        .collect()
+}
+
+fn move_ptz(camera: &PtzCamera, a: &PtzAgent, g: &PtzGradient, k: &Gains, dt: f64) -> PtzAgent {
     let l = &camera.limits;
     let p = &a.pose;
     let (z_lo, z_hi) = altitude_range(camera, a);

@@ -23,6 +23,40 @@ pub enum Swarm {
 }
 
 impl Swarm {
+    /// A swarm of PTZ cameras sharing `camera`.
+    pub fn ptz(camera: PtzCamera, agents: Vec<PtzAgent>) -> Self {
+        Swarm::Ptz { camera, agents }
+    }
+
+    /// A swarm of disk sensors with `partition` cells.
+    ///
+    /// ```
+    /// use gvcover_control::prelude::*;
+    /// let swarm = Swarm::disk(DiskPartitionKind::Gv, vec![DiskAgent::new([1.0, 1.0], 0.5, 0.05)]);
+    /// assert_eq!(swarm.len(), 1);
+    /// assert!(swarm.ptz_agents().is_none());
+    /// assert_eq!(swarm.disk_agents().unwrap()[0].radius_m, 0.5);
+    /// ```
+    pub fn disk(partition: DiskPartitionKind, agents: Vec<DiskAgent>) -> Self {
+        Swarm::Disk { partition, agents }
+    }
+
+    /// The PTZ agents, `None` for a disk swarm.
+    pub fn ptz_agents(&self) -> Option<&[PtzAgent]> {
+        match self {
+            Swarm::Ptz { agents, .. } => Some(agents),
+            Swarm::Disk { .. } => None,
+        }
+    }
+
+    /// The disk agents, `None` for a PTZ swarm.
+    pub fn disk_agents(&self) -> Option<&[DiskAgent]> {
+        match self {
+            Swarm::Disk { agents, .. } => Some(agents),
+            Swarm::Ptz { .. } => None,
+        }
+    }
+
     /// The number of agents.
     pub fn len(&self) -> usize {
         match self {

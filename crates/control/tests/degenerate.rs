@@ -88,7 +88,7 @@ fn camera_covering_the_whole_region_has_the_area_term_only() {
         &default_tol(&region),
     )
     .unwrap()[0];
-    let df = quality_gradient(&cam.limits, &a.pose, &a.uncertainty);
+    let df = quality_gradient(&cam.limits, &a.pose, &a.uncertainty).unwrap();
     assert_eq!((g.x, g.y, g.pan), (0.0, 0.0, 0.0), "{g:?}");
     assert!(
         (g.z - df.dz).abs() <= 1e-12 * df.dz.abs(),

@@ -297,7 +297,7 @@ fn the_law_reuses_the_evaluations_cells_with_the_same_result() {
                 agents: agents(),
             };
             let evaluation =
-                gvcover_control::evaluate(&region, &Density::Uniform, &swarm, &tol).unwrap();
+                gvcover_control::evaluate_swarm(&region, &Density::Uniform, &swarm, &tol).unwrap();
             assert_eq!(evaluation.gv_cells.len(), agents().len());
             for law in laws {
                 let reused = law

@@ -295,7 +295,7 @@ fn disk_laws_step_and_the_centroid_law_refuses_ptz() {
         },
         law_by_name("centroid").unwrap(),
         StepperConfig::default(),
-        Tolerance::default(),
+        Tolerance::for_extent(1.0),
     )
     .unwrap_err();
     assert_eq!(
@@ -320,7 +320,7 @@ fn invalid_settings_are_errors() {
             },
             law_by_name("gradient").unwrap(),
             config,
-            Tolerance::default(),
+            Tolerance::for_extent(1.0),
         )
         .unwrap_err()
     };

@@ -79,9 +79,9 @@ pub fn multi_area(mp: &MultiPolygon<f64>) -> f64 {
                     signed_area(&c[..c.len() - 1]).abs()
                 }
             };
-            ring_area(p.exterior()) - p.interiors().iter().map(ring_area).sum::<f64>()
+            ring_area(p.exterior()) - p.interiors().iter().map(ring_area).fold(0.0, |a, b| a + b)
         })
-        .sum()
+        .fold(0.0, |a, b| a + b)
 }
 
 /// Whether `p` lies in the closed multipolygon (boundary included).

@@ -461,7 +461,10 @@ fn assemble_difference(
         let polygons: Vec<&CurvedPolygon> = lenses.iter().map(|l| &l.0.polygon).collect();
         union_measure_convex(&polygons, &CurvedPolygon::area, MAX_CHECK_TERMS, tol)?
     } else {
-        lenses.iter().map(|l| l.0.polygon.area()).sum()
+        lenses
+            .iter()
+            .map(|l| l.0.polygon.area())
+            .fold(0.0, |a, b| a + b)
     };
     let expected = c_area - lens_area;
     if expected <= 1e-12 * c_area {

@@ -108,7 +108,7 @@ impl Gaussian {
             green_ring(&pts).abs()
         };
         let outer = ring(poly.exterior());
-        let holes: f64 = poly.interiors().iter().map(ring).sum();
+        let holes: f64 = poly.interiors().iter().map(ring).fold(0.0, |a, b| a + b);
         (outer - holes).max(0.0)
     }
 }
@@ -136,7 +136,7 @@ fn green_ring(pts: &[Coord<f64>]) -> f64 {
     if pts.len() < 3 || pts.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
         return 0.0;
     }
-    let mean_x = pts.iter().map(|p| p.x).sum::<f64>() / pts.len() as f64;
+    let mean_x = pts.iter().map(|p| p.x).fold(0.0, |a, b| a + b) / pts.len() as f64;
     let right = mean_x > 0.0;
     let m = |p: Coord<f64>| {
         let cdf = if right {
@@ -179,7 +179,7 @@ fn green_ring(pts: &[Coord<f64>]) -> f64 {
                         y: a.y + s * dy,
                     })
                 })
-                .sum::<f64>();
+                .fold(0.0, |a, b| a + b);
         }
         total += edge * step * dy;
     }
@@ -257,7 +257,7 @@ impl Density {
                         let ta = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
                         adaptive_triangle(g, a, b, c, eps * ta / area, 0)
                     })
-                    .sum()
+                    .fold(0.0, |a, b| a + b)
             }
         }
     }
@@ -266,7 +266,11 @@ impl Density {
     pub fn integrate(&self, mp: &MultiPolygon<f64>) -> f64 {
         match self {
             Density::Uniform => multi_area(mp),
-            _ => mp.0.iter().map(|p| self.integrate_polygon(p)).sum(),
+            _ => {
+                mp.0.iter()
+                    .map(|p| self.integrate_polygon(p))
+                    .fold(0.0, |a, b| a + b)
+            }
         }
     }
 }
@@ -307,14 +311,17 @@ fn adaptive_triangle(
     let (ab, bc, ca) = (mid(a, b), mid(b, c), mid(c, a));
     let coarse = radon7(g, a, b, c);
     let parts = [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)];
-    let fine: f64 = parts.iter().map(|&(p, q, r)| radon7(g, p, q, r)).sum();
+    let fine: f64 = parts
+        .iter()
+        .map(|&(p, q, r)| radon7(g, p, q, r))
+        .fold(0.0, |a, b| a + b);
     if (fine - coarse).abs() <= eps || depth >= 10 {
         return fine;
     }
     parts
         .iter()
         .map(|&(p, q, r)| adaptive_triangle(g, p, q, r, 0.25 * eps, depth + 1))
-        .sum()
+        .fold(0.0, |a, b| a + b)
 }
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, five points (exact for degree 9).
@@ -336,7 +343,7 @@ pub fn line_integral(points: &[Coord<f64>], f: impl Fn(Coord<f64>) -> f64) -> f6
             len * GAUSS5
                 .iter()
                 .map(|&(s, wt)| wt * f(crate::region::lerp(a, b, s)))
-                .sum::<f64>()
+                .fold(0.0, |a, b| a + b)
         })
-        .sum()
+        .fold(0.0, |a, b| a + b)
 }

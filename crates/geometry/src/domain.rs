@@ -156,6 +156,49 @@ impl Region {
         })
     }
 
+    /// The axis-aligned rectangle with corners `min` and `max` (metres), without holes.
+    ///
+    /// Errors unless both corners are finite and `min < max` in both coordinates.
+    ///
+    /// ```
+    /// use gvcover_geometry::Region;
+    /// let field = Region::rect([0.0, 0.0], [6.0, 4.0]).unwrap();
+    /// assert_eq!(field.area(), 24.0);
+    /// assert!(field.is_convex());
+    /// assert!(Region::rect([0.0, 0.0], [0.0, 4.0]).is_err());
+    /// ```
+    pub fn rect(min: [f64; 2], max: [f64; 2]) -> Result<Self, RegionError> {
+        let ([x0, y0], [x1, y1]) = (min, max);
+        Self::new(
+            vec![
+                Coord { x: x0, y: y0 },
+                Coord { x: x1, y: y0 },
+                Coord { x: x1, y: y1 },
+                Coord { x: x0, y: y1 },
+            ],
+            vec![],
+        )
+    }
+
+    /// A region from rings given as `[x, y]` pairs (metres), as a scenario file gives them: the
+    /// outer ring and the holes, in either orientation, the closing vertex optional.
+    ///
+    /// ```
+    /// use gvcover_geometry::Region;
+    /// // An L-shaped region with a square hole.
+    /// let l = Region::from_rings(
+    ///     &[[0.0, 0.0], [6.0, 0.0], [6.0, 3.0], [3.0, 3.0], [3.0, 6.0], [0.0, 6.0]],
+    ///     &[&[[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]]],
+    /// )
+    /// .unwrap();
+    /// assert_eq!(l.area(), 27.0 - 1.0);
+    /// assert!(!l.is_convex());
+    /// ```
+    pub fn from_rings(outer: &[[f64; 2]], holes: &[&[[f64; 2]]]) -> Result<Self, RegionError> {
+        let ring = |r: &[[f64; 2]]| r.iter().map(|&[x, y]| Coord { x, y }).collect();
+        Self::new(ring(outer), holes.iter().map(|h| ring(h)).collect())
+    }
+
     /// Every problem with the rings, in ring order (empty for a valid region).
     pub fn problems(outer: &[Coord<f64>], holes: &[Vec<Coord<f64>>]) -> Vec<RegionError> {
         let mut errors = Vec::new();

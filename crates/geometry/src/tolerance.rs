@@ -1,10 +1,13 @@
 //! The one place where numerical tolerances live.
 
+use crate::Region;
+
 /// Tolerances used by the geometric algorithms, scaled to the size of the problem.
 ///
-/// Build one with [`Tolerance::for_extent`] from the diameter of the region of interest and pass it
-/// to every algorithm that flattens curves or compares lengths; nothing in the workspace uses a bare
-/// epsilon instead.
+/// Build one with [`Tolerance::for_region`] (or [`Tolerance::for_extent`] from the diameter of the
+/// region of interest) and pass it to every algorithm that flattens curves or compares lengths;
+/// nothing in the workspace uses a bare epsilon instead. There is deliberately no `Default`: every
+/// length tolerance depends on the size of the problem, and a default would silently assume one.
 ///
 /// ```
 /// use gvcover_geometry::Tolerance;
@@ -53,6 +56,19 @@ impl Tolerance {
         }
     }
 
+    /// The default tolerances for `region`: [`Tolerance::for_extent`] of its diameter
+    /// ([`Region::extent`]), as every gvcover evaluation uses.
+    ///
+    /// ```
+    /// use gvcover_geometry::{Region, Tolerance};
+    /// let field = Region::rect([0.0, 0.0], [400.0, 300.0]).unwrap();
+    /// assert_eq!(Tolerance::for_region(&field), Tolerance::for_extent(500.0));
+    /// assert!((Tolerance::for_region(&field).chord_m - 5e-3).abs() < 1e-15);
+    /// ```
+    pub fn for_region(region: &Region) -> Self {
+        Self::for_extent(region.extent())
+    }
+
     /// The same tolerances with the flattening tightened (or loosened) by `factor`: the chord
     /// deviation is multiplied by `factor` and the turning angle by `sqrt(factor)`, so both
     /// criteria move the area error by the same ratio.
@@ -62,12 +78,5 @@ impl Tolerance {
             max_turn_rad: self.max_turn_rad * factor.sqrt(),
             ..self
         }
-    }
-}
-
-impl Default for Tolerance {
-    /// The tolerances for a region of extent 1 m.
-    fn default() -> Self {
-        Self::for_extent(1.0)
     }
 }

@@ -134,7 +134,7 @@ fn hyperbolic_cut_of_a_square_matches_the_closed_form() {
 
 #[test]
 fn zero_radius_pair_cuts_along_the_bisector() {
-    let tol = Tolerance::default();
+    let tol = Tolerance::for_extent(1.0);
     let square = CurvedPolygon::rectangle(c(0.0, 0.0), c(4.0, 4.0));
     let h = HyperbolicHalfPlane::new(c(1.0, 1.0), 0.0, c(3.0, 3.0), 0.0);
     let cell = clip_convex(&square, &h, CurveId(0), &tol);

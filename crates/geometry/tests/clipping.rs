@@ -67,7 +67,7 @@ proptest! {
 
 #[test]
 fn region_inside_the_polygon_is_returned_whole() {
-    let tol = Tolerance::default();
+    let tol = Tolerance::for_extent(1.0);
     let big = CurvedPolygon::rectangle(c(-10.0, -10.0), c(10.0, 10.0));
     let e = Ellipse::new(c(1.0, 1.0), 1.0, 0.5, 0.3);
     let out = clip_convex(&big, &e, CurveId(2), &tol);
@@ -76,7 +76,7 @@ fn region_inside_the_polygon_is_returned_whole() {
 
 #[test]
 fn disjoint_and_empty_inputs_give_empty() {
-    let tol = Tolerance::default();
+    let tol = Tolerance::for_extent(1.0);
     let square = CurvedPolygon::rectangle(c(0.0, 0.0), c(1.0, 1.0));
     assert!(
         clip_convex(
@@ -119,7 +119,7 @@ fn disjoint_and_empty_inputs_give_empty() {
 
 #[test]
 fn tangent_disks_meet_in_nothing() {
-    let tol = Tolerance::default();
+    let tol = Tolerance::for_extent(1.0);
     let a = CurvedPolygon::from_region(&Ellipse::circle(c(0.0, 0.0), 1.0), CurveId(0), &tol);
     let out = clip_convex(&a, &Ellipse::circle(c(2.0, 0.0), 1.0), CurveId(1), &tol);
     assert!(out.area() <= 1e-12);

@@ -11,19 +11,39 @@ use gvcover_sensing::{
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::{DiskPartitionKind, Footprint, GvCells, Tie, gv_cells, quality_partition_convex};
+use crate::{DiskPartitionKind, Footprint, GvCells, Tie};
 
 /// Why a swarm cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum PartitionError {
-    /// Agent `index` has a state for which its footprint is not defined.
-    #[error("agent {index}: {source}")]
+    /// Agent `index` has a state for which its footprint or quality is not defined: non-finite
+    /// values, a pose outside the camera's limits, negative radii. Remedy: fix that agent; the
+    /// source says what is wrong with it.
+    #[error("agent {index} has an invalid state")]
     Agent {
         /// Index of the agent, from 0.
         index: usize,
         /// What is wrong with it.
         #[source]
         source: SensingError,
+    },
+    /// The quality partition was given a different number of footprints and qualities. Remedy:
+    /// give one quality per footprint.
+    #[error("{footprints} footprints but {qualities} qualities: give one quality per footprint")]
+    LengthMismatch {
+        /// Number of footprints.
+        footprints: usize,
+        /// Number of qualities.
+        qualities: usize,
+    },
+    /// A quality handed to the quality partition is not a number in `[0, 1]`. Remedy: compute it
+    /// with `gvcover_sensing::quality`.
+    #[error("agent {index}: quality {value} must be a number in [0, 1]")]
+    InvalidQuality {
+        /// Index of the agent, from 0.
+        index: usize,
+        /// The quality.
+        value: f64,
     },
 }
 
@@ -34,6 +54,19 @@ pub struct PtzAgent {
     pub pose: PtzPose,
     /// Its position uncertainty.
     pub uncertainty: Uncertainty,
+}
+
+impl PtzAgent {
+    /// An agent with this pose and uncertainty.
+    ///
+    /// ```
+    /// use gvcover_partition::prelude::*;
+    /// let a = PtzAgent::new(PtzPose::from_degrees([1.0, 1.0, 0.5], 0.0, 0.0, 20.0), Uncertainty::new(0.05, 0.05));
+    /// assert_eq!(a.uncertainty.vertical_m, 0.05);
+    /// ```
+    pub fn new(pose: PtzPose, uncertainty: Uncertainty) -> Self {
+        Self { pose, uncertainty }
+    }
 }
 
 /// What the evaluation says about one agent.
@@ -90,6 +123,22 @@ pub struct Evaluation {
 ///
 /// `H = Σ_i f_i ∫_{W_i} φ + Σ_l f^l ∫_{W_c^l} φ` (Eq. 29), which equals
 /// `∫_Ω max_{i : q ∈ C_i^gs} f_i φ` (Eq. 27).
+///
+/// Errors for an agent whose pose is undefined or outside the camera's limits.
+///
+/// ```
+/// use gvcover_partition::prelude::*;
+/// let region = Region::rect([0.0, 0.0], [6.0, 6.0]).unwrap();
+/// let camera = PtzCamera::new(PtzLimits::paper());
+/// // One camera looking straight down from 1 m: its guaranteed footprint is a disk of radius
+/// // (z − r^z) tan δ − r^q around the nadir, and H is f times its area.
+/// let agent = PtzAgent::new(PtzPose::from_degrees([3.0, 3.0, 1.0], 0.0, 0.0, 20.0), Uncertainty::new(0.05, 0.05));
+/// let ev = evaluate_ptz(&region, &Density::Uniform, &camera, &[agent], &Tolerance::for_region(&region)).unwrap();
+/// let r = 0.95 * 20f64.to_radians().tan() - 0.05;
+/// let f = ev.agents[0].quality.unwrap();
+/// assert!((ev.h - f * std::f64::consts::PI * r * r).abs() < 1e-4);
+/// assert!(ev.ties.is_empty());
+/// ```
 pub fn evaluate_ptz(
     region: &Region,
     density: &Density,
@@ -107,11 +156,8 @@ pub fn evaluate_ptz(
             let fp = footprint(&agent.pose, camera.footprint).map_err(wrap)?;
             let g =
                 guaranteed_footprint(camera, &agent.pose, &agent.uncertainty, tol).map_err(wrap)?;
-            Ok((
-                Footprint::Ellipse(fp),
-                g.polygon,
-                quality(&camera.limits, &agent.pose, &agent.uncertainty),
-            ))
+            let f = quality(&camera.limits, &agent.pose, &agent.uncertainty).map_err(wrap)?;
+            Ok((Footprint::Ellipse(fp), g.polygon, f))
         })
         .collect();
     let mut nominal = Vec::with_capacity(agents.len());
@@ -123,10 +169,11 @@ pub fn evaluate_ptz(
         guaranteed.push(g);
         qualities.push(f);
     }
-    let partition = quality_partition_convex(region, density, &guaranteed, &qualities, tol);
+    let partition =
+        crate::quality::partition_checked(region, density, &guaranteed, &qualities, tol);
 
     let region_measure = density.integrate_polygon(region.polygon());
-    let mut h = 0.0;
+    let h = partition.h;
     let mut covered = 0.0;
     let mut reports = Vec::with_capacity(agents.len());
     for (i, (cell, m)) in partition
@@ -135,7 +182,6 @@ pub fn evaluate_ptz(
         .zip(partition.cell_measures)
         .enumerate()
     {
-        h += qualities[i] * m;
         covered += m;
         reports.push(AgentReport {
             quality: Some(qualities[i]),
@@ -147,7 +193,6 @@ pub fn evaluate_ptz(
         });
     }
     for tie in &partition.ties {
-        h += tie.quality * tie.measure;
         covered += tie.measure;
     }
     Ok(Evaluation {
@@ -167,6 +212,19 @@ pub fn evaluate_ptz(
 /// Evaluates a disk-sensor swarm with GV (or Voronoi) cells.
 ///
 /// `H = Σ_i ∫_{V_i ∩ C_i^gs} φ` (Eq. 21), with `V_i` the GV or the Voronoi cell.
+///
+/// Errors for an agent with a non-finite position or a non-finite or negative radius.
+///
+/// ```
+/// use gvcover_partition::prelude::*;
+/// let region = Region::rect([0.0, 0.0], [4.0, 2.0]).unwrap();
+/// let tol = Tolerance::for_region(&region);
+/// let agents = [DiskAgent::new([1.0, 1.0], 0.5, 0.1), DiskAgent::new([3.0, 1.0], 0.5, 0.1)];
+/// let ev = evaluate_disk(&region, &Density::Uniform, &agents, DiskPartitionKind::Gv, &tol).unwrap();
+/// // Two guaranteed disks of radius 0.4, each within its own GV cell.
+/// assert!((ev.h - 2.0 * std::f64::consts::PI * 0.16).abs() < 1e-4);
+/// assert!((ev.quality_ratio - 1.0).abs() < 1e-6);
+/// ```
 pub fn evaluate_disk(
     region: &Region,
     density: &Density,
@@ -174,12 +232,8 @@ pub fn evaluate_disk(
     kind: DiskPartitionKind,
     tol: &Tolerance,
 ) -> Result<Evaluation, PartitionError> {
-    for (index, agent) in agents.iter().enumerate() {
-        agent
-            .check()
-            .map_err(|source| PartitionError::Agent { index, source })?;
-    }
-    let GvCells { convex, cells } = gv_cells(region, agents, kind, tol);
+    crate::gv::check_disk_agents(agents)?;
+    let GvCells { convex, cells } = crate::gv::gv_cells_of_checked(region, agents, kind, tol);
     let region_measure = density.integrate_polygon(region.polygon());
     // Per agent and independent: in parallel, collected in index order; the sums below run in
     // that order, so the result does not depend on the number of threads. Each cell moves into
@@ -231,7 +285,10 @@ pub fn evaluate_disk(
         reports.push(report);
     }
     let seen = crate::disk_union_measure(region, density, &discs, tol);
-    let in_cells: f64 = reports.iter().map(|r| r.cell_measure).sum();
+    let in_cells: f64 = reports
+        .iter()
+        .map(|r| r.cell_measure)
+        .fold(0.0, |a, b| a + b);
     Ok(Evaluation {
         region_area: region.area(),
         region_measure,

@@ -105,7 +105,11 @@ mod tests {
         for r in [0.0, -1.0, -0.0] {
             assert_eq!(Footprint::disk(c(0.0, 0.0), r), Footprint::Empty);
         }
-        assert!(Footprint::Empty.ring(&Tolerance::default()).is_empty());
+        assert!(
+            Footprint::Empty
+                .ring(&Tolerance::for_extent(1.0))
+                .is_empty()
+        );
         assert_eq!(Footprint::from_ring(vec![]), Footprint::Empty);
     }
 
@@ -123,6 +127,6 @@ mod tests {
     fn an_unbounded_disk_is_empty_and_has_no_ring() {
         let f = Footprint::disk(c(0.0, 0.0), f64::INFINITY);
         assert!(f.is_empty());
-        assert!(f.ring(&Tolerance::default()).is_empty());
+        assert!(f.ring(&Tolerance::for_extent(1.0)).is_empty());
     }
 }

@@ -21,6 +21,7 @@ use rayon::prelude::*;
 use rstar::RTree;
 use rstar::primitives::GeomWithData;
 
+use crate::PartitionError;
 use crate::grid::Grid;
 
 /// Which cells disk sensors get.
@@ -58,8 +59,46 @@ pub fn partition_radius(agent: &DiskAgent, kind: DiskPartitionKind) -> f64 {
 /// Degenerate input is ordinary data: agents whose uncertainty disks overlap or touch get empty GV
 /// cells (as the definition says); coincident agents without uncertainty share one Voronoi cell,
 /// which goes to the lower index (the others' cells are empty), so the cells still tile `Ω`.
-/// Agents with a non-finite position get an empty cell and do not affect the others.
+///
+/// Errors for an agent with a non-finite position, a non-finite or negative radius
+/// ([`DiskAgent::check`]): the first such agent in index order.
+///
+/// ```
+/// use gvcover_partition::prelude::*;
+/// let region = Region::rect([0.0, 0.0], [4.0, 2.0]).unwrap();
+/// let agents = [
+///     DiskAgent::new([1.0, 1.0], 0.8, 0.1),
+///     DiskAgent::new([3.0, 1.0], 0.8, 0.1),
+/// ];
+/// let tol = Tolerance::for_region(&region);
+/// let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
+/// // Each cell ends at the hyperbola branch ‖q − q_j‖ − ‖q − q_i‖ = r_i + r_j, short of x = 2.
+/// let left = area(&cells.cells[0]);
+/// assert!(left > 3.5 && left < 4.0);
+/// assert!((area(&cells.cells[0]) - area(&cells.cells[1])).abs() < 1e-9);
+/// ```
 pub fn gv_cells(
+    region: &Region,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+) -> Result<GvCells, PartitionError> {
+    check_disk_agents(agents)?;
+    Ok(gv_cells_of_checked(region, agents, kind, tol))
+}
+
+/// Every agent's [`DiskAgent::check`], the first failure in index order.
+pub(crate) fn check_disk_agents(agents: &[DiskAgent]) -> Result<(), PartitionError> {
+    for (index, agent) in agents.iter().enumerate() {
+        agent
+            .check()
+            .map_err(|source| PartitionError::Agent { index, source })?;
+    }
+    Ok(())
+}
+
+/// [`gv_cells`] of agents that passed [`check_disk_agents`].
+pub(crate) fn gv_cells_of_checked(
     region: &Region,
     agents: &[DiskAgent],
     kind: DiskPartitionKind,
@@ -73,7 +112,9 @@ pub fn gv_cells(
     GvCells { convex, cells }
 }
 
-/// The cells before the intersection with `Ω` (see [`GvCells::convex`]).
+/// The cells before the intersection with `Ω` (see [`GvCells::convex`]), for agents that passed
+/// [`DiskAgent::check`] (as [`gv_cells`] checks them); an agent with a non-finite position gets an
+/// empty cell and does not affect the others.
 pub fn convex_cells(
     region: &Region,
     agents: &[DiskAgent],

@@ -19,6 +19,7 @@
 //! intersections (no boolean union of all footprints, which grew faster than linearly with the
 //! swarm and dominated its cost).
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use gvcover_geometry::boolean::{difference, union_all};
@@ -30,6 +31,8 @@ use gvcover_geometry::{
 use rayon::prelude::*;
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
+
+use crate::PartitionError;
 
 /// A tie region: points covered by several agents of equal best quality.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,14 +61,40 @@ pub struct QualityPartition {
     /// `∫ φ` over the neutral zone `Ω \ ∪ C_i^gs`, computed independently of the cells and ties
     /// (module docs), so that `Σ cells + Σ ties + neutral = ∫_Ω φ` is a check, not an identity.
     pub neutral_measure: f64,
+    /// The objective `H = Σ_i f_i ∫_{W_i} φ + Σ_l f^l ∫_{W_c^l} φ` (Eq. 29).
+    pub h: f64,
 }
 
 /// Most inclusion–exclusion terms for the covered measure of one agent before the boolean union
 /// takes over (reached only where very many footprints overlap one another).
 const MAX_UNION_TERMS: usize = 4096;
 
-/// The quality partition for guaranteed footprints `footprints` (convex polygons, possibly empty)
-/// with qualities `qualities`.
+/// A guaranteed footprint as the quality partition reads it: a convex counter-clockwise ring.
+///
+/// Implemented for [`CurvedPolygon`] (such as [`gvcover_sensing::GuaranteedFootprint::polygon`],
+/// read where it is, without a copy) and for `geo`'s [`Polygon`] (its exterior ring, converted
+/// once). Edge tags are ignored.
+pub trait ConvexFootprint: Sync {
+    /// The ring, borrowed when it already is a [`CurvedPolygon`].
+    fn convex_ring(&self) -> Cow<'_, CurvedPolygon>;
+}
+
+impl ConvexFootprint for CurvedPolygon {
+    fn convex_ring(&self) -> Cow<'_, CurvedPolygon> {
+        Cow::Borrowed(self)
+    }
+}
+
+impl ConvexFootprint for Polygon<f64> {
+    fn convex_ring(&self) -> Cow<'_, CurvedPolygon> {
+        Cow::Owned(CurvedPolygon::from_convex_ring(&self.exterior().0))
+    }
+}
+
+/// The quality partition for guaranteed footprints `footprints` (convex, possibly empty; see
+/// [`ConvexFootprint`]) with qualities `qualities`.
+///
+/// Errors when the two slices differ in length or a quality is not a number in `[0, 1]`.
 ///
 /// Local work per agent, in parallel and collected in index order (the result does not depend on
 /// the number of threads):
@@ -79,28 +108,67 @@ const MAX_UNION_TERMS: usize = 4096;
 ///   boolean difference where that does not answer or `Ω` is not convex;
 /// - the neutral measure from the covered one, `Σ_i ∫ (C_i ∩ Ω) \ ∪_{j < i} C_j`, each term by
 ///   inclusion–exclusion of exact convex intersections of the lenses, measured within `Ω`.
-pub fn quality_partition(
+///
+/// ```
+/// use gvcover_partition::prelude::*;
+/// use gvcover_partition::quality_partition;
+/// let region = Region::rect([0.0, 0.0], [4.0, 2.0]).unwrap();
+/// let tol = Tolerance::for_region(&region);
+/// let square = |x0: f64| Region::rect([x0, 0.5], [x0 + 1.0, 1.5]).unwrap().polygon().clone();
+/// // Two unit squares overlapping by half; the better one (0.8) keeps the overlap.
+/// let p = quality_partition(&region, &Density::Uniform, &[square(1.0), square(1.5)], &[0.5, 0.8], &tol)
+///     .unwrap();
+/// assert!((p.cell_measures[0] - 0.5).abs() < 1e-12);
+/// assert!((p.cell_measures[1] - 1.0).abs() < 1e-12);
+/// assert!((p.h - (0.5 * 0.5 + 0.8 * 1.0)).abs() < 1e-12);
+/// assert!((p.neutral_measure - (8.0 - 1.5)).abs() < 1e-12);
+/// ```
+pub fn quality_partition<F: ConvexFootprint>(
     region: &Region,
     density: &Density,
-    footprints: &[Polygon<f64>],
+    footprints: &[F],
     qualities: &[f64],
     tol: &Tolerance,
-) -> QualityPartition {
-    let convex: Vec<CurvedPolygon> = footprints
-        .par_iter()
-        .map(|p| CurvedPolygon::from_convex_ring(&p.exterior().0))
-        .collect();
-    quality_partition_convex(region, density, &convex, qualities, tol)
+) -> Result<QualityPartition, PartitionError> {
+    if footprints.len() != qualities.len() {
+        return Err(PartitionError::LengthMismatch {
+            footprints: footprints.len(),
+            qualities: qualities.len(),
+        });
+    }
+    if let Some((index, &value)) = qualities
+        .iter()
+        .enumerate()
+        .find(|&(_, f)| !(0.0..=1.0).contains(f))
+    {
+        return Err(PartitionError::InvalidQuality { index, value });
+    }
+    let rings: Vec<Cow<'_, CurvedPolygon>> =
+        footprints.par_iter().map(|f| f.convex_ring()).collect();
+    let rings: Vec<&CurvedPolygon> = rings.iter().map(|c| c.as_ref()).collect();
+    Ok(partition_checked(region, density, &rings, qualities, tol))
 }
 
-/// [`quality_partition`] of convex counter-clockwise polygons without a closing vertex (such as
-/// [`gvcover_sensing::GuaranteedFootprint::polygon`]), which are read where they are: a footprint
-/// is copied only when the frame around `Ω` cuts it or a cell is the whole footprint. Edge tags
-/// are ignored.
+/// The former name of [`quality_partition`] for [`CurvedPolygon`] rings, which it now accepts.
+#[deprecated(
+    since = "0.2.0",
+    note = "use `quality_partition`, which takes these rings too"
+)]
 pub fn quality_partition_convex(
     region: &Region,
     density: &Density,
     footprints: &[CurvedPolygon],
+    qualities: &[f64],
+    tol: &Tolerance,
+) -> Result<QualityPartition, PartitionError> {
+    quality_partition(region, density, footprints, qualities, tol)
+}
+
+/// [`quality_partition`] of checked input: one quality in `[0, 1]` per ring.
+pub(crate) fn partition_checked<R: std::borrow::Borrow<CurvedPolygon> + Sync>(
+    region: &Region,
+    density: &Density,
+    footprints: &[R],
     qualities: &[f64],
     tol: &Tolerance,
 ) -> QualityPartition {
@@ -111,6 +179,7 @@ pub fn quality_partition_convex(
     let (clipped, bounds): (Vec<Option<CurvedPolygon>>, Vec<Bounds>) = footprints
         .par_iter()
         .map(|p| {
+            let p: &CurvedPolygon = p.borrow();
             let (c, b) = region.frame_clip_if_cut(p, tol);
             match c {
                 Some(c) if c.is_empty() => (Some(CurvedPolygon::empty()), None),
@@ -121,7 +190,7 @@ pub fn quality_partition_convex(
     let convex: Vec<&CurvedPolygon> = clipped
         .iter()
         .zip(footprints)
-        .map(|(c, p)| c.as_ref().unwrap_or(p))
+        .map(|(c, p)| c.as_ref().unwrap_or(p.borrow()))
         .collect();
     let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
@@ -259,7 +328,7 @@ pub fn quality_partition_convex(
     let neutral_measure = (region_measure - covered.iter().sum::<f64>()).max(0.0);
 
     let groups = tie_groups(&class, &overlaps);
-    let ties = groups
+    let ties: Vec<Tie> = groups
         .into_par_iter()
         .map(|group| {
             let mut pairs = Vec::new();
@@ -305,12 +374,20 @@ pub fn quality_partition_convex(
         .flatten()
         .collect();
 
+    // `H = Σ_i f_i ∫_{W_i} φ + Σ_l f^l ∫_{W_c^l} φ` (Eq. 29), summed in index order.
+    let h = cell_measures
+        .iter()
+        .zip(qualities)
+        .map(|(m, f)| f * m)
+        .chain(ties.iter().map(|t| t.quality * t.measure))
+        .fold(0.0, |acc, x| acc + x);
     QualityPartition {
         cells,
         cell_measures,
         ties,
         class,
         neutral_measure,
+        h,
     }
 }
 

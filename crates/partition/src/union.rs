@@ -120,7 +120,7 @@ pub fn disk_union_measure(
             }
         })
         .collect();
-    pieces.iter().sum()
+    pieces.iter().fold(0.0, |a, b| a + b)
 }
 
 #[cfg(test)]

@@ -6,9 +6,9 @@
 use gvcover_geometry::boolean::multi_area;
 use gvcover_geometry::{CurveId, CurvedPolygon, Density, Ellipse, Gaussian, Region, Tolerance};
 use gvcover_partition::{
-    DiskPartitionKind, Evaluation, PtzAgent, evaluate_disk, evaluate_ptz, gv_cells,
+    DiskPartitionKind, Evaluation, PartitionError, PtzAgent, evaluate_disk, evaluate_ptz, gv_cells,
 };
-use gvcover_sensing::{DiskAgent, PtzPose, Uncertainty, quality};
+use gvcover_sensing::{DiskAgent, PtzPose, SensingError, Uncertainty, quality};
 
 use crate::common::{c, paper_camera, square};
 
@@ -107,8 +107,8 @@ fn coincident_agents_with_uncertainty_get_empty_cells_and_do_not_change_a_third(
         disk(4.0, 4.5, 0.8, 0.1),
     ];
     let two = [three[0], three[2]];
-    let g3 = gv_cells(&region, &three, DiskPartitionKind::Gv, &tol);
-    let g2 = gv_cells(&region, &two, DiskPartitionKind::Gv, &tol);
+    let g3 = gv_cells(&region, &three, DiskPartitionKind::Gv, &tol).unwrap();
+    let g2 = gv_cells(&region, &two, DiskPartitionKind::Gv, &tol).unwrap();
     // Their uncertainty disks coincide (c = 0 < α): both cells are empty, by definition.
     assert!(g3.cells[0].0.is_empty() && g3.cells[1].0.is_empty());
     // The third agent's cell is the same against one copy or two.
@@ -150,7 +150,7 @@ fn coincident_identical_cameras_form_one_tie_over_their_footprint() {
         "{} vs {disk}",
         e.ties[0].measure
     );
-    let f = quality(&paper_camera().limits, &a.pose, &a.uncertainty);
+    let f = quality(&paper_camera().limits, &a.pose, &a.uncertainty).unwrap();
     assert!(close(e.h, f * disk, 1e-4), "{} vs {}", e.h, f * disk);
     assert!(close(e.coverage, disk / 36.0, 1e-4));
     assert!(close(tiled(&e), 36.0, 1e-7), "{}", tiled(&e));
@@ -194,7 +194,7 @@ fn collinear_gv_cells_match_their_hyperbolic_closed_forms() {
         disk(2.0, 0.0, 1.0, alpha),
     ];
     let tol = Tolerance::for_extent(region.extent());
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
     // End cell: ∫_{−L}^{L} (x_b(y) + L) dy with x_b = −1 − α sqrt(1 + y²/β²).
     let end = 2.0 * l * (l - 1.0) - alpha * sqrt_integral(beta, l);
     // Middle cell: ∫_{−Y}^{Y} (2 − 2α sqrt(1 + y²/β²)) dy, Y = β sqrt(1/α² − 1).
@@ -243,23 +243,23 @@ fn tangent_uncertainty_disks_give_empty_cells_and_a_small_gap_gives_thin_ones() 
         [disk(-cc, 0.0, 1.0, alpha), disk(cc, 0.0, 1.0, alpha)]
     };
     // Exactly r_i + r_j apart (c = α, also with unequal radii 0.1 + 0.4): empty by c ≤ α.
-    let g = gv_cells(&region, &pair(0.0), DiskPartitionKind::Gv, &tol);
+    let g = gv_cells(&region, &pair(0.0), DiskPartitionKind::Gv, &tol).unwrap();
     assert!(g.cells.iter().all(|c| c.0.is_empty()));
     let unequal = [disk(-0.25, 0.0, 1.0, 0.1), disk(0.25, 0.0, 1.0, 0.4)];
-    let g = gv_cells(&region, &unequal, DiskPartitionKind::Gv, &tol);
+    let g = gv_cells(&region, &unequal, DiskPartitionKind::Gv, &tol).unwrap();
     assert!(g.cells.iter().all(|c| c.0.is_empty()));
     let e = uniform_disk(&region, &pair(0.0), DiskPartitionKind::Gv);
     assert_eq!(e.h, 0.0);
     assert!(close(e.neutral_measure, 36.0, 1e-12));
     // 1 mm apart: thin cells around the rays x ≤ −α and x ≥ α, of the closed-form area.
-    let g = gv_cells(&region, &pair(1e-3), DiskPartitionKind::Gv, &tol);
+    let g = gv_cells(&region, &pair(1e-3), DiskPartitionKind::Gv, &tol).unwrap();
     let want = thin_pair_area(alpha, alpha + 5e-4, l);
     for cell in &g.cells {
         let a = multi_area(cell);
         assert!(close(a, want, 1e-3), "{a} vs {want}");
     }
     // 1e-9 m apart: still non-empty, and no larger than the closed form (polygons are inscribed).
-    let g = gv_cells(&region, &pair(1e-9), DiskPartitionKind::Gv, &tol);
+    let g = gv_cells(&region, &pair(1e-9), DiskPartitionKind::Gv, &tol).unwrap();
     let want = thin_pair_area(alpha, alpha + 5e-10, l);
     for cell in &g.cells {
         let a = multi_area(cell);
@@ -309,7 +309,7 @@ fn footprints_covering_the_whole_region_give_full_coverage() {
     let a = nadir(0.5, 0.5, 2.2, 35.0, 0.05, 0.05);
     assert!(nadir_radius(&a) > 1.4);
     let e = uniform_ptz(&region, &[a]);
-    let f = quality(&paper_camera().limits, &a.pose, &a.uncertainty);
+    let f = quality(&paper_camera().limits, &a.pose, &a.uncertainty).unwrap();
     assert!(close(e.coverage, 1.0, 1e-12), "{}", e.coverage);
     assert!(close(e.h, f, 1e-12), "{} vs {f}", e.h);
     assert!(close(e.agents[0].cell_measure, 1.0, 1e-12));
@@ -529,9 +529,12 @@ fn disk_much_larger_than_a_thin_region_covers_it_once() {
             );
         }
     }
-    // The same for a camera flying at 1e5 m: its footprint holds Ω.
+    // The same for a camera flying at 1e5 m (within limits that allow it): its footprint holds Ω.
     let cam = nadir(5.0, 5.0, 1e5, 30.0, 0.05, 0.05);
-    let e = uniform_ptz(&region, &[cam]);
+    let mut high = paper_camera();
+    high.limits.z_max_m = 2e5;
+    let tol = Tolerance::for_extent(region.extent());
+    let e = evaluate_ptz(&region, &Density::Uniform, &high, &[cam], &tol).unwrap();
     assert!((e.coverage - 1.0).abs() <= slack, "coverage {}", e.coverage);
     assert!(
         e.neutral_measure <= snap_slack(&region, 40.0),
@@ -567,4 +570,51 @@ fn disk_of_a_million_metres_under_a_narrow_gaussian_is_integrated() {
     );
     let mass = density.integrate_polygon(&big.to_polygon());
     assert!((mass - 1.0).abs() <= 1e-9, "{mass}");
+}
+
+/// Issue 13: a camera at 50 m against a 2.3 m limit gave a quality of 126,700 and an `H` of 9.5e6
+/// on a 75 m² region. The library itself refuses it now, naming the agent and the limit.
+#[test]
+fn camera_outside_its_limits_is_refused_not_extrapolated() {
+    let region = Region::rect([0.0, 0.0], [10.0, 7.5]).unwrap();
+    let tol = Tolerance::for_extent(region.extent());
+    let ok = nadir(5.0, 3.0, 1.0, 20.0, 0.05, 0.05);
+    for (bad, field) in [
+        (nadir(5.0, 5.0, 50.0, 20.0, 0.05, 0.05), "altitude"),
+        (nadir(5.0, 5.0, 1.0, 40.0, 0.05, 0.05), "half field of view"),
+    ] {
+        let err = evaluate_ptz(
+            &region,
+            &Density::Uniform,
+            &paper_camera(),
+            &[ok, bad],
+            &tol,
+        )
+        .unwrap_err();
+        let PartitionError::Agent { index, source } = &err else {
+            panic!("expected an agent error, got {err:?}");
+        };
+        assert_eq!(*index, 1);
+        assert!(
+            matches!(source, SensingError::OutsideLimits { field: f, .. } if *f == field),
+            "{source:?}"
+        );
+        // The cause is in `source()`, not repeated in the message.
+        assert_eq!(err.to_string(), "agent 1 has an invalid state");
+        let cause = std::error::Error::source(&err).unwrap().to_string();
+        assert!(cause.contains("must lie in"), "{cause}");
+    }
+}
+
+/// A non-finite position is an error of `gv_cells` itself, not a silently empty cell.
+#[test]
+fn non_finite_disk_agent_is_an_error_of_gv_cells() {
+    let region = square(4.0);
+    let tol = Tolerance::for_extent(region.extent());
+    let agents = [disk(1.0, 1.0, 1.0, 0.1), disk(f64::NAN, 2.0, 1.0, 0.1)];
+    let err = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap_err();
+    assert!(
+        matches!(err, PartitionError::Agent { index: 1, .. }),
+        "{err:?}"
+    );
 }

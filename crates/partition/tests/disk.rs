@@ -66,7 +66,7 @@ fn gv_cell_of_a_pair_matches_its_closed_form_in_any_frame() {
             },
         ];
         let tol = Tolerance::for_extent(region.extent());
-        let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+        let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
         let area = multi_area(&cells.cells[0]);
         assert!(
             (area - exact).abs() < 1e-4 * exact,
@@ -91,7 +91,7 @@ fn overlapping_uncertainty_gives_empty_cells() {
         agent(5.1, 4.0, 0.37, 0.1),
         agent(5.2, 4.0, 0.49, 0.1),
     ];
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
     assert!(cells.cells.iter().all(|c| c.0.is_empty()));
     let e = evaluate_disk(
         &region,
@@ -105,7 +105,7 @@ fn overlapping_uncertainty_gives_empty_cells() {
     assert!((e.neutral_measure - 36.0).abs() < 1e-12);
     // Tangent disks (exactly r_i + r_j apart) also give empty cells.
     let tangent = [agent(1.0, 1.0, 0.5, 0.25), agent(1.5, 1.0, 0.5, 0.25)];
-    let cells = gv_cells(&region, &tangent, DiskPartitionKind::Gv, &tol);
+    let cells = gv_cells(&region, &tangent, DiskPartitionKind::Gv, &tol).unwrap();
     assert!(cells.cells.iter().all(|c| c.0.is_empty()));
 }
 
@@ -118,7 +118,7 @@ fn coincident_agents_without_uncertainty_keep_one_cell() {
         agent(2.0, 2.0, 0.5, 0.0),
         agent(4.0, 4.0, 0.5, 0.0),
     ];
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
     assert!((multi_area(&cells.cells[0]) - 18.0).abs() < 1e-9);
     assert!(cells.cells[1].0.is_empty());
     assert!((multi_area(&cells.cells[2]) - 18.0).abs() < 1e-9);
@@ -131,7 +131,7 @@ fn collinear_agents_get_strips() {
     let agents: Vec<DiskAgent> = (0..5)
         .map(|k| agent(0.5 + k as f64, 3.0, 0.3, 0.0))
         .collect();
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Voronoi, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Voronoi, &tol).unwrap();
     let areas: Vec<f64> = cells.cells.iter().map(multi_area).collect();
     let expected = [6.0, 6.0, 6.0, 6.0, 12.0];
     for (a, e) in areas.iter().zip(expected) {
@@ -154,7 +154,7 @@ fn a_far_agent_with_a_large_radius_bounds_the_cell() {
         agent(2.0, 0.0, 1.0, 0.1),
         agent(3.0, 0.0, 1.0, 1.5),
     ];
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
     let max_x = cells.convex[0]
         .points
         .iter()
@@ -253,8 +253,8 @@ proptest! {
     #[test]
     fn gv_cells_are_disjoint_inside_voronoi_and_inside_the_region((region, agents) in swarm()) {
         let tol = Tolerance::for_extent(region.extent());
-        let gv = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
-        let vor = gv_cells(&region, &agents, DiskPartitionKind::Voronoi, &tol);
+        let gv = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
+        let vor = gv_cells(&region, &agents, DiskPartitionKind::Voronoi, &tol).unwrap();
         // Boolean operations snap to an integer grid of about extent · 2^-27 (i_overlay), so
         // areas computed through them agree to about 1e-8 relative.
         let slack = 1e-7 * region.area();
@@ -275,7 +275,7 @@ proptest! {
     #[test]
     fn gv_cell_polygons_agree_with_exact_membership((region, agents) in swarm(), seed in any::<u64>()) {
         let tol = Tolerance::for_extent(region.extent());
-        let gv = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+        let gv = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
         let radii: Vec<f64> = agents.iter().map(|a| a.uncertainty_m).collect();
         let mut rng = crate::common::SplitMix(seed);
         let (min, max) = region.bounds();

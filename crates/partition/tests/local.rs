@@ -61,7 +61,7 @@ fn footprints(agents: &[(PtzPose, Uncertainty)], tol: &Tolerance) -> (Vec<Polygo
             } else {
                 g.polygon.to_polygon()
             };
-            (polygon, quality(&cam.limits, pose, u))
+            (polygon, quality(&cam.limits, pose, u).unwrap())
         })
         .unzip()
 }
@@ -69,7 +69,7 @@ fn footprints(agents: &[(PtzPose, Uncertainty)], tol: &Tolerance) -> (Vec<Polygo
 fn check(region: &Region, agents: &[(PtzPose, Uncertainty)]) -> Result<(), TestCaseError> {
     let tol = Tolerance::for_extent(region.extent());
     let (polys, qualities) = footprints(agents, &tol);
-    let p = quality_partition(region, &Density::Uniform, &polys, &qualities, &tol);
+    let p = quality_partition(region, &Density::Uniform, &polys, &qualities, &tol).unwrap();
     let omega = region.multi_polygon();
     let slack = 1e-8 * region.area();
     let mut in_cells = 0.0;
@@ -166,7 +166,7 @@ fn tie_group_under_a_better_camera_equals_the_boolean_construction() {
     let region = square(4.0);
     let tol = Tolerance::for_extent(region.extent());
     let (polys, qualities) = footprints(&agents, &tol);
-    let p = quality_partition(&region, &Density::Uniform, &polys, &qualities, &tol);
+    let p = quality_partition(&region, &Density::Uniform, &polys, &qualities, &tol).unwrap();
     assert_eq!(p.ties.len(), 1);
     assert_eq!(p.ties[0].agents, vec![0, 1, 2]);
     check(&region, &agents).unwrap();

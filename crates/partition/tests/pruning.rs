@@ -52,7 +52,7 @@ proptest! {
             .map(|&(x, y, r)| DiskAgent { q: c(2.5 + (x - 2.5) * spread, 2.5 + (y - 2.5) * spread), radius_m: 0.5, uncertainty_m: r })
             .collect();
         let tol = Tolerance::for_extent(region.extent()).refined(1e-3);
-        let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+        let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
         for i in 0..agents.len() {
             let fast = multi_area(&cells.cells[i]);
             let slow = brute_force_cell(&region, &agents, i, &tol);
@@ -91,7 +91,7 @@ proptest! {
             })
             .collect();
         let tol = Tolerance::for_extent(region.extent()).refined(1e-3);
-        let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
+        let cells = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
         for i in 0..agents.len() {
             let fast = multi_area(&cells.cells[i]);
             let slow = brute_force_cell(&region, &agents, i, &tol);

@@ -209,7 +209,7 @@ proptest! {
         let e = evaluate_ptz(&region, &density, &cam, &agents, &tol).unwrap();
         // Independent estimate: H = ∫_Ω max_{i : q ∈ C_i^gs} f_i φ, with exact membership tests.
         let gs: Vec<_> = agents.iter().map(|a| guaranteed_footprint(&cam, &a.pose, &a.uncertainty, &tol).unwrap()).collect();
-        let fs: Vec<f64> = agents.iter().map(|a| quality(&cam.limits, &a.pose, &a.uncertainty)).collect();
+        let fs: Vec<f64> = agents.iter().map(|a| quality(&cam.limits, &a.pose, &a.uncertainty).unwrap()).collect();
         let (min, max) = region.bounds();
         let box_area = (max.x - min.x) * (max.y - min.y);
         let n = 40_000;
@@ -243,7 +243,7 @@ proptest! {
         let cam = camera();
         let e = evaluate_ptz(&region, &Density::Uniform, &cam, &agents, &tol).unwrap();
         let gs: Vec<_> = agents.iter().map(|a| guaranteed_footprint(&cam, &a.pose, &a.uncertainty, &tol).unwrap()).collect();
-        let fs: Vec<f64> = agents.iter().map(|a| quality(&cam.limits, &a.pose, &a.uncertainty)).collect();
+        let fs: Vec<f64> = agents.iter().map(|a| quality(&cam.limits, &a.pose, &a.uncertainty).unwrap()).collect();
         let mut rng = SplitMix(seed);
         let (min, max) = region.bounds();
         let near_boundary = |p: Coord<f64>| {

@@ -150,10 +150,11 @@ pub struct Report {
     pub agents: Vec<AgentEntry>,
 }
 
-/// Returns `value` if it is finite, else the error naming `field`.
+/// Returns `value` if it is finite, with a negative zero (an empty sum, a zero gradient times a
+/// negative sign) written as `0`; else the error naming `field`.
 fn finite(field: impl FnOnce() -> String, value: f64) -> Result<f64, ReportError> {
     if value.is_finite() {
-        Ok(value)
+        Ok(value + 0.0)
     } else {
         Err(ReportError::NonFinite {
             field: field(),
@@ -373,6 +374,14 @@ impl fmt::Display for Table<'_> {
 mod tests {
     use super::*;
     use gvcover_geometry::Polygon;
+
+    #[test]
+    fn negative_zero_is_reported_as_zero() {
+        let v = finite(|| "h".into(), -0.0).unwrap();
+        assert_eq!(v.to_bits(), 0.0f64.to_bits());
+        assert_eq!(serde_json::to_string(&v).unwrap(), "0.0");
+        assert!(finite(|| "h".into(), f64::NAN).is_err());
+    }
 
     #[test]
     fn cell_rings_are_closed_and_oriented_for_geojson() {

@@ -330,7 +330,7 @@ pub fn run(
                 .fly(stepper.swarm(), spec.dt_s(), report.t_s)
                 .map_err(RunError::Vehicle)?;
             let actual = fleet.actual(stepper.swarm());
-            let e = gvcover_control::evaluate(
+            let e = gvcover_control::evaluate_swarm(
                 stepper.region(),
                 stepper.density(),
                 &actual,

@@ -16,6 +16,28 @@ pub struct DiskAgent {
 }
 
 impl DiskAgent {
+    /// An agent at `position_m = [x, y]` with sensing radius `r^s` and uncertainty radius `r^u`
+    /// (metres). It is not checked: [`DiskAgent::check`] does that, and every partition checks it.
+    ///
+    /// ```
+    /// use gvcover_sensing::DiskAgent;
+    /// let a = DiskAgent::new([1.0, 2.0], 0.5, 0.1);
+    /// assert_eq!((a.q.x, a.q.y, a.radius_m, a.uncertainty_m), (1.0, 2.0, 0.5, 0.1));
+    /// assert!(DiskAgent::new([f64::NAN, 0.0], 0.5, 0.1).check().is_err());
+    /// // The guaranteed disk has radius r^s − r^u.
+    /// assert_eq!(a.guaranteed_disk().unwrap().a, 0.4);
+    /// ```
+    pub fn new(position_m: [f64; 2], radius_m: f64, uncertainty_m: f64) -> Self {
+        Self {
+            q: Coord {
+                x: position_m[0],
+                y: position_m[1],
+            },
+            radius_m,
+            uncertainty_m,
+        }
+    }
+
     /// Checks for finite, non-negative values.
     pub fn check(&self) -> Result<(), SensingError> {
         for (field, value) in [

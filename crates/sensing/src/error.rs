@@ -44,6 +44,25 @@ pub enum SensingError {
         /// Its value, metres.
         value: f64,
     },
+    /// A state variable lies outside the camera's limits ([`crate::PtzLimits`]); the quality
+    /// function is defined only within them. Remedy: bring the state inside the limits, or widen
+    /// the limits.
+    #[error("{field} = {value} {unit}: must lie in [{min}, {max}] {unit} ({limit})")]
+    OutsideLimits {
+        /// The offending variable (`"altitude"`, `"tilt"`, `"half field of view"`).
+        field: &'static str,
+        /// Its value, in `unit`.
+        value: f64,
+        /// The lowest allowed value, in `unit`.
+        min: f64,
+        /// The highest allowed value, in `unit`.
+        max: f64,
+        /// `"m"` or `"°"`.
+        unit: &'static str,
+        /// The limit it breaks, named as in a scenario file (`altitude_range`, `tilt_max_deg`,
+        /// `half_fov_range_deg`).
+        limit: &'static str,
+    },
     /// A limit range is empty or inverted (`min ≥ max`). Remedy: give `min < max`.
     #[error("{field}: the lower limit {min} must be below the upper limit {max}")]
     EmptyRange {

@@ -32,6 +32,44 @@ pub struct Uncertainty {
     pub vertical_m: f64,
 }
 
+impl Uncertainty {
+    /// Horizontal radius `r^q` and vertical half-interval `r^z`, metres.
+    ///
+    /// ```
+    /// use gvcover_sensing::Uncertainty;
+    /// let u = Uncertainty::new(0.05, 0.05);
+    /// assert_eq!(Uncertainty::horizontal(0.05).vertical_m, 0.0);
+    /// assert_eq!(u.horizontal_m, 0.05);
+    /// ```
+    pub fn new(horizontal_m: f64, vertical_m: f64) -> Self {
+        Self {
+            horizontal_m,
+            vertical_m,
+        }
+    }
+
+    /// Horizontal uncertainty only (a disk sensor's `r^u`).
+    pub fn horizontal(horizontal_m: f64) -> Self {
+        Self::new(horizontal_m, 0.0)
+    }
+
+    /// Checks that both radii are finite and non-negative.
+    pub fn check(&self) -> Result<(), SensingError> {
+        for (field, value) in [
+            ("horizontal uncertainty", self.horizontal_m),
+            ("vertical uncertainty", self.vertical_m),
+        ] {
+            if !value.is_finite() {
+                return Err(SensingError::NonFinite { field, value });
+            }
+            if value < 0.0 {
+                return Err(SensingError::NegativeLength { field, value });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// One of the two convex sets whose intersection is a PTZ guaranteed footprint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FootprintShape {
@@ -103,23 +141,32 @@ impl GuaranteedFootprint {
 /// The guaranteed footprint of a PTZ agent.
 ///
 /// Empty (not an error) when `z − r^z ≤ 0` or when the erosion removes everything (a semi-axis not
-/// larger than `r^q`). Errors only for poses where the footprint itself is undefined.
+/// larger than `r^q`). Errors for a pose outside the camera's limits ([`PtzLimits::check`]) and
+/// for a negative or non-finite uncertainty.
+///
+/// [`PtzLimits::check`]: crate::PtzLimits::check
+///
+/// ```
+/// use gvcover_geometry::Tolerance;
+/// use gvcover_sensing::{PtzCamera, PtzPose, Uncertainty, guaranteed_footprint};
+/// let camera = PtzCamera::default();
+/// let pose = PtzPose::from_degrees([3.0, 3.0, 1.0], 0.0, 0.0, 20.0);
+/// let tol = Tolerance::for_extent(6.0);
+/// let g = guaranteed_footprint(&camera, &pose, &Uncertainty::new(0.05, 0.05), &tol).unwrap();
+/// // A disk of radius (z - r^z) tan(20°) - r^q = 0.95 · 0.36397 - 0.05 around the nadir.
+/// let r = 0.95 * 20f64.to_radians().tan() - 0.05;
+/// assert!((g.polygon.area() - std::f64::consts::PI * r * r).abs() < 1e-4);
+/// assert!(g.contains(pose.q));
+/// ```
 pub fn guaranteed_footprint(
     camera: &PtzCamera,
     pose: &PtzPose,
     uncertainty: &Uncertainty,
     tol: &Tolerance,
 ) -> Result<GuaranteedFootprint, SensingError> {
-    crate::ptz::check_pose(pose)?;
+    camera.limits.check(pose)?;
+    uncertainty.check()?;
     let (rq, rz) = (uncertainty.horizontal_m, uncertainty.vertical_m);
-    for (field, value) in [("horizontal uncertainty", rq), ("vertical uncertainty", rz)] {
-        if !value.is_finite() {
-            return Err(SensingError::NonFinite { field, value });
-        }
-        if value < 0.0 {
-            return Err(SensingError::NegativeLength { field, value });
-        }
-    }
     let z_lo = pose.z_m - rz;
     if z_lo <= 0.0 {
         return Ok(GuaranteedFootprint::empty());

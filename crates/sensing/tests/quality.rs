@@ -24,22 +24,22 @@ fn pose(z: f64, tilt: f64, fov: f64) -> PtzPose {
 fn quality_is_one_at_the_lower_limits_and_zero_at_the_upper() {
     let none = Uncertainty::default();
     assert_abs_diff_eq!(
-        quality(&LIMITS, &pose(0.3, 0.0, 0.25), &none),
+        quality(&LIMITS, &pose(0.3, 0.0, 0.25), &none).unwrap(),
         1.0,
         epsilon = 1e-15
     );
     assert_abs_diff_eq!(
-        quality(&LIMITS, &pose(2.3, 0.5, 0.6), &none),
+        quality(&LIMITS, &pose(2.3, 0.5, 0.6), &none).unwrap(),
         0.0,
         epsilon = 1e-15
     );
     assert_abs_diff_eq!(
-        quality(&LIMITS, &pose(2.3, -0.5, 0.6), &none),
+        quality(&LIMITS, &pose(2.3, -0.5, 0.6), &none).unwrap(),
         0.0,
         epsilon = 1e-15
     );
     // One term at its midpoint: p = ((1/2)² − 1)² = 9/16.
-    let mid = quality(&LIMITS, &pose(1.3, 0.0, 0.25), &none);
+    let mid = quality(&LIMITS, &pose(1.3, 0.0, 0.25), &none).unwrap();
     assert_abs_diff_eq!(mid, (9.0 / 16.0 + 2.0) / 3.0, epsilon = 1e-15);
 }
 
@@ -49,8 +49,8 @@ fn quality_uses_the_worst_case_altitude() {
         horizontal_m: 0.0,
         vertical_m: 0.2,
     };
-    let with = quality(&LIMITS, &pose(1.0, 0.1, 0.3), &u);
-    let higher = quality(&LIMITS, &pose(1.2, 0.1, 0.3), &Uncertainty::default());
+    let with = quality(&LIMITS, &pose(1.0, 0.1, 0.3), &u).unwrap();
+    let higher = quality(&LIMITS, &pose(1.2, 0.1, 0.3), &Uncertainty::default()).unwrap();
     assert_abs_diff_eq!(with, higher, epsilon = 1e-15);
 }
 
@@ -62,8 +62,8 @@ fn quality_gradient_matches_central_differences() {
     };
     let h = 1e-6;
     for (z, tilt, fov) in [(0.5, 0.0, 0.35), (1.7, 0.3, 0.5), (1.1, -0.2, 0.27)] {
-        let g = quality_gradient(&LIMITS, &pose(z, tilt, fov), &u);
-        let f = |z, t, d| quality(&LIMITS, &pose(z, t, d), &u);
+        let g = quality_gradient(&LIMITS, &pose(z, tilt, fov), &u).unwrap();
+        let f = |z, t, d| quality(&LIMITS, &pose(z, t, d), &u).unwrap();
         assert_abs_diff_eq!(
             g.dz,
             (f(z + h, tilt, fov) - f(z - h, tilt, fov)) / (2.0 * h),
@@ -84,4 +84,28 @@ fn quality_gradient_matches_central_differences() {
             assert_eq!(g.dtilt, 0.0);
         }
     }
+}
+
+#[test]
+fn quality_refuses_states_outside_the_limits() {
+    // At z = 50 m against a 2.3 m limit the polynomial would give about 1.3e5 (issue 13).
+    let none = Uncertainty::default();
+    for (p, field) in [
+        (pose(50.0, 0.0, 0.3), "altitude"),
+        (pose(0.2, 0.0, 0.3), "altitude"),
+        (pose(1.0, 0.51, 0.3), "tilt"),
+        (pose(1.0, -0.51, 0.3), "tilt"),
+        (pose(1.0, 0.0, 0.2), "half field of view"),
+        (pose(1.0, 0.0, 0.61), "half field of view"),
+    ] {
+        match quality(&LIMITS, &p, &none) {
+            Err(gvcover_sensing::SensingError::OutsideLimits { field: f, .. }) => {
+                assert_eq!(f, field)
+            }
+            other => panic!("{p:?}: expected an {field} error, got {other:?}"),
+        }
+        assert!(quality_gradient(&LIMITS, &p, &none).is_err());
+    }
+    let negative = Uncertainty::new(0.0, -0.1);
+    assert!(quality(&LIMITS, &pose(1.0, 0.0, 0.3), &negative).is_err());
 }
