@@ -40,8 +40,10 @@ fn main() -> Result<(), SensingError> {
 
     // A camera outside its limits is refused with the limit it breaks.
     let high = PtzPose::from_degrees([3.0, 3.0, 5.0], 0.0, 0.0, 25.0);
-    let err = quality(&PtzLimits::paper(), &high, &u).unwrap_err();
-    println!("at 5 m: {err}");
+    match quality(&PtzLimits::paper(), &high, &u) {
+        Err(err) => println!("at 5 m: {err}"),
+        Ok(f) => panic!("a camera above its altitude limit got a quality {f}"),
+    }
 
     let disk = DiskAgent::new([1.0, 1.0], 0.5, 0.1);
     let g = disk.guaranteed_disk().ok_or(SensingError::NegativeLength {
