@@ -14,6 +14,9 @@ use gvcover_benches::{process_cpu_ns, uniform_disk_swarm};
 use gvcover_geometry::{Density, Tolerance};
 use gvcover_partition::{DiskPartitionKind, evaluate_disk};
 
+/// The partition of the comparison: GV cells.
+const GV: DiskPartitionKind = DiskPartitionKind::Gv;
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(1000);
@@ -23,13 +26,7 @@ fn main() {
     let (mut total, mut least, mut h) = (0u64, u64::MAX, f64::NAN);
     for _ in 0..repeat {
         let start = process_cpu_ns().unwrap_or(0);
-        let e = evaluate_disk(
-            &region,
-            &Density::Uniform,
-            &agents,
-            DiskPartitionKind::Gv,
-            &tol,
-        );
+        let e = evaluate_disk(&region, &Density::Uniform, &agents, GV, &tol);
         let took = process_cpu_ns().unwrap_or(0).saturating_sub(start);
         match e {
             Ok(e) => h = e.h,

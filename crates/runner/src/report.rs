@@ -46,7 +46,7 @@ pub enum ReportError {
 /// What each agent's entry of the JSON report holds besides its numbers.
 ///
 /// The rings are most of a report's size (a flattened disk has about 420 vertices): at 100,000
-/// disk sensors, `all` is about 3.5 GB of JSON and `none` about 20 MB. The default is `all`, the
+/// disk sensors, `all` is about 3.5 GB of JSON and `none` about 16 MB. The default is `all`, the
 /// document this format has always had: `final.json` of a run, the Python binding's `to_json()`
 /// and every reader of `footprint`, `guaranteed_footprint` or `cell` keep working; large swarms
 /// ask for less.
