@@ -187,6 +187,50 @@ impl Stepper {
         })
     }
 
+    /// Replaces the state, keeping the clock: evaluates the new state and the law's direction
+    /// there. The caller keeps the state within the limits (the runner validates it). On error
+    /// the stepper is unchanged.
+    pub fn set_swarm(&mut self, swarm: Swarm) -> Result<(), ControlError> {
+        let evaluation = evaluate(&self.region, &self.density, &swarm, &self.tol)?;
+        let velocities = self.law.velocities_evaluated(
+            &self.region,
+            &self.density,
+            &swarm,
+            &evaluation,
+            &self.tol,
+        )?;
+        self.swarm = swarm;
+        self.evaluation = evaluation;
+        self.velocities = velocities;
+        Ok(())
+    }
+
+    /// One step with the caller's velocities in place of the law's: every agent moves by
+    /// `dt · v` (no gains, no halving in monotone mode), then the state limits apply as in
+    /// [`step`](Self::step) (module docs). Velocities of the other kind of sensor move nothing,
+    /// agents beyond the end of `velocities` do not move. On error the state is unchanged.
+    pub fn step_with(&mut self, velocities: &Velocities) -> Result<StepReport, ControlError> {
+        let h_before = self.evaluation.h;
+        let unit = Gains {
+            xy: 1.0,
+            z: 1.0,
+            pan: 1.0,
+            tilt: 1.0,
+            zoom: 1.0,
+        };
+        let candidate = advance(&self.swarm, velocities, &unit, self.config.dt_s);
+        self.set_swarm(candidate)?;
+        self.steps += 1;
+        Ok(StepReport {
+            t_s: self.time_s(),
+            h: self.evaluation.h,
+            coverage: self.evaluation.coverage,
+            quality_ratio: self.evaluation.quality_ratio,
+            h_change: self.evaluation.h - h_before,
+            halvings: 0,
+        })
+    }
+
     /// The current state.
     pub fn swarm(&self) -> &Swarm {
         &self.swarm

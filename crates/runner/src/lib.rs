@@ -32,4 +32,6 @@ pub mod work;
 pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
-pub use simulate::{RunError, RunOptions, RunSummary, run};
+pub use simulate::{RunError, RunFiles, RunOptions, RunSummary, run};
+pub mod session;
+pub use session::{RunStats, Simulation, StateError};

@@ -24,14 +24,14 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use gvcover_control::{ControlError, Stepper, StepperConfig, Swarm, law_by_name};
-use gvcover_geometry::Tolerance;
+use gvcover_control::{ControlError, Swarm};
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::flight::{Fleet, FlightSummary};
+use crate::flight::FlightSummary;
 use crate::output::{OutputFile, write_file};
-use crate::{EvaluateError, Report, ReportError, Scenario, gradients};
+use crate::session::{RunStats, Simulation, StateError, state};
+use crate::{EvaluateError, ReportError, Scenario};
 
 /// The most step halvings monotone mode tries before it accepts a step that lowers `H`.
 pub const MAX_HALVINGS: u32 = 10;
@@ -93,6 +93,10 @@ pub enum RunError {
     /// The final state could not be reported (a non-finite number): a bug.
     #[error("cannot report the final state")]
     Report(#[source] ReportError),
+    /// A state or velocities given to a [`Simulation`] are not allowed. Remedy: fix the agent and
+    /// component named.
+    #[error(transparent)]
+    State(#[from] StateError),
 }
 
 /// Where and how a run writes.
@@ -169,7 +173,7 @@ pub struct RunSummary {
 }
 
 /// The final states in the scenario file's terms.
-fn agent_states(swarm: &Swarm) -> Vec<AgentState> {
+pub(crate) fn agent_states(swarm: &Swarm) -> Vec<AgentState> {
     match swarm {
         Swarm::Ptz { agents, .. } => agents
             .iter()
@@ -198,42 +202,135 @@ fn holds_results(dir: &Path) -> bool {
     OUTPUT_FILES.iter().any(|f| dir.join(f).exists())
 }
 
-/// Rows of `trajectory.csv` for the swarm at time `t`; for flown runs, each row ends with the
-/// vehicle's reference and error.
+/// Rows of `trajectory.csv` at time `t` for a `state` ([`state`] layout) of PTZ cameras (`ptz`)
+/// or disk sensors; for flown runs, each row ends with the vehicle's reference and error.
 fn trajectory_rows(
     out: &mut impl Write,
     t: f64,
-    swarm: &Swarm,
-    flight: Option<&[gvcover_vehicle::TrackStep]>,
+    ptz: bool,
+    state: &[f64],
+    flight: Option<&[[f64; 6]]>,
 ) -> std::io::Result<()> {
-    match swarm {
-        Swarm::Ptz { agents, .. } => {
-            for (i, a) in agents.iter().enumerate() {
-                let p = &a.pose;
-                write!(
-                    out,
-                    "{t},{i},{},{},{},{},{},{}",
-                    p.q.x,
-                    p.q.y,
-                    p.z_m,
-                    p.pan_rad.to_degrees(),
-                    p.tilt_rad.to_degrees(),
-                    p.half_fov_rad.to_degrees()
-                )?;
-                if let Some(step) = flight.and_then(|f| f.get(i)) {
-                    let (r, e) = (step.reference, step.error);
-                    write!(out, ",{},{},{},{},{},{}", r.x, r.y, r.z, e.x, e.y, e.z)?;
-                }
-                writeln!(out)?;
+    if ptz {
+        for (i, p) in state.chunks_exact(6).enumerate() {
+            write!(
+                out,
+                "{t},{i},{},{},{},{},{},{}",
+                p[0],
+                p[1],
+                p[2],
+                p[3].to_degrees(),
+                p[4].to_degrees(),
+                p[5].to_degrees()
+            )?;
+            if let Some([rx, ry, rz, ex, ey, ez]) = flight.and_then(|f| f.get(i)) {
+                write!(out, ",{rx},{ry},{rz},{ex},{ey},{ez}")?;
             }
+            writeln!(out)?;
         }
-        Swarm::Disk { agents, .. } => {
-            for (i, a) in agents.iter().enumerate() {
-                writeln!(out, "{t},{i},{},{},,,,", a.q.x, a.q.y)?;
-            }
+    } else {
+        for (i, p) in state.chunks_exact(2).enumerate() {
+            writeln!(out, "{t},{i},{},{},,,,", p[0], p[1])?;
         }
     }
     Ok(())
+}
+
+/// The files of a run being written (module docs): [`record`](Self::record) streams a row of
+/// `timeseries.csv` and the rows of `trajectory.csv`, [`finish`](Self::finish) writes the rest.
+/// Dropped unfinished, it leaves nothing new.
+#[derive(Debug)]
+pub struct RunFiles {
+    dir: PathBuf,
+    ptz: bool,
+    series: OutputFile,
+    trajectory: OutputFile,
+}
+
+fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError {
+    let path = path.to_path_buf();
+    move |source| RunError::Io { path, source }
+}
+
+impl RunFiles {
+    /// Prepares `options.out_dir` (created if missing; results already there are refused, or
+    /// with `force` replaced) for a run of `swarm`'s kind of sensor, with the vehicle columns
+    /// when `flown`.
+    pub fn create(options: &RunOptions, swarm: &Swarm, flown: bool) -> Result<Self, RunError> {
+        let dir = &options.out_dir;
+        if dir.exists() && holds_results(dir) {
+            if !options.force {
+                return Err(RunError::OutputExists { dir: dir.clone() });
+            }
+            // The summary marks a complete set: remove the old one first, so that old and new
+            // files are never mistaken for one run.
+            let old = dir.join("summary.json");
+            if old.exists() {
+                std::fs::remove_file(&old).map_err(io_error(&old))?;
+            }
+        }
+        std::fs::create_dir_all(dir).map_err(io_error(dir))?;
+        let mut series = OutputFile::create(dir, "timeseries.csv").map_err(io_error(dir))?;
+        let mut trajectory = OutputFile::create(dir, "trajectory.csv").map_err(io_error(dir))?;
+        writeln!(series, "t,H,coverage,quality_ratio").map_err(io_error(series.path()))?;
+        let header = if flown {
+            "t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg,ref_x,ref_y,ref_z,err_x,err_y,err_z"
+        } else {
+            "t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg"
+        };
+        writeln!(trajectory, "{header}").map_err(io_error(trajectory.path()))?;
+        Ok(Self {
+            dir: dir.clone(),
+            ptz: matches!(swarm, Swarm::Ptz { .. }),
+            series,
+            trajectory,
+        })
+    }
+
+    /// The rows of time `t_s`: `H`, coverage and quality ratio, the agents' `state`
+    /// ([`state`] layout) and, for flown runs, the vehicles' `flight` rows
+    /// ([`Simulation::flight_rows`]).
+    pub fn record(
+        &mut self,
+        t_s: f64,
+        (h, coverage, quality_ratio): (f64, f64, f64),
+        state: &[f64],
+        flight: Option<&[[f64; 6]]>,
+    ) -> Result<(), RunError> {
+        writeln!(self.series, "{t_s},{h},{coverage},{quality_ratio}")
+            .map_err(io_error(self.series.path()))?;
+        trajectory_rows(&mut self.trajectory, t_s, self.ptz, state, flight)
+            .map_err(io_error(self.trajectory.path()))
+    }
+
+    /// Writes `final.json` (`final_json`, without its newline) and `final.toml`, completes the
+    /// streamed files, and writes `summary.json` last (the text `summary` returns), so that its
+    /// presence says the set is complete.
+    pub fn finish(
+        self,
+        final_json: &str,
+        final_toml: &str,
+        summary: impl FnOnce() -> Result<String, RunError>,
+    ) -> Result<(), RunError> {
+        let dir = &self.dir;
+        write_file(dir, "final.json", format!("{final_json}\n").as_bytes())
+            .map_err(io_error(dir))?;
+        write_file(dir, "final.toml", final_toml.as_bytes()).map_err(io_error(dir))?;
+        let series_path = self.series.path().to_path_buf();
+        self.series.commit().map_err(io_error(&series_path))?;
+        let trajectory_path = self.trajectory.path().to_path_buf();
+        self.trajectory
+            .commit()
+            .map_err(io_error(&trajectory_path))?;
+        let text = summary()?;
+        write_file(dir, "summary.json", format!("{text}\n").as_bytes()).map_err(io_error(dir))?;
+        Ok(())
+    }
+}
+
+/// `summary.json` as its text (without the final newline).
+pub fn summary_json(summary: &RunSummary) -> Result<String, RunError> {
+    serde_json::to_string_pretty(summary).map_err(|e| RunError::Report(ReportError::Json(e)))
 }
 
 /// Simulates `scenario` and writes its outputs (module docs).
@@ -247,164 +344,40 @@ pub fn run(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
-    let spec = scenario.control().ok_or(RunError::NoControl)?;
-    let dir = &options.out_dir;
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| RunError::Io { path, source }
-    };
-    if dir.exists() && holds_results(dir) {
-        if !options.force {
-            return Err(RunError::OutputExists { dir: dir.clone() });
-        }
-        // The summary marks a complete set: remove the old one first, so that old and new files
-        // are never mistaken for one run.
-        let old = dir.join("summary.json");
-        if old.exists() {
-            std::fs::remove_file(&old).map_err(io(&old))?;
-        }
-    }
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
-
-    let region = scenario.region().clone();
-    let tol = Tolerance::for_extent(region.extent());
-    let law_name = spec.law().name();
-    let law = law_by_name(law_name).ok_or(RunError::NoControl)?;
-    let config = StepperConfig {
-        dt_s: spec.dt_s(),
-        gains: spec.gains(),
-        monotone: spec.monotone(),
-        max_halvings: MAX_HALVINGS,
-    };
-    let control = |t_s| move |source| RunError::Control { t_s, source };
-    let mut stepper = Stepper::new(
-        region,
-        *scenario.density(),
-        scenario.swarm().clone(),
-        law,
-        config,
-        tol,
-    )
-    .map_err(control(0.0))?;
-
-    let mut fleet = match scenario.vehicle() {
-        Some(config) => Some(Fleet::new(config, stepper.swarm()).map_err(RunError::Vehicle)?),
-        None => None,
-    };
-    let mut series = OutputFile::create(dir, "timeseries.csv").map_err(io(dir))?;
-    let mut trajectory = OutputFile::create(dir, "trajectory.csv").map_err(io(dir))?;
-    let write_err = |f: &OutputFile| io(f.path());
-    writeln!(series, "t,H,coverage,quality_ratio").map_err(write_err(&series))?;
-    let header = if fleet.is_some() {
-        "t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg,ref_x,ref_y,ref_z,err_x,err_y,err_z"
-    } else {
-        "t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg"
-    };
-    writeln!(trajectory, "{header}").map_err(write_err(&trajectory))?;
-    let e = stepper.evaluation();
-    let h_initial = e.h;
-    writeln!(series, "0,{},{},{}", e.h, e.coverage, e.quality_ratio).map_err(write_err(&series))?;
-    trajectory_rows(
-        &mut trajectory,
+    scenario.control().ok_or(RunError::NoControl)?;
+    let mut files = RunFiles::create(options, scenario.swarm(), scenario.vehicle().is_some())?;
+    let mut sim = Simulation::new(scenario)?;
+    let e = sim.evaluation();
+    let mut stats = RunStats::new(sim.steps_planned(), e.h);
+    files.record(
         0.0,
-        stepper.swarm(),
-        fleet.as_ref().map(Fleet::last),
-    )
-    .map_err(write_err(&trajectory))?;
-    // For flown runs: the evaluation at the vehicles' actual positions, and its H.
-    let mut flown: Option<(Swarm, gvcover_partition::Evaluation)> = None;
-    let mut h_previous = h_initial;
-
-    let total = spec.steps();
-    let (mut steps, mut fell, mut largest_fall, mut halvings) = (0u64, 0u64, 0.0f64, 0u64);
+        (e.h, e.coverage, e.quality_ratio),
+        &state(sim.actual_swarm()),
+        sim.flight_rows().as_deref(),
+    )?;
+    let total = stats.steps_planned;
     let mut interrupted = false;
-    while steps < total {
+    while stats.steps < total {
         if stop.load(Ordering::SeqCst) {
             interrupted = true;
             break;
         }
-        let mut report = stepper.step().map_err(control(stepper.time_s()))?;
-        steps += 1;
-        if let Some(fleet) = &mut fleet {
-            fleet
-                .fly(stepper.swarm(), spec.dt_s(), report.t_s)
-                .map_err(RunError::Vehicle)?;
-            let actual = fleet.actual(stepper.swarm());
-            let e = gvcover_control::evaluate(
-                stepper.region(),
-                stepper.density(),
-                &actual,
-                stepper.tolerance(),
-            )
-            .map_err(control(report.t_s))?;
-            report.h = e.h;
-            report.coverage = e.coverage;
-            report.quality_ratio = e.quality_ratio;
-            report.h_change = e.h - h_previous;
-            flown = Some((actual, e));
-        }
-        h_previous = report.h;
-        let h_before = report.h - report.h_change;
-        if report.h_change < -H_ROUNDING_REL * h_before.abs() {
-            fell += 1;
-            largest_fall = largest_fall.max(-report.h_change);
-        }
-        halvings += u64::from(report.halvings);
-        writeln!(
-            series,
-            "{},{},{},{}",
-            report.t_s, report.h, report.coverage, report.quality_ratio
-        )
-        .map_err(write_err(&series))?;
-        let shown = flown.as_ref().map_or(stepper.swarm(), |(swarm, _)| swarm);
-        trajectory_rows(
-            &mut trajectory,
+        let report = sim.step()?;
+        stats.add(&report);
+        files.record(
             report.t_s,
-            shown,
-            fleet.as_ref().map(Fleet::last),
-        )
-        .map_err(write_err(&trajectory))?;
-        progress(steps, total);
+            (report.h, report.coverage, report.quality_ratio),
+            &state(sim.actual_swarm()),
+            sim.flight_rows().as_deref(),
+        )?;
+        progress(stats.steps, total);
     }
 
-    let (final_swarm, e) = match &flown {
-        Some((swarm, e)) => (swarm, e),
-        None => (stepper.swarm(), stepper.evaluation()),
-    };
-    let final_scenario = scenario.with_swarm(final_swarm.clone());
-    let gradient = gradients(&final_scenario).map_err(RunError::Final)?;
-    let report = Report::new(&final_scenario, e)
-        .and_then(|r| r.with_gradients(gradient))
-        .map_err(RunError::Report)?;
-    let mut summary = RunSummary {
-        scenario: scenario.name().to_owned(),
-        law: law_name,
-        steps,
-        steps_planned: total,
-        t_s: stepper.time_s(),
-        h: e.h,
-        h_initial,
-        coverage: e.coverage,
-        quality_ratio: e.quality_ratio,
-        steps_h_fell: fell,
-        largest_h_fall: largest_fall,
-        halvings,
-        interrupted,
-        wall_time_s: 0.0,
-        agents: agent_states(final_swarm),
-        vehicle: fleet.as_ref().map(|f| f.summary().clone()),
-    };
-    let json = report.to_json().map_err(RunError::Report)?;
-    write_file(dir, "final.json", format!("{json}\n").as_bytes()).map_err(io(dir))?;
-    write_file(dir, "final.toml", final_scenario.to_toml().as_bytes()).map_err(io(dir))?;
-    let series_path = series.path().to_path_buf();
-    series.commit().map_err(io(&series_path))?;
-    let trajectory_path = trajectory.path().to_path_buf();
-    trajectory.commit().map_err(io(&trajectory_path))?;
-    summary.wall_time_s = started.elapsed().as_secs_f64();
-    let text = serde_json::to_string_pretty(&summary)
-        .map_err(|e| RunError::Report(ReportError::Json(e)))?;
-    // The summary is written last: its presence says the set is complete.
-    write_file(dir, "summary.json", format!("{text}\n").as_bytes()).map_err(io(dir))?;
+    let mut summary = sim.summary(&stats, interrupted);
+    let json = sim.report()?.to_json().map_err(RunError::Report)?;
+    files.finish(&json, &sim.current_scenario().to_toml(), || {
+        summary.wall_time_s = started.elapsed().as_secs_f64();
+        summary_json(&summary)
+    })?;
     Ok(summary)
 }

@@ -1,0 +1,596 @@
+//! A simulation one step at a time: the loop of `gvcover run` ([`run`](crate::run)) for callers
+//! that drive it themselves (the Python package, a learning environment), with the state readable
+//! and settable between steps.
+//!
+//! [`Simulation::step`] is the step of `gvcover run`, which is a loop over it: the scenario's law
+//! with its gains, `dt`, limits and monotone mode (the stepper of `gvcover-control`), then, for
+//! flown runs, the vehicles fly the planned set-points and the partition is evaluated at their
+//! actual positions. [`Simulation::step_with_velocities`] takes the caller's velocities instead of
+//! the law's; [`Simulation::set_state`] replaces the state. Both check their input against the
+//! scenario's limits ([`StateError`]), so a simulation always holds a state the scenario allows.
+//!
+//! **The state** of an agent is a row of numbers in SI units and radians:
+//! [`PTZ_STATE`] = `x, y, z, pan, tilt, half_fov` for PTZ cameras, [`DISK_STATE`] = `x, y` for disk
+//! sensors; a swarm's state is the rows of its agents one after the other ([`state`]). Velocities
+//! have the same layout, per second.
+
+use gvcover_control::{PtzGradient, StepReport, Stepper, StepperConfig, Velocities, law_by_name};
+use gvcover_geometry::{Coord, Tolerance};
+use gvcover_partition::Evaluation;
+use thiserror::Error;
+
+use crate::flight::Fleet;
+use crate::simulate::{H_ROUNDING_REL, MAX_HALVINGS, RunError, RunSummary, agent_states};
+use crate::{MAX_LENGTH_M, Report, Scenario, Swarm, gradients};
+
+/// The state components of a PTZ camera, in row order: metres for `x, y, z`, radians for the
+/// angles.
+pub const PTZ_STATE: [&str; 6] = ["x", "y", "z", "pan", "tilt", "half_fov"];
+
+/// The state components of a disk sensor, in row order, metres.
+pub const DISK_STATE: [&str; 2] = ["x", "y"];
+
+/// The names of the state components of `swarm`'s agents ([`PTZ_STATE`] or [`DISK_STATE`]).
+pub fn state_components(swarm: &Swarm) -> &'static [&'static str] {
+    match swarm {
+        Swarm::Ptz { .. } => &PTZ_STATE,
+        Swarm::Disk { .. } => &DISK_STATE,
+    }
+}
+
+/// The state of `swarm`: each agent's row ([`state_components`]) one after the other.
+pub fn state(swarm: &Swarm) -> Vec<f64> {
+    match swarm {
+        Swarm::Ptz { agents, .. } => agents
+            .iter()
+            .flat_map(|a| {
+                let p = &a.pose;
+                [p.q.x, p.q.y, p.z_m, p.pan_rad, p.tilt_rad, p.half_fov_rad]
+            })
+            .collect(),
+        Swarm::Disk { agents, .. } => agents.iter().flat_map(|a| [a.q.x, a.q.y]).collect(),
+    }
+}
+
+/// Why a state or a velocity was refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum StateError {
+    /// The wrong number of values. Remedy: give one row per agent of [`state_components`].
+    #[error("expected {expected} values ({agents} agents × {dim} components), got {got}")]
+    Shape {
+        /// Agents in the swarm.
+        agents: usize,
+        /// Components per agent.
+        dim: usize,
+        /// `agents · dim`.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// One value is not allowed. Remedy: bring it into the range named.
+    #[error("agent {index}, {component} = {value}: {expected}")]
+    Value {
+        /// The agent, from 0.
+        index: usize,
+        /// The component ([`PTZ_STATE`], [`DISK_STATE`]).
+        component: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is allowed.
+        expected: String,
+    },
+}
+
+fn value_error(index: usize, component: &'static str, value: f64, expected: String) -> StateError {
+    StateError::Value {
+        index,
+        component,
+        value,
+        expected,
+    }
+}
+
+fn check_shape(swarm: &Swarm, values: &[f64]) -> Result<usize, StateError> {
+    let dim = state_components(swarm).len();
+    let expected = swarm.len() * dim;
+    if values.len() == expected {
+        Ok(dim)
+    } else {
+        Err(StateError::Shape {
+            agents: swarm.len(),
+            dim,
+            expected,
+            got: values.len(),
+        })
+    }
+}
+
+/// A finite ground coordinate within [`MAX_LENGTH_M`].
+fn check_length(index: usize, component: &'static str, value: f64) -> Result<f64, StateError> {
+    if !value.is_finite() {
+        return Err(value_error(
+            index,
+            component,
+            value,
+            "must be a finite number".into(),
+        ));
+    }
+    if value.abs() > MAX_LENGTH_M {
+        return Err(value_error(
+            index,
+            component,
+            value,
+            format!("must be at most {MAX_LENGTH_M:e} m in magnitude (gvcover's limit on lengths)"),
+        ));
+    }
+    Ok(value)
+}
+
+fn check_in(
+    index: usize,
+    component: &'static str,
+    value: f64,
+    (lo, hi): (f64, f64),
+    unit: &str,
+    field: &str,
+) -> Result<f64, StateError> {
+    if !value.is_finite() {
+        return Err(value_error(
+            index,
+            component,
+            value,
+            "must be a finite number".into(),
+        ));
+    }
+    if !(lo <= value && value <= hi) {
+        return Err(value_error(
+            index,
+            component,
+            value,
+            format!("must lie in [{lo}, {hi}] {unit} ({field})"),
+        ));
+    }
+    Ok(value)
+}
+
+/// `swarm` with the state `values` ([`state`]), checked against the scenario's limits as a
+/// scenario file's agents are: finite numbers, ground positions within [`MAX_LENGTH_M`], and for
+/// PTZ cameras the altitude in `sensor.altitude_range`, `|tilt| ≤ h_max`, the half field of view
+/// in its range and `|tilt| + half_fov` below the horizon. Uncertainties and radii are kept.
+pub fn swarm_with_state(swarm: &Swarm, values: &[f64]) -> Result<Swarm, StateError> {
+    let dim = check_shape(swarm, values)?;
+    let mut out = swarm.clone();
+    match &mut out {
+        Swarm::Ptz { camera, agents } => {
+            let l = camera.limits;
+            for (i, (a, row)) in agents.iter_mut().zip(values.chunks_exact(dim)).enumerate() {
+                let x = check_length(i, "x", row[0])?;
+                let y = check_length(i, "y", row[1])?;
+                let z = check_in(
+                    i,
+                    "z",
+                    row[2],
+                    (l.z_min_m, l.z_max_m),
+                    "m",
+                    "sensor.altitude_range",
+                )?;
+                let pan = row[3];
+                if !pan.is_finite() {
+                    return Err(value_error(i, "pan", pan, "must be a finite number".into()));
+                }
+                let tilt = check_in(
+                    i,
+                    "tilt",
+                    row[4],
+                    (-l.tilt_max_rad, l.tilt_max_rad),
+                    "rad",
+                    "sensor.tilt_max_deg",
+                )?;
+                let fov = check_in(
+                    i,
+                    "half_fov",
+                    row[5],
+                    (l.half_fov_min_rad, l.half_fov_max_rad),
+                    "rad",
+                    "sensor.half_fov_range_deg",
+                )?;
+                if tilt.abs() + fov >= std::f64::consts::FRAC_PI_2 {
+                    return Err(value_error(
+                        i,
+                        "tilt",
+                        tilt,
+                        format!(
+                            "|tilt| + half_fov = {} rad reaches the horizon; it must be below π/2 \
+                             for the footprint to be bounded",
+                            tilt.abs() + fov
+                        ),
+                    ));
+                }
+                a.pose.q = Coord { x, y };
+                a.pose.z_m = z;
+                a.pose.pan_rad = pan;
+                a.pose.tilt_rad = tilt;
+                a.pose.half_fov_rad = fov;
+                if let Err(e) = gvcover_sensing::check_pose(&a.pose) {
+                    return Err(value_error(i, "tilt", tilt, e.to_string()));
+                }
+            }
+        }
+        Swarm::Disk { agents, .. } => {
+            for (i, (a, row)) in agents.iter_mut().zip(values.chunks_exact(dim)).enumerate() {
+                a.q = Coord {
+                    x: check_length(i, "x", row[0])?,
+                    y: check_length(i, "y", row[1])?,
+                };
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// `velocities` ([`state`] layout, per second) for one step of `dt_s` from `swarm`: finite, and
+/// keeping the ground positions within [`MAX_LENGTH_M`] and the pan finite (the other components
+/// are limited by the step).
+fn checked_velocities(swarm: &Swarm, values: &[f64], dt_s: f64) -> Result<Velocities, StateError> {
+    let dim = check_shape(swarm, values)?;
+    let components = state_components(swarm);
+    for (i, row) in values.chunks_exact(dim).enumerate() {
+        for (k, &v) in row.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(value_error(
+                    i,
+                    components[k],
+                    v,
+                    "must be a finite number".into(),
+                ));
+            }
+        }
+    }
+    let ground = |i: usize, component: &'static str, from: f64, v: f64| {
+        let to = from + dt_s * v;
+        if to.abs() <= MAX_LENGTH_M {
+            Ok(())
+        } else {
+            Err(value_error(
+                i,
+                component,
+                v,
+                format!(
+                    "moves the agent to {component} = {to} m in one step of {dt_s} s, beyond \
+                     gvcover's limit of {MAX_LENGTH_M:e} m on lengths"
+                ),
+            ))
+        }
+    };
+    Ok(match swarm {
+        Swarm::Ptz { agents, .. } => {
+            let mut out = Vec::with_capacity(agents.len());
+            for (i, (a, r)) in agents.iter().zip(values.chunks_exact(dim)).enumerate() {
+                ground(i, "x", a.pose.q.x, r[0])?;
+                ground(i, "y", a.pose.q.y, r[1])?;
+                let pan = a.pose.pan_rad + dt_s * r[3];
+                if !pan.is_finite() {
+                    return Err(value_error(
+                        i,
+                        "pan",
+                        r[3],
+                        "makes the pan infinite in one step".into(),
+                    ));
+                }
+                out.push(PtzGradient {
+                    x: r[0],
+                    y: r[1],
+                    z: r[2],
+                    pan: r[3],
+                    tilt: r[4],
+                    zoom: r[5],
+                });
+            }
+            Velocities::Ptz(out)
+        }
+        Swarm::Disk { agents, .. } => {
+            let mut out = Vec::with_capacity(agents.len());
+            for (i, (a, r)) in agents.iter().zip(values.chunks_exact(dim)).enumerate() {
+                ground(i, "x", a.q.x, r[0])?;
+                ground(i, "y", a.q.y, r[1])?;
+                out.push(Coord { x: r[0], y: r[1] });
+            }
+            Velocities::Disk(out)
+        }
+    })
+}
+
+/// What a run has done so far: the counts `summary.json` reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunStats {
+    /// Steps taken.
+    pub steps: u64,
+    /// Steps asked for.
+    pub steps_planned: u64,
+    /// `H` at the start of the run.
+    pub h_initial: f64,
+    /// Steps after which `H` was lower than before (by more than [`H_ROUNDING_REL`] of it).
+    pub steps_h_fell: u64,
+    /// The largest fall of `H` over one step (0 if it never fell).
+    pub largest_h_fall: f64,
+    /// Step halvings made by monotone mode, in all.
+    pub halvings: u64,
+}
+
+impl RunStats {
+    /// A run of `steps_planned` steps that starts at `h_initial`.
+    pub fn new(steps_planned: u64, h_initial: f64) -> Self {
+        Self {
+            steps: 0,
+            steps_planned,
+            h_initial,
+            steps_h_fell: 0,
+            largest_h_fall: 0.0,
+            halvings: 0,
+        }
+    }
+
+    /// Counts one step.
+    pub fn add(&mut self, report: &StepReport) {
+        self.steps += 1;
+        let h_before = report.h - report.h_change;
+        if report.h_change < -H_ROUNDING_REL * h_before.abs() {
+            self.steps_h_fell += 1;
+            self.largest_h_fall = self.largest_h_fall.max(-report.h_change);
+        }
+        self.halvings += u64::from(report.halvings);
+    }
+}
+
+/// A scenario being simulated (module docs).
+pub struct Simulation {
+    scenario: Scenario,
+    law: &'static str,
+    stepper: Stepper,
+    fleet: Option<Fleet>,
+    /// For flown runs after their first step: the swarm at the vehicles' actual positions and its
+    /// evaluation.
+    flown: Option<(Swarm, Evaluation)>,
+    h_previous: f64,
+}
+
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("scenario", &self.scenario.name())
+            .field("stepper", &self.stepper)
+            .field("flown", &self.fleet.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Simulation {
+    /// A simulation of `scenario` with its `[control]` settings, at `t = 0`: evaluates the
+    /// initial state and the law's direction there.
+    pub fn new(scenario: &Scenario) -> Result<Self, RunError> {
+        let spec = scenario.control().ok_or(RunError::NoControl)?;
+        let region = scenario.region().clone();
+        let tol = Tolerance::for_extent(region.extent());
+        let law_name = spec.law().name();
+        let law = law_by_name(law_name).ok_or(RunError::NoControl)?;
+        let config = StepperConfig {
+            dt_s: spec.dt_s(),
+            gains: spec.gains(),
+            monotone: spec.monotone(),
+            max_halvings: MAX_HALVINGS,
+        };
+        let stepper = Stepper::new(
+            region,
+            *scenario.density(),
+            scenario.swarm().clone(),
+            law,
+            config,
+            tol,
+        )
+        .map_err(|source| RunError::Control { t_s: 0.0, source })?;
+        let fleet = match scenario.vehicle() {
+            Some(config) => Some(Fleet::new(config, stepper.swarm()).map_err(RunError::Vehicle)?),
+            None => None,
+        };
+        let h_previous = stepper.evaluation().h;
+        Ok(Self {
+            scenario: scenario.clone(),
+            law: law_name,
+            stepper,
+            fleet,
+            flown: None,
+            h_previous,
+        })
+    }
+
+    /// One step of the scenario's law, exactly as `gvcover run` steps. On error the state is
+    /// unchanged.
+    pub fn step(&mut self) -> Result<StepReport, RunError> {
+        let t_s = self.stepper.time_s();
+        let report = self
+            .stepper
+            .step()
+            .map_err(|source| RunError::Control { t_s, source })?;
+        self.after_step(report)
+    }
+
+    /// One step of `dt` with the caller's `velocities` ([`state`] layout, per second) instead of
+    /// the law's: every agent moves by `dt · v`, without gains or halvings, then the limits of
+    /// the scenario apply as after every step (altitude, tilt and zoom are clamped). Velocities
+    /// that are not finite, or would take a ground position beyond [`MAX_LENGTH_M`], are refused
+    /// with the state unchanged.
+    pub fn step_with_velocities(&mut self, velocities: &[f64]) -> Result<StepReport, RunError> {
+        let v = checked_velocities(self.stepper.swarm(), velocities, self.dt_s())
+            .map_err(RunError::State)?;
+        let t_s = self.stepper.time_s();
+        let report = self
+            .stepper
+            .step_with(&v)
+            .map_err(|source| RunError::Control { t_s, source })?;
+        self.after_step(report)
+    }
+
+    /// The vehicles fly the step just planned (flown runs), and the report takes their figures.
+    fn after_step(&mut self, mut report: StepReport) -> Result<StepReport, RunError> {
+        if let Some(fleet) = &mut self.fleet {
+            let dt_s = self.stepper.config().dt_s;
+            fleet
+                .fly(self.stepper.swarm(), dt_s, report.t_s)
+                .map_err(RunError::Vehicle)?;
+            let actual = fleet.actual(self.stepper.swarm());
+            let e = gvcover_control::evaluate(
+                self.stepper.region(),
+                self.stepper.density(),
+                &actual,
+                self.stepper.tolerance(),
+            )
+            .map_err(|source| RunError::Control {
+                t_s: report.t_s,
+                source,
+            })?;
+            report.h = e.h;
+            report.coverage = e.coverage;
+            report.quality_ratio = e.quality_ratio;
+            report.h_change = e.h - self.h_previous;
+            self.flown = Some((actual, e));
+        }
+        self.h_previous = report.h;
+        Ok(report)
+    }
+
+    /// Replaces the (planned) state with `values` ([`state`] layout), checked as
+    /// [`swarm_with_state`] checks it; the clock goes on. For flown runs the vehicles stay where
+    /// they are and fly toward the new plan from the next step on.
+    pub fn set_state(&mut self, values: &[f64]) -> Result<(), RunError> {
+        let swarm = swarm_with_state(self.stepper.swarm(), values).map_err(RunError::State)?;
+        let t_s = self.stepper.time_s();
+        self.stepper
+            .set_swarm(swarm)
+            .map_err(|source| RunError::Control { t_s, source })?;
+        if self.fleet.is_none() {
+            self.h_previous = self.stepper.evaluation().h;
+        }
+        Ok(())
+    }
+
+    /// The (planned) state, [`state`] layout.
+    pub fn state(&self) -> Vec<f64> {
+        state(self.stepper.swarm())
+    }
+
+    /// The law's direction at the current (planned) state, before the gains, in the [`state`]
+    /// layout: what [`step`](Self::step) moves along (for gradient laws, `∂H/∂ξ`).
+    pub fn law_direction(&self) -> Vec<f64> {
+        match self.stepper.last_velocities() {
+            Velocities::Ptz(v) => v.iter().flat_map(PtzGradient::to_array).collect(),
+            Velocities::Disk(v) => v.iter().flat_map(|c| [c.x, c.y]).collect(),
+        }
+    }
+
+    /// The planned swarm: what the law steps and [`set_state`](Self::set_state) replaces.
+    pub fn swarm(&self) -> &Swarm {
+        self.stepper.swarm()
+    }
+
+    /// The swarm where it is: for flown runs after their first step, the planned swarm at the
+    /// vehicles' actual positions; otherwise the planned swarm. `trajectory.csv` shows it.
+    pub fn actual_swarm(&self) -> &Swarm {
+        self.flown
+            .as_ref()
+            .map_or(self.stepper.swarm(), |(swarm, _)| swarm)
+    }
+
+    /// The evaluation of [`actual_swarm`](Self::actual_swarm).
+    pub fn evaluation(&self) -> &Evaluation {
+        self.flown
+            .as_ref()
+            .map_or(self.stepper.evaluation(), |(_, e)| e)
+    }
+
+    /// For flown runs, each vehicle's last reference and tracking error, `[ref_x, ref_y, ref_z,
+    /// err_x, err_y, err_z]` in metres (the extra columns of `trajectory.csv`).
+    pub fn flight_rows(&self) -> Option<Vec<[f64; 6]>> {
+        self.fleet.as_ref().map(|f| {
+            f.last()
+                .iter()
+                .map(|s| {
+                    let (r, e) = (s.reference, s.error);
+                    [r.x, r.y, r.z, e.x, e.y, e.z]
+                })
+                .collect()
+        })
+    }
+
+    /// Whether the scenario flies vehicles (`[vehicle]`).
+    pub fn is_flown(&self) -> bool {
+        self.fleet.is_some()
+    }
+
+    /// The simulated time, seconds: steps taken times `dt`.
+    pub fn time_s(&self) -> f64 {
+        self.stepper.time_s()
+    }
+
+    /// Steps taken since the start.
+    pub fn steps(&self) -> u64 {
+        self.stepper.steps()
+    }
+
+    /// The step `dt`, seconds.
+    pub fn dt_s(&self) -> f64 {
+        self.stepper.config().dt_s
+    }
+
+    /// The scenario's number of steps (`control.duration / control.dt`).
+    pub fn steps_planned(&self) -> u64 {
+        self.scenario.control().map_or(0, |c| c.steps())
+    }
+
+    /// The control law's name.
+    pub fn law(&self) -> &'static str {
+        self.law
+    }
+
+    /// The scenario simulated, with its initial agents.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The scenario with the agents where they are ([`actual_swarm`](Self::actual_swarm)).
+    pub fn current_scenario(&self) -> Scenario {
+        self.scenario.with_swarm(self.actual_swarm().clone())
+    }
+
+    /// The report of the current state with its gradients: `final.json` of a run, the object
+    /// `gvcover eval --json` prints for [`current_scenario`](Self::current_scenario).
+    pub fn report(&self) -> Result<Report, RunError> {
+        let scenario = self.current_scenario();
+        let gradient = gradients(&scenario).map_err(RunError::Final)?;
+        Report::new(&scenario, self.evaluation())
+            .and_then(|r| r.with_gradients(gradient))
+            .map_err(RunError::Report)
+    }
+
+    /// `summary.json` for a run with `stats` (its wall time left at 0).
+    pub fn summary(&self, stats: &RunStats, interrupted: bool) -> RunSummary {
+        let e = self.evaluation();
+        RunSummary {
+            scenario: self.scenario.name().to_owned(),
+            law: self.law,
+            steps: stats.steps,
+            steps_planned: stats.steps_planned,
+            t_s: self.time_s(),
+            h: e.h,
+            h_initial: stats.h_initial,
+            coverage: e.coverage,
+            quality_ratio: e.quality_ratio,
+            steps_h_fell: stats.steps_h_fell,
+            largest_h_fall: stats.largest_h_fall,
+            halvings: stats.halvings,
+            interrupted,
+            wall_time_s: 0.0,
+            agents: agent_states(self.actual_swarm()),
+            vehicle: self.fleet.as_ref().map(|f| f.summary().clone()),
+        }
+    }
+}
