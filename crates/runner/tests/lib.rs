@@ -9,5 +9,6 @@ mod fast;
 mod flight;
 mod hardening;
 mod run;
+mod session;
 mod validation;
 mod write;
