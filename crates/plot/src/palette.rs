@@ -1,16 +1,18 @@
-//! The colours of every figure: one fixed, colour-blind-friendly cycle for agents (Okabe & Ito,
-//! "Color Universal Design", 2008, without its black), light tints of it for cells, and the few
-//! neutral colours.
+//! The colours of every figure: one fixed, colour-blind-friendly cycle of twelve agent colours
+//! (Okabe & Ito, "Color Universal Design", 2008, without its black, then five of Paul Tol's
+//! "muted" scheme), light tints of it for cells, marker shapes for swarms larger than the cycle,
+//! and the few neutral colours.
 //!
-//! Agent `i` gets [`agent`]`(i)` for its lines and marker and [`agent_fill`]`(i)` for its cell; the
-//! cycle repeats after [`AGENT_COLOURS`]`.len()` agents, so agents `i` and `i + 7` share a colour
-//! and are told apart by their index labels.
+//! Agent `i` gets [`agent`]`(i)` for its lines and marker, [`agent_fill`]`(i)` for its cell and
+//! [`marker`]`(i)` for its marker's shape. Up to [`AGENT_COLOURS`]`.len()` agents the colours
+//! alone tell them apart; beyond, agents `i` and `i + 12` share a colour but not a marker shape
+//! (circle, square, triangle, diamond, cross in turn), and every marker carries its index label.
 
 use plotters::style::RGBColor;
 
 /// The agent colours, in cycle order: blue, orange, bluish green, vermillion, sky blue, reddish
-/// purple, yellow.
-pub const AGENT_COLOURS: [RGBColor; 7] = [
+/// purple, yellow (Okabe & Ito), then indigo, wine, green, olive and brown (Tol).
+pub const AGENT_COLOURS: [RGBColor; 12] = [
     RGBColor(0x00, 0x72, 0xB2),
     RGBColor(0xE6, 0x9F, 0x00),
     RGBColor(0x00, 0x9E, 0x73),
@@ -18,7 +20,63 @@ pub const AGENT_COLOURS: [RGBColor; 7] = [
     RGBColor(0x56, 0xB4, 0xE9),
     RGBColor(0xCC, 0x79, 0xA7),
     RGBColor(0xF0, 0xE4, 0x42),
+    RGBColor(0x33, 0x22, 0x88),
+    RGBColor(0x88, 0x22, 0x55),
+    RGBColor(0x11, 0x77, 0x33),
+    RGBColor(0x99, 0x99, 0x33),
+    RGBColor(0x66, 0x11, 0x00),
 ];
+
+/// The shape of an agent's marker.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// A filled circle (the first [`AGENT_COLOURS`]`.len()` agents).
+    Circle,
+    /// A filled square.
+    Square,
+    /// A filled triangle, point up.
+    Triangle,
+    /// A filled diamond.
+    Diamond,
+    /// A filled plus-shaped cross.
+    Cross,
+}
+
+impl Marker {
+    /// The shape's name in lower case (`circle`, `square`, ...), as the replay page reads it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Marker::Circle => "circle",
+            Marker::Square => "square",
+            Marker::Triangle => "triangle",
+            Marker::Diamond => "diamond",
+            Marker::Cross => "cross",
+        }
+    }
+}
+
+/// The marker shapes, in the order successive rounds of the colour cycle take them.
+pub const MARKERS: [Marker; 5] = [
+    Marker::Circle,
+    Marker::Square,
+    Marker::Triangle,
+    Marker::Diamond,
+    Marker::Cross,
+];
+
+/// The marker shape of agent `i`: one shape per round of the colour cycle.
+///
+/// ```
+/// use gvcover_plot::palette::{Marker, marker, agent};
+/// assert_eq!(marker(0), Marker::Circle);
+/// assert_eq!(marker(12), Marker::Square);
+/// assert_eq!(agent(0), agent(12));
+/// // Agents sharing a colour never share a shape within 60 agents.
+/// assert_ne!((agent(3), marker(3)), (agent(15), marker(15)));
+/// ```
+pub fn marker(i: usize) -> Marker {
+    MARKERS[(i / AGENT_COLOURS.len()) % MARKERS.len()]
+}
 
 /// How much of the agent colour a cell fill keeps (the rest is white).
 const FILL_STRENGTH: f64 = 0.4;
@@ -33,7 +91,7 @@ pub fn agent(i: usize) -> RGBColor {
 /// ```
 /// use gvcover_plot::palette::{agent_fill, agent};
 /// assert_ne!(agent_fill(0), agent(0));
-/// assert_eq!(agent_fill(0), agent_fill(7));
+/// assert_eq!(agent_fill(0), agent_fill(12));
 /// ```
 pub fn agent_fill(i: usize) -> RGBColor {
     tint(agent(i), FILL_STRENGTH)

@@ -9,7 +9,7 @@ use gvcover_partition::Evaluation;
 use plotters::chart::ChartBuilder;
 use plotters::coord::Shift;
 use plotters::drawing::DrawingArea;
-use plotters::element::{Circle, EmptyElement, PathElement, Text};
+use plotters::element::{EmptyElement, PathElement, Polygon, Text};
 use plotters::style::{Color, RGBColor, ShapeStyle};
 
 use crate::clip::{Pt, Window, clean_ring, clip_polyline, clip_ring, dashes, hatch};
@@ -112,6 +112,49 @@ pub(crate) fn marks(swarm: &Swarm) -> Vec<Mark> {
             })
             .collect(),
     }
+}
+
+/// The outline of agent `i`'s marker ([`palette::marker`]), in pixels around its position
+/// (about 5 px across its half-width; the circle as a 16-gon).
+pub(crate) fn marker_outline(i: usize) -> Vec<(i32, i32)> {
+    use palette::Marker;
+    match palette::marker(i) {
+        Marker::Circle => (0..16)
+            .map(|k| {
+                let a = std::f64::consts::TAU * f64::from(k) / 16.0;
+                (
+                    (5.0 * a.cos()).round() as i32,
+                    (5.0 * a.sin()).round() as i32,
+                )
+            })
+            .collect(),
+        Marker::Square => vec![(-4, -4), (4, -4), (4, 4), (-4, 4)],
+        Marker::Triangle => vec![(0, -6), (5, 4), (-5, 4)],
+        Marker::Diamond => vec![(0, -6), (5, 0), (0, 6), (-5, 0)],
+        Marker::Cross => vec![
+            (-2, -5),
+            (2, -5),
+            (2, -2),
+            (5, -2),
+            (5, 2),
+            (2, 2),
+            (2, 5),
+            (-2, 5),
+            (-2, 2),
+            (-5, 2),
+            (-5, -2),
+            (-2, -2),
+        ],
+    }
+}
+
+/// [`marker_outline`] closed, for its stroke.
+pub(crate) fn closed_outline(i: usize) -> Vec<(i32, i32)> {
+    let mut v = marker_outline(i);
+    if let Some(&p) = v.first() {
+        v.push(p);
+    }
+    v
 }
 
 /// The window a picture of `region` shows: the region, and the points of `extra` (agents, paths)
@@ -398,8 +441,8 @@ impl<'a> Scene<'a> {
             }
             plot.draw(
                 &(EmptyElement::at(m.q)
-                    + Circle::new((0, 0), 5, colour.filled())
-                    + Circle::new((0, 0), 5, stroke(INK, 1))
+                    + Polygon::new(marker_outline(i), colour.filled())
+                    + PathElement::new(closed_outline(i), stroke(INK, 1))
                     + Text::new(i.to_string(), (7, -18), label.clone())),
             )?;
         }

@@ -8,14 +8,16 @@ use gvcover_partition::Evaluation;
 use plotters::chart::ChartBuilder;
 use plotters::coord::Shift;
 use plotters::drawing::DrawingArea;
-use plotters::element::{Circle, EmptyElement, PathElement, Text};
+use plotters::element::{EmptyElement, PathElement, Polygon, Text};
 use plotters::style::Color;
 
 use crate::clip::{Pt, clean_ring, clip_polyline, clip_ring, dashes};
 use crate::fill::{FillBackend, RingFill};
 use crate::output::{DrawError, Figure, save};
 use crate::palette::{self, INK, NEUTRAL};
-use crate::partition::{closed, decimate, marks, rings_of, stroke, window};
+use crate::partition::{
+    closed, closed_outline, decimate, marker_outline, marks, rings_of, stroke, window,
+};
 use crate::{PlotError, Style, font};
 
 /// The region on the ground plane (white, holes grey), each agent's cell in its light colour and
@@ -170,8 +172,8 @@ impl Figure for View3d<'_> {
                 }
             }
             chart.draw_series([EmptyElement::at(apex)
-                + Circle::new((0, 0), 5, colour.filled())
-                + Circle::new((0, 0), 5, stroke(INK, 1))
+                + Polygon::new(marker_outline(i), colour.filled())
+                + PathElement::new(closed_outline(i), stroke(INK, 1))
                 + Text::new(i.to_string(), (7, -18), label.clone())])?;
         }
         Ok(())

@@ -66,3 +66,23 @@ pub fn gradients(scenario: &Scenario) -> Result<Vec<GradientEntry>, EvaluateErro
         }
     }
 }
+
+/// Why [`eval_report`] failed: a valid scenario should always evaluate, so either is a bug.
+#[derive(Debug, Error)]
+pub enum EvalReportError {
+    /// The evaluation or the gradient failed.
+    #[error(transparent)]
+    Evaluate(#[from] EvaluateError),
+    /// The result could not be reported (a non-finite number).
+    #[error(transparent)]
+    Report(#[from] crate::ReportError),
+}
+
+/// The report `gvcover eval` prints for `scenario`: the evaluation with every agent's gradient.
+/// `gvcover eval --json` and the explorer's `POST /evaluate` both print its
+/// [`to_json`](crate::Report::to_json).
+pub fn eval_report(scenario: &Scenario) -> Result<crate::Report, EvalReportError> {
+    let evaluation = evaluate(scenario)?;
+    let gradient = gradients(scenario)?;
+    Ok(crate::Report::new(scenario, &evaluation)?.with_gradients(gradient)?)
+}

@@ -22,7 +22,7 @@ mod write;
 
 // Evaluation and output.
 pub mod evaluate;
-pub use evaluate::{EvaluateError, evaluate, gradients};
+pub use evaluate::{EvalReportError, EvaluateError, eval_report, evaluate, gradients};
 pub mod report;
 pub use report::{AgentEntry, GradientEntry, Report, ReportError, TieEntry};
 
@@ -33,3 +33,14 @@ pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
 pub use simulate::{RunError, RunOptions, RunSummary, run};
+
+// Seeing a run: reading a run directory back, the replay page, the figures, the live explorer.
+pub mod figures;
+pub mod replay;
+pub mod rundir;
+pub mod serve;
+pub mod views;
+pub use replay::{ReplayError, ReplayInfo};
+pub use rundir::{RunData, RunDirError};
+pub use serve::{Explorer, ServeError, serve};
+pub use views::{Views, ViewsError, write_views};

@@ -1,4 +1,6 @@
-//! The `gvcover` command: evaluate a scenario file (`gvcover eval`) or simulate it (`gvcover run`).
+//! The `gvcover` command: evaluate a scenario file (`gvcover eval`), simulate it (`gvcover run`,
+//! which also writes `replay.html` and `figures/`), redraw a run (`gvcover replay`, `gvcover
+//! plot`), or explore it live in a browser (`gvcover serve`).
 //!
 //! Exit codes: 0 on success, 2 for invalid input (a message naming the file, the field, its line
 //! and column and what is allowed; an output directory that already holds results), 1 for anything
@@ -12,7 +14,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
-use gvcover_runner::{Report, RunError, RunOptions, Scenario, evaluate, gradients, run};
+use gvcover_runner::{
+    Explorer, RunError, RunOptions, Scenario, eval_report, run, serve, write_views,
+};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Cooperative visual area coverage by UAV swarms under position uncertainty (Liu et al., 2022).
@@ -54,6 +58,33 @@ enum Command {
         /// Run even when the estimated time exceeds the limit (gvcover_runner::work).
         #[arg(long)]
         yes: bool,
+        /// Do not write DIR/replay.html.
+        #[arg(long)]
+        no_replay: bool,
+        /// Do not draw DIR/figures/.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Make the replay page of a run directory: one self-contained HTML file (no network).
+    Replay {
+        /// A directory written by `gvcover run`.
+        dir: PathBuf,
+        /// The page to write (default: DIR/replay.html).
+        #[arg(long, short, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// Draw the figures of a run directory into DIR/figures/.
+    Plot {
+        /// A directory written by `gvcover run`.
+        dir: PathBuf,
+    },
+    /// Serve a live explorer of a scenario on 127.0.0.1 (Ctrl-C stops it).
+    Serve {
+        /// The scenario file (TOML, format version 1).
+        scenario: PathBuf,
+        /// The port (default: a free one); the address is printed.
+        #[arg(long, value_name = "P")]
+        port: Option<u16>,
     },
 }
 
@@ -93,12 +124,7 @@ fn chain(error: &dyn std::error::Error) -> String {
 
 fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {
     let scenario = Scenario::load(path).map_err(Failure::input)?;
-    let evaluation = evaluate(&scenario)
-        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
-    let gradient = gradients(&scenario)
-        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
-    let report = Report::new(&scenario, &evaluation)
-        .and_then(|r| r.with_gradients(gradient))
+    let report = eval_report(&scenario)
         .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
     let text = if json {
         let mut s = report.to_json().map_err(|e| Failure::internal(chain(&e)))?;
@@ -199,6 +225,80 @@ fn simulate(
     Ok(())
 }
 
+/// `replay.html` and `figures/` of the run in `dir` (after `gvcover run`, or by `gvcover replay`
+/// and `gvcover plot`).
+fn views(
+    dir: &std::path::Path,
+    replay: bool,
+    figures: bool,
+    output: Option<&std::path::Path>,
+    quiet: bool,
+) -> Result<(), Failure> {
+    if !replay && !figures {
+        return Ok(());
+    }
+    let page = output.map_or_else(|| dir.join("replay.html"), std::path::Path::to_path_buf);
+    let fig_dir = dir.join("figures");
+    let views = write_views(
+        dir,
+        replay.then_some(page.as_path()),
+        figures.then_some(fig_dir.as_path()),
+    )
+    .map_err(|e| {
+        let f = if e.is_input() {
+            Failure::input
+        } else {
+            Failure::internal
+        };
+        f(chain(&e))
+    })?;
+    if !quiet {
+        let mut err = std::io::stderr().lock();
+        if let Some(info) = &views.replay {
+            let _ = writeln!(
+                err,
+                "replay: {} ({} frames of {} steps, {:.1} MB)",
+                page.display(),
+                info.frames,
+                info.steps,
+                info.bytes as f64 / 1e6
+            );
+        }
+        if !views.figures.is_empty() {
+            let _ = writeln!(
+                err,
+                "figures: {} files in {}",
+                views.figures.len(),
+                fig_dir.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `gvcover serve`: the live explorer until Ctrl-C.
+fn explore(path: &std::path::Path, port: u16) -> Result<(), Failure> {
+    let scenario = Scenario::load(path).map_err(Failure::input)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = Arc::clone(&stop);
+        if let Err(e) = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst)) {
+            return Err(Failure::internal(format!(
+                "cannot install the Ctrl-C handler: {e}"
+            )));
+        }
+    }
+    let mut ready = |address: std::net::SocketAddr| {
+        let mut out = std::io::stdout().lock();
+        let _ = writeln!(out, "gvcover serve: http://{address}/ (Ctrl-C stops)");
+        let _ = out.flush();
+    };
+    serve(Explorer::new(scenario), port, &stop, &mut ready)
+        .map_err(|e| Failure::input(chain(&e)))?;
+    let _ = writeln!(std::io::stderr(), "gvcover serve: stopped");
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -230,6 +330,8 @@ fn main() -> ExitCode {
             force,
             quiet,
             yes,
+            no_replay,
+            no_figures,
         } => simulate(
             scenario,
             &RunOptions {
@@ -238,7 +340,11 @@ fn main() -> ExitCode {
             },
             *quiet,
             *yes,
-        ),
+        )
+        .and_then(|()| views(out, !*no_replay, !*no_figures, None, *quiet)),
+        Command::Replay { dir, output } => views(dir, true, false, output.as_deref(), false),
+        Command::Plot { dir } => views(dir, false, true, None, false),
+        Command::Serve { scenario, port } => explore(scenario, port.unwrap_or(0)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -168,8 +168,8 @@ pub struct RunSummary {
     pub vehicle: Option<FlightSummary>,
 }
 
-/// The final states in the scenario file's terms.
-fn agent_states(swarm: &Swarm) -> Vec<AgentState> {
+/// The final states in the scenario file's terms (also the explorer's agents).
+pub(crate) fn agent_states(swarm: &Swarm) -> Vec<AgentState> {
     match swarm {
         Swarm::Ptz { agents, .. } => agents
             .iter()

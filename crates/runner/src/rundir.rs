@@ -1,0 +1,218 @@
+//! Reading a run directory back: the scenario of `final.toml`, the rows of `timeseries.csv` and
+//! the agents' states of `trajectory.csv`, for the replay and the figures (`gvcover replay`,
+//! `gvcover plot`).
+//!
+//! The numbers are parsed exactly as written (Rust prints the shortest decimal that reads back to
+//! the same `f64`), so a state rebuilt from `trajectory.csv` is the state the run wrote, up to
+//! the rounding of angles between degrees and radians.
+
+use std::path::{Path, PathBuf};
+
+use gvcover_geometry::Coord;
+use thiserror::Error;
+
+use crate::{Scenario, ScenarioError, Swarm};
+
+/// Why a run directory cannot be read.
+#[derive(Debug, Error)]
+pub enum RunDirError {
+    /// A file of the run is missing or unreadable. Remedy: point at a directory written by
+    /// `gvcover run` (it holds `final.toml`, `timeseries.csv` and `trajectory.csv`).
+    #[error("{}: cannot read (is this a directory written by `gvcover run`?)", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// `final.toml` is not a valid scenario. Remedy: rerun `gvcover run`; the file is written by it.
+    #[error("the run's final.toml is not a valid scenario")]
+    Scenario(#[source] ScenarioError),
+    /// A CSV file does not have the columns and numbers `gvcover run` writes. Remedy: rerun
+    /// `gvcover run`; do not edit its files.
+    #[error("{}:{line}: {message}", path.display())]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// The line, from 1.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// One row of `timeseries.csv`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeriesRow {
+    /// Time, seconds.
+    pub t_s: f64,
+    /// The objective `H`.
+    pub h: f64,
+    /// Coverage, in `[0, 1]`.
+    pub coverage: f64,
+    /// Quality ratio, in `[0, 1]`.
+    pub quality_ratio: f64,
+}
+
+/// A run read back from its directory.
+#[derive(Debug, Clone)]
+pub struct RunData {
+    /// The scenario of `final.toml` (its agents are the final state).
+    pub scenario: Scenario,
+    /// `timeseries.csv`, one row per step and the start.
+    pub series: Vec<SeriesRow>,
+    /// `trajectory.csv`: per step (and the start), its time and each agent's state as the file
+    /// writes it: `[x, y, z, pan_deg, tilt_deg, half_fov_deg]` for PTZ cameras, `[x, y]` for disks.
+    pub states: Vec<(f64, Vec<Vec<f64>>)>,
+}
+
+fn read(path: &Path) -> Result<String, RunDirError> {
+    std::fs::read_to_string(path).map_err(|source| RunDirError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn number(path: &Path, line: usize, field: &str, text: &str) -> Result<f64, RunDirError> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(RunDirError::Csv {
+            path: path.to_path_buf(),
+            line,
+            message: format!("{field} = {text:?} is not a finite number"),
+        }),
+    }
+}
+
+impl RunData {
+    /// Reads the run in `dir`.
+    pub fn read(dir: &Path) -> Result<Self, RunDirError> {
+        let toml_path = dir.join("final.toml");
+        let text = read(&toml_path)?;
+        let scenario = Scenario::parse(&text, &toml_path).map_err(RunDirError::Scenario)?;
+        let series_path = dir.join("timeseries.csv");
+        let mut series = Vec::new();
+        for (k, row) in read(&series_path)?.lines().enumerate().skip(1) {
+            let cols: Vec<&str> = row.split(',').collect();
+            if cols.len() != 4 {
+                return Err(RunDirError::Csv {
+                    path: series_path,
+                    line: k + 1,
+                    message: format!(
+                        "expected 4 columns (t,H,coverage,quality_ratio), found {}",
+                        cols.len()
+                    ),
+                });
+            }
+            let n = |c: usize, name: &str| number(&series_path, k + 1, name, cols[c]);
+            series.push(SeriesRow {
+                t_s: n(0, "t")?,
+                h: n(1, "H")?,
+                coverage: n(2, "coverage")?,
+                quality_ratio: n(3, "quality_ratio")?,
+            });
+        }
+        let agents = scenario.swarm().len();
+        let ptz = matches!(scenario.swarm(), Swarm::Ptz { .. });
+        let path = dir.join("trajectory.csv");
+        let mut states: Vec<(f64, Vec<Vec<f64>>)> = Vec::new();
+        for (k, row) in read(&path)?.lines().enumerate().skip(1) {
+            let line = k + 1;
+            let cols: Vec<&str> = row.split(',').collect();
+            if cols.len() < 8 {
+                return Err(RunDirError::Csv {
+                    path,
+                    line,
+                    message: format!("expected at least 8 columns, found {}", cols.len()),
+                });
+            }
+            let t = number(&path, line, "t", cols[0])?;
+            let index: usize = cols[1].trim().parse().map_err(|_| RunDirError::Csv {
+                path: path.clone(),
+                line,
+                message: format!("agent = {:?} is not an index", cols[1]),
+            })?;
+            let names = ["x", "y", "z", "pan_deg", "tilt_deg", "half_fov_deg"];
+            let width = if ptz { 6 } else { 2 };
+            let state = (0..width)
+                .map(|c| number(&path, line, names[c], cols[2 + c]))
+                .collect::<Result<Vec<f64>, _>>()?;
+            let starts_step = states.last().is_none_or(|(_, s)| s.len() == agents);
+            if starts_step {
+                states.push((t, Vec::with_capacity(agents)));
+            }
+            let Some((t_step, step)) = states.last_mut() else {
+                continue;
+            };
+            if index != step.len() || t.to_bits() != t_step.to_bits() {
+                return Err(RunDirError::Csv {
+                    path,
+                    line,
+                    message: format!(
+                        "expected agent {} at t = {t_step}, found agent {index} at t = {t}",
+                        step.len()
+                    ),
+                });
+            }
+            step.push(state);
+        }
+        if states.last().is_some_and(|(_, s)| s.len() != agents) || states.is_empty() {
+            return Err(RunDirError::Csv {
+                path,
+                line: 1,
+                message: format!("expected whole steps of {agents} agents"),
+            });
+        }
+        if states.len() != series.len() {
+            return Err(RunDirError::Csv {
+                path: series_path,
+                line: 1,
+                message: format!(
+                    "{} rows, but trajectory.csv has {} steps",
+                    series.len(),
+                    states.len()
+                ),
+            });
+        }
+        Ok(Self {
+            scenario,
+            series,
+            states,
+        })
+    }
+
+    /// The swarm of the scenario with the states of step `k` (0 is the start).
+    pub fn swarm_at(&self, k: usize) -> Swarm {
+        let mut swarm = self.scenario.swarm().clone();
+        let Some((_, states)) = self.states.get(k) else {
+            return swarm;
+        };
+        match &mut swarm {
+            Swarm::Ptz { agents, .. } => {
+                for (a, s) in agents.iter_mut().zip(states) {
+                    if let [x, y, z, pan, tilt, fov] = s[..] {
+                        a.pose.q = Coord { x, y };
+                        a.pose.z_m = z;
+                        a.pose.pan_rad = pan.to_radians();
+                        a.pose.tilt_rad = tilt.to_radians();
+                        a.pose.half_fov_rad = fov.to_radians();
+                    }
+                }
+            }
+            Swarm::Disk { agents, .. } => {
+                for (a, s) in agents.iter_mut().zip(states) {
+                    if let [x, y, ..] = s[..] {
+                        a.q = Coord { x, y };
+                    }
+                }
+            }
+        }
+        swarm
+    }
+
+    /// The scenario with the states of step `k`.
+    pub fn scenario_at(&self, k: usize) -> Scenario {
+        self.scenario.with_swarm(self.swarm_at(k))
+    }
+}
