@@ -9,4 +9,5 @@ mod flight;
 mod hardening;
 mod run;
 mod validation;
+mod views;
 mod write;
