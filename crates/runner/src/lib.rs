@@ -32,7 +32,7 @@ pub mod work;
 pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
-pub use simulate::{RunError, RunOptions, RunSummary, run};
+pub use simulate::{Progress, RunError, RunOptions, RunSummary, run, run_with_progress};
 
 // Seeing a run: reading a run directory back, the replay page, the figures, the live explorer.
 pub mod figures;

@@ -15,7 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
 use gvcover_runner::{
-    Explorer, RunError, RunOptions, Scenario, eval_report, run, serve, write_views,
+    Explorer, Progress, RunError, RunOptions, Scenario, eval_report, run_with_progress, serve,
+    write_views,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -52,7 +53,7 @@ enum Command {
         /// Replace results already in the output directory.
         #[arg(long)]
         force: bool,
-        /// No progress bar.
+        /// No progress (the bar on a terminal, a line every few seconds elsewhere) and no summary.
         #[arg(long, short)]
         quiet: bool,
         /// Run even when the estimated time exceeds the limit (gvcover_runner::work).
@@ -174,7 +175,8 @@ fn simulate(
         }
     }
     let steps = scenario.control().map_or(0, |c| c.steps());
-    let target = if quiet || !std::io::stderr().is_terminal() {
+    let terminal = std::io::stderr().is_terminal();
+    let target = if quiet || !terminal {
         ProgressDrawTarget::hidden()
     } else {
         ProgressDrawTarget::stderr()
@@ -188,8 +190,13 @@ fn simulate(
         .progress_chars("=> "),
     );
     bar.set_prefix(scenario.name().to_owned());
-    let result = run(&scenario, options, &stop, &mut |done, _| {
-        bar.set_position(done)
+    // Off a terminal (a log, a pipe), a line every few seconds instead of the bar.
+    let mut lines = (!quiet && !terminal).then(|| ProgressLines::new(scenario.name()));
+    let result = run_with_progress(&scenario, options, &stop, &mut |p| {
+        bar.set_position(p.step);
+        if let Some(lines) = &mut lines {
+            lines.report(p);
+        }
     });
     bar.finish_and_clear();
     let summary = result.map_err(|e| match e {
@@ -223,6 +230,48 @@ fn simulate(
         });
     }
     Ok(())
+}
+
+/// Seconds between two progress lines off a terminal.
+const PROGRESS_LINE_S: f64 = 5.0;
+
+/// Progress off a terminal: one line on stderr every [`PROGRESS_LINE_S`] seconds, with the step,
+/// the simulated time, `H`, the coverage and the estimated time left.
+struct ProgressLines {
+    name: String,
+    started: std::time::Instant,
+    last: std::time::Instant,
+}
+
+impl ProgressLines {
+    fn new(name: &str) -> Self {
+        let now = std::time::Instant::now();
+        Self {
+            name: name.to_owned(),
+            started: now,
+            last: now,
+        }
+    }
+
+    fn report(&mut self, p: &Progress) {
+        if self.last.elapsed().as_secs_f64() < PROGRESS_LINE_S || p.step >= p.total {
+            return;
+        }
+        self.last = std::time::Instant::now();
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let eta = elapsed / p.step.max(1) as f64 * (p.total - p.step) as f64;
+        let _ = writeln!(
+            std::io::stderr(),
+            "{}: step {}/{}, t = {:.2} s, H = {:.6}, coverage {:.2} %, ETA {:.0} s",
+            self.name,
+            p.step,
+            p.total,
+            p.t_s,
+            p.h,
+            100.0 * p.coverage,
+            eta
+        );
+    }
 }
 
 /// `replay.html` and `figures/` of the run in `dir` (after `gvcover run`, or by `gvcover replay`

@@ -246,6 +246,33 @@ pub fn run(
     stop: &AtomicBool,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<RunSummary, RunError> {
+    run_with_progress(scenario, options, stop, &mut |p: &Progress| {
+        progress(p.step, p.total)
+    })
+}
+
+/// Where a run stands after a step, for progress reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Steps done.
+    pub step: u64,
+    /// Steps planned.
+    pub total: u64,
+    /// Simulated time, seconds.
+    pub t_s: f64,
+    /// `H` after the step.
+    pub h: f64,
+    /// Coverage after the step, in `[0, 1]`.
+    pub coverage: f64,
+}
+
+/// [`run`], with `progress` told the step, the time, `H` and the coverage after every step.
+pub fn run_with_progress(
+    scenario: &Scenario,
+    options: &RunOptions,
+    stop: &AtomicBool,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<RunSummary, RunError> {
     let started = Instant::now();
     let spec = scenario.control().ok_or(RunError::NoControl)?;
     let dir = &options.out_dir;
@@ -364,7 +391,13 @@ pub fn run(
             fleet.as_ref().map(Fleet::last),
         )
         .map_err(write_err(&trajectory))?;
-        progress(steps, total);
+        progress(&Progress {
+            step: steps,
+            total,
+            t_s: report.t_s,
+            h: report.h,
+            coverage: report.coverage,
+        });
     }
 
     let (final_swarm, e) = match &flown {
