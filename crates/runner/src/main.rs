@@ -14,6 +14,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
+use gvcover_runner::problem::error_chain as chain;
 use gvcover_runner::{
     Explorer, Progress, RunError, RunOptions, Scenario, eval_report, run_with_progress, serve,
     write_views,
@@ -109,18 +110,6 @@ impl Failure {
             message: message.to_string(),
         }
     }
-}
-
-/// The error and every cause below it, `a: b: c`.
-fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
 }
 
 fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {

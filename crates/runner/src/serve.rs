@@ -30,6 +30,7 @@ use serde_json::{Value as Json, json};
 use thiserror::Error;
 use toml::Value as Toml;
 
+use crate::problem::error_chain as chain;
 use crate::simulate::{MAX_HALVINGS, agent_states};
 use crate::{Scenario, ScenarioError, eval_report};
 
@@ -103,18 +104,6 @@ fn problems_text(e: &ScenarioError) -> String {
             .join("\n"),
         other => other.to_string(),
     }
-}
-
-/// The error and every cause below it, `a: b: c`.
-fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
 }
 
 /// A JSON value as a TOML value (numbers, strings, booleans, arrays and tables; no `null`).
