@@ -12,14 +12,15 @@
 //! `timeseries.csv` rows of each frame are copied as read, so `agents(i)` and `metrics(i)` are the
 //! files' numbers; the drawn geometry is the re-evaluation at those states.
 //!
-//! **Frame budget.** Every step is a frame while the page's geometry stays within
-//! [`FRAME_BUDGET_BYTES`]; beyond that, evenly spaced steps (always the first and the last), at
-//! least two and at most [`MAX_FRAMES`]. Rings are simplified (Douglas-Peucker) to
+//! **Frame budget.** Every step is a frame while the page's geometry (estimated from the larger
+//! of the first and the last frame) stays within [`FRAME_BUDGET_BYTES`]; beyond that, evenly
+//! spaced steps (always the first and the last): at least two, at most [`MAX_FRAMES`], and at
+//! most [`MAX_AGENT_FRAMES`] agent evaluations in all. Rings are simplified (Douglas-Peucker) to
 //! [`SIMPLIFY_REL`] of the region's extent, coarser for large swarms (times `√(n / 200)` for `n`
-//! agents over 200), and written as integers on a grid of [`QUANTUM_REL`] of the extent, each vertex as the step from
-//! the one before. So the
-//! 750-step 6-agent paper run keeps all 751 frames in about 4 MB, and a 1,000-agent run keeps a
-//! few frames with coarse rings; the page says which frames it holds.
+//! agents over 200), and written as integers on a grid of [`QUANTUM_REL`] of the extent, each
+//! vertex as the step from the one before. So the 750-step 6-agent paper run keeps all 751
+//! frames in 4.3 MB, and a 1,000-agent run keeps a few dozen frames with coarser rings; the page
+//! says which frames it holds.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -44,6 +45,10 @@ pub const FRAME_BUDGET_BYTES: usize = 4_500_000;
 
 /// The most frames a replay holds.
 pub const MAX_FRAMES: usize = 2_000;
+
+/// The most agent evaluations the frames may cost in all (frames × agents): a replay of a large
+/// swarm re-evaluates a few frames, not a run's worth (50 frames of 1,000 agents, 5 of 10,000).
+pub const MAX_AGENT_FRAMES: usize = 50_000;
 
 /// Ring simplification tolerance, relative to the region's extent (under a pixel of the page's
 /// 640 px view).
@@ -438,7 +443,9 @@ pub fn replay_html(run: &RunData, ends: &Ends) -> Result<(String, ReplayInfo), R
     let last = total.saturating_sub(1);
     let (first_frame, last_frame) = (encode(0, &ends.start), encode(last, &ends.end));
     let per_frame = first_frame.len().max(last_frame.len());
-    let count = (FRAME_BUDGET_BYTES / per_frame.max(1)).clamp(2, MAX_FRAMES);
+    let count = (FRAME_BUDGET_BYTES / per_frame.max(1))
+        .min(MAX_AGENT_FRAMES / n_agents.max(1))
+        .clamp(2, MAX_FRAMES);
     let picks = spread(total, count);
     let frames: Vec<String> = picks
         .par_iter()
