@@ -15,11 +15,13 @@
 //! **Frame budget.** Every step is a frame while the page's geometry (estimated from the larger
 //! of the first and the last frame) stays within [`FRAME_BUDGET_BYTES`]; beyond that, evenly
 //! spaced steps (always the first and the last): at least two, at most [`MAX_FRAMES`], and at
-//! most [`MAX_AGENT_FRAMES`] agent evaluations in all. Rings are simplified (Douglas-Peucker) to
+//! most [`FREE_AGENT_FRAMES`] agent evaluations in all or [`RUN_SHARE`] of the run's agent-steps,
+//! whichever is more. Rings are simplified (Douglas-Peucker) to
 //! [`SIMPLIFY_REL`] of the region's extent, coarser for large swarms (times `√(n / 200)` for `n`
 //! agents over 200), and written as integers on a grid of [`QUANTUM_REL`] of the extent, each
 //! vertex as the step from the one before. So the 750-step 6-agent paper run keeps all 751
-//! frames in 4.3 MB, and a 1,000-agent run keeps a few dozen frames with coarser rings; the page
+//! frames in 4.3 MB, and a 1,000-agent run keeps from 10 frames (21 steps) to 37 (751 steps) with
+//! coarser rings; the page
 //! says which frames it holds.
 
 use std::fmt::Write as _;
@@ -46,9 +48,13 @@ pub const FRAME_BUDGET_BYTES: usize = 4_500_000;
 /// The most frames a replay holds.
 pub const MAX_FRAMES: usize = 2_000;
 
-/// The most agent evaluations the frames may cost in all (frames × agents): a replay of a large
-/// swarm re-evaluates a few frames, not a run's worth (50 frames of 1,000 agents, 5 of 10,000).
-pub const MAX_AGENT_FRAMES: usize = 50_000;
+/// Agent evaluations (frames × agents) the frames may always cost.
+pub const FREE_AGENT_FRAMES: usize = 10_000;
+
+/// Beyond [`FREE_AGENT_FRAMES`], the share of the run's agent-steps the frames may cost: a
+/// replay of a large swarm re-evaluates a few frames, not a run's worth (5 frames of a
+/// 10,000-agent 100-step run, 37 of a 1,000-agent 750-step one).
+pub const RUN_SHARE: f64 = 0.05;
 
 /// Ring simplification tolerance, relative to the region's extent (under a pixel of the page's
 /// 640 px view).
@@ -444,7 +450,10 @@ pub fn replay_html(run: &RunData, ends: &Ends) -> Result<(String, ReplayInfo), R
     let (first_frame, last_frame) = (encode(0, &ends.start), encode(last, &ends.end));
     let per_frame = first_frame.len().max(last_frame.len());
     let count = (FRAME_BUDGET_BYTES / per_frame.max(1))
-        .min(MAX_AGENT_FRAMES / n_agents.max(1))
+        .min(
+            FREE_AGENT_FRAMES.max((RUN_SHARE * (n_agents * total) as f64) as usize)
+                / n_agents.max(1),
+        )
         .clamp(2, MAX_FRAMES);
     let picks = spread(total, count);
     let frames: Vec<String> = picks
