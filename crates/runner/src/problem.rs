@@ -246,6 +246,18 @@ fn walk_value(
     }
 }
 
+/// An error and every cause below it, `a: b: c`: how the command and the explorer print errors.
+pub fn error_chain(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut source = error.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -295,16 +307,4 @@ mod tests {
         };
         assert_eq!(q.to_string(), "name: is required");
     }
-}
-
-/// An error and every cause below it, `a: b: c`: how the command and the explorer print errors.
-pub fn error_chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
 }

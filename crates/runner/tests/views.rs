@@ -84,8 +84,9 @@ fn replay_frames_are_the_csv_rows_and_every_step_within_the_budget() {
             .collect();
         same(&m, &series[k]);
         // Every agent has its rings: the nominal footprint at least a triangle.
-        for i in 0..6 {
-            assert!(frames[k]["fp"][i].as_array().unwrap().len() >= 6);
+        assert_eq!(frames[k]["fp"].as_array().unwrap().len(), 6);
+        for ring in frames[k]["fp"].as_array().unwrap() {
+            assert!(ring.as_array().unwrap().len() >= 6);
         }
     }
     std::fs::remove_dir_all(&dir).unwrap();
