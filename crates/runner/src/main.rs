@@ -379,6 +379,11 @@ fn main() -> ExitCode {
             *quiet,
             *yes,
         )
+        .or_else(|f| match f.code {
+            // An interrupted run wrote its results up to the last step: show those too.
+            130 => views(out, !*no_replay, !*no_figures, None, *quiet).and(Err(f)),
+            _ => Err(f),
+        })
         .and_then(|()| views(out, !*no_replay, !*no_figures, None, *quiet)),
         Command::Replay { dir, output } => views(dir, true, false, output.as_deref(), false),
         Command::Plot { dir } => views(dir, false, true, None, false),
