@@ -32,7 +32,9 @@ pub mod work;
 pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
-pub use simulate::{Progress, RunError, RunOptions, RunSummary, run, run_with_progress};
+pub use simulate::{Progress, RunError, RunFiles, RunOptions, RunSummary, run, run_with_progress};
+pub mod session;
+pub use session::{RunStats, Simulation, StateError};
 
 // Seeing a run: reading a run directory back, the replay page, the figures, the live explorer.
 pub mod figures;

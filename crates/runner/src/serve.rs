@@ -24,15 +24,13 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use gvcover_control::{Stepper, StepperConfig, law_by_name};
-use gvcover_geometry::Tolerance;
 use serde_json::{Value as Json, json};
 use thiserror::Error;
 use toml::Value as Toml;
 
 use crate::problem::error_chain as chain;
-use crate::simulate::{MAX_HALVINGS, agent_states};
-use crate::{Scenario, ScenarioError, eval_report};
+use crate::simulate::agent_states;
+use crate::{RunError, Scenario, ScenarioError, Simulation, eval_report};
 
 /// The largest request body accepted, bytes (8 MiB).
 pub const MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
@@ -237,38 +235,21 @@ impl Explorer {
 
     fn step(&mut self, body: &[u8]) -> Result<Answer, BadRequest> {
         let scenario = self.state_of(body)?.unwrap_or_else(|| self.current.clone());
-        let Some(spec) = scenario.control() else {
-            return Err(BadRequest(crate::RunError::NoControl.to_string()));
-        };
-        let Some(law) = law_by_name(spec.law().name()) else {
-            return Err(BadRequest(crate::RunError::NoControl.to_string()));
-        };
-        let region = scenario.region().clone();
-        let tol = Tolerance::for_extent(region.extent());
-        let config = StepperConfig {
-            dt_s: spec.dt_s(),
-            gains: spec.gains(),
-            monotone: spec.monotone(),
-            max_halvings: MAX_HALVINGS,
-        };
-        let stepped = Stepper::new(
-            region,
-            *scenario.density(),
-            scenario.swarm().clone(),
-            law,
-            config,
-            tol,
-        )
-        .and_then(|mut s| s.step().map(|_| s.swarm().clone()));
+        // One step of the law, with the code of `gvcover run` (`Simulation`).
+        let stepped = Simulation::new(&scenario).and_then(|mut sim| {
+            sim.step()?;
+            Ok(sim.current_scenario())
+        });
         match stepped {
-            Ok(swarm) => {
-                self.current = scenario.with_swarm(swarm);
+            Ok(next) => {
+                self.current = next;
                 let agents = agent_states(self.current.swarm());
                 Ok(Answer::json(
                     200,
                     format!("{}\n", json!({ "agents": agents })),
                 ))
             }
+            Err(e @ RunError::NoControl) => Err(BadRequest(e.to_string())),
             Err(e) => Ok(Answer::error(500, &chain(&e))),
         }
     }

@@ -8,6 +8,7 @@ mod common;
 mod flight;
 mod hardening;
 mod run;
+mod session;
 mod validation;
 mod views;
 mod write;
