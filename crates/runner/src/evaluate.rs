@@ -98,3 +98,26 @@ fn entries(velocities: Velocities) -> Vec<GradientEntry> {
             .collect(),
     }
 }
+
+/// Why [`eval_json`] failed: a valid scenario should always evaluate, so either is a bug.
+#[derive(Debug, Error)]
+pub enum EvalReportError {
+    /// The evaluation or the gradient failed.
+    #[error(transparent)]
+    Evaluate(#[from] EvaluateError),
+    /// The result could not be reported (a non-finite number).
+    #[error(transparent)]
+    Report(#[from] crate::ReportError),
+}
+
+/// The JSON document `gvcover eval --json` prints for `scenario` (with the default
+/// `--geometry all`), without the final newline: the evaluation with every agent's gradient,
+/// which reuses the evaluation's partition. The explorer's `POST /evaluate` answers with it.
+pub fn eval_json(scenario: &Scenario) -> Result<String, EvalReportError> {
+    let evaluation = evaluate(scenario)?;
+    let gradient = gradients_with(scenario, &evaluation)?;
+    Ok(crate::Report::new(scenario, &evaluation)?
+        .with_gradients(gradient)?
+        .with_geometry(crate::Geometry::All)
+        .to_json()?)
+}

@@ -24,7 +24,9 @@ mod write;
 
 // Evaluation and output.
 pub mod evaluate;
-pub use evaluate::{EvaluateError, evaluate, gradients, gradients_with};
+pub use evaluate::{
+    EvalReportError, EvaluateError, eval_json, evaluate, gradients, gradients_with,
+};
 pub mod report;
 pub use report::{
     AgentEntry, Geometry, GradientEntry, Report, ReportError, TieEntry, UnknownGeometry,
@@ -36,6 +38,17 @@ pub mod work;
 pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
-pub use simulate::{RunError, RunFiles, RunOptions, RunSummary, run};
+pub use simulate::{Progress, RunError, RunFiles, RunOptions, RunSummary, run, run_with_progress};
 pub mod session;
 pub use session::{RunStats, Simulation, StateError};
+
+// Seeing a run: reading a run directory back, the replay page, the figures, the live explorer.
+pub mod figures;
+pub mod replay;
+pub mod rundir;
+pub mod serve;
+pub mod views;
+pub use replay::{ReplayError, ReplayInfo};
+pub use rundir::{RunData, RunDirError};
+pub use serve::{Explorer, ServeError, serve};
+pub use views::{Views, ViewsError, write_views};

@@ -1,4 +1,6 @@
-//! The `gvcover` command: evaluate a scenario file (`gvcover eval`) or simulate it (`gvcover run`).
+//! The `gvcover` command: evaluate a scenario file (`gvcover eval`), simulate it (`gvcover run`,
+//! which also writes `replay.html` and `figures/`), redraw a run (`gvcover replay`, `gvcover
+//! plot`), or explore it live in a browser (`gvcover serve`).
 //!
 //! Exit codes: 0 on success, 2 for invalid input (a message naming the file, the field, its line
 //! and column and what is allowed; an output directory that already holds results), 1 for anything
@@ -12,8 +14,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand};
+use gvcover_runner::problem::error_chain as chain;
 use gvcover_runner::{
-    Geometry, Report, ReportError, RunError, RunOptions, Scenario, evaluate, gradients_with, run,
+    Explorer, Geometry, Progress, Report, ReportError, RunError, RunOptions, Scenario, evaluate,
+    gradients_with, run_with_progress, serve, write_views,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -54,12 +58,39 @@ enum Command {
         /// Replace results already in the output directory.
         #[arg(long)]
         force: bool,
-        /// No progress bar.
+        /// No progress (the bar on a terminal, a line every few seconds elsewhere) and no summary.
         #[arg(long, short)]
         quiet: bool,
         /// Run even when the estimated time exceeds the limit (gvcover_runner::work).
         #[arg(long)]
         yes: bool,
+        /// Do not write DIR/replay.html.
+        #[arg(long)]
+        no_replay: bool,
+        /// Do not draw DIR/figures/.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Make the replay page of a run directory: one self-contained HTML file (no network).
+    Replay {
+        /// A directory written by `gvcover run`.
+        dir: PathBuf,
+        /// The page to write (default: DIR/replay.html).
+        #[arg(long, short, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// Draw the figures of a run directory into DIR/figures/.
+    Plot {
+        /// A directory written by `gvcover run`.
+        dir: PathBuf,
+    },
+    /// Serve a live explorer of a scenario on 127.0.0.1 (Ctrl-C stops it).
+    Serve {
+        /// The scenario file (TOML, format version 1).
+        scenario: PathBuf,
+        /// The port (default: a free one); the address is printed.
+        #[arg(long, value_name = "P")]
+        port: Option<u16>,
     },
 }
 
@@ -83,18 +114,6 @@ impl Failure {
             message: message.to_string(),
         }
     }
-}
-
-/// The error and every cause below it, `a: b: c`.
-fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
 }
 
 fn eval(path: &std::path::Path, json: bool, geometry: Geometry) -> Result<(), Failure> {
@@ -159,7 +178,8 @@ fn simulate(
         }
     }
     let steps = scenario.control().map_or(0, |c| c.steps());
-    let target = if quiet || !std::io::stderr().is_terminal() {
+    let terminal = std::io::stderr().is_terminal();
+    let target = if quiet || !terminal {
         ProgressDrawTarget::hidden()
     } else {
         ProgressDrawTarget::stderr()
@@ -173,8 +193,13 @@ fn simulate(
         .progress_chars("=> "),
     );
     bar.set_prefix(scenario.name().to_owned());
-    let result = run(&scenario, options, &stop, &mut |done, _| {
-        bar.set_position(done)
+    // Off a terminal (a log, a pipe), a line every few seconds instead of the bar.
+    let mut lines = (!quiet && !terminal).then(|| ProgressLines::new(scenario.name()));
+    let result = run_with_progress(&scenario, options, &stop, &mut |p| {
+        bar.set_position(p.step);
+        if let Some(lines) = &mut lines {
+            lines.report(p);
+        }
     });
     bar.finish_and_clear();
     let summary = result.map_err(|e| match e {
@@ -207,6 +232,122 @@ fn simulate(
             message: "interrupted: the results are complete up to the last step".into(),
         });
     }
+    Ok(())
+}
+
+/// Seconds between two progress lines off a terminal.
+const PROGRESS_LINE_S: f64 = 5.0;
+
+/// Progress off a terminal: one line on stderr every [`PROGRESS_LINE_S`] seconds, with the step,
+/// the simulated time, `H`, the coverage and the estimated time left.
+struct ProgressLines {
+    name: String,
+    started: std::time::Instant,
+    last: std::time::Instant,
+}
+
+impl ProgressLines {
+    fn new(name: &str) -> Self {
+        let now = std::time::Instant::now();
+        Self {
+            name: name.to_owned(),
+            started: now,
+            last: now,
+        }
+    }
+
+    fn report(&mut self, p: &Progress) {
+        if self.last.elapsed().as_secs_f64() < PROGRESS_LINE_S || p.step >= p.total {
+            return;
+        }
+        self.last = std::time::Instant::now();
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let eta = elapsed / p.step.max(1) as f64 * (p.total - p.step) as f64;
+        let _ = writeln!(
+            std::io::stderr(),
+            "{}: step {}/{}, t = {:.2} s, H = {:.6}, coverage {:.2} %, ETA {:.0} s",
+            self.name,
+            p.step,
+            p.total,
+            p.t_s,
+            p.h,
+            100.0 * p.coverage,
+            eta
+        );
+    }
+}
+
+/// `replay.html` and `figures/` of the run in `dir` (after `gvcover run`, or by `gvcover replay`
+/// and `gvcover plot`).
+fn views(
+    dir: &std::path::Path,
+    replay: bool,
+    figures: bool,
+    output: Option<&std::path::Path>,
+    quiet: bool,
+) -> Result<(), Failure> {
+    if !replay && !figures {
+        return Ok(());
+    }
+    let page = output.map_or_else(|| dir.join("replay.html"), std::path::Path::to_path_buf);
+    let fig_dir = dir.join("figures");
+    let views = write_views(
+        dir,
+        replay.then_some(page.as_path()),
+        figures.then_some(fig_dir.as_path()),
+    )
+    .map_err(|e| {
+        let f = if e.is_input() {
+            Failure::input
+        } else {
+            Failure::internal
+        };
+        f(chain(&e))
+    })?;
+    if !quiet {
+        let mut err = std::io::stderr().lock();
+        if let Some(info) = &views.replay {
+            let _ = writeln!(
+                err,
+                "replay: {} ({} frames of {} steps, {:.1} MB)",
+                page.display(),
+                info.frames,
+                info.steps,
+                info.bytes as f64 / 1e6
+            );
+        }
+        if !views.figures.is_empty() {
+            let _ = writeln!(
+                err,
+                "figures: {} files in {}",
+                views.figures.len(),
+                fig_dir.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `gvcover serve`: the live explorer until Ctrl-C.
+fn explore(path: &std::path::Path, port: u16) -> Result<(), Failure> {
+    let scenario = Scenario::load(path).map_err(Failure::input)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = Arc::clone(&stop);
+        if let Err(e) = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst)) {
+            return Err(Failure::internal(format!(
+                "cannot install the Ctrl-C handler: {e}"
+            )));
+        }
+    }
+    let mut ready = |address: std::net::SocketAddr| {
+        let mut out = std::io::stdout().lock();
+        let _ = writeln!(out, "gvcover serve: http://{address}/ (Ctrl-C stops)");
+        let _ = out.flush();
+    };
+    serve(Explorer::new(scenario), port, &stop, &mut ready)
+        .map_err(|e| Failure::input(chain(&e)))?;
+    let _ = writeln!(std::io::stderr(), "gvcover serve: stopped");
     Ok(())
 }
 
@@ -245,6 +386,8 @@ fn main() -> ExitCode {
             force,
             quiet,
             yes,
+            no_replay,
+            no_figures,
         } => simulate(
             scenario,
             &RunOptions {
@@ -253,7 +396,16 @@ fn main() -> ExitCode {
             },
             *quiet,
             *yes,
-        ),
+        )
+        .or_else(|f| match f.code {
+            // An interrupted run wrote its results up to the last step: show those too.
+            130 => views(out, !*no_replay, !*no_figures, None, *quiet).and(Err(f)),
+            _ => Err(f),
+        })
+        .and_then(|()| views(out, !*no_replay, !*no_figures, None, *quiet)),
+        Command::Replay { dir, output } => views(dir, true, false, output.as_deref(), false),
+        Command::Plot { dir } => views(dir, false, true, None, false),
+        Command::Serve { scenario, port } => explore(scenario, port.unwrap_or(0)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -364,6 +364,33 @@ pub fn run(
     stop: &AtomicBool,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<RunSummary, RunError> {
+    run_with_progress(scenario, options, stop, &mut |p: &Progress| {
+        progress(p.step, p.total)
+    })
+}
+
+/// Where a run stands after a step, for progress reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Steps done.
+    pub step: u64,
+    /// Steps planned.
+    pub total: u64,
+    /// Simulated time, seconds.
+    pub t_s: f64,
+    /// `H` after the step.
+    pub h: f64,
+    /// Coverage after the step, in `[0, 1]`.
+    pub coverage: f64,
+}
+
+/// [`run`], with `progress` told the step, the time, `H` and the coverage after every step.
+pub fn run_with_progress(
+    scenario: &Scenario,
+    options: &RunOptions,
+    stop: &AtomicBool,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<RunSummary, RunError> {
     let started = Instant::now();
     scenario.control().ok_or(RunError::NoControl)?;
     let mut files = RunFiles::create(options, scenario.swarm(), scenario.vehicle().is_some())?;
@@ -391,7 +418,13 @@ pub fn run(
             &state(sim.actual_swarm()),
             sim.flight_rows().as_deref(),
         )?;
-        progress(stats.steps, total);
+        progress(&Progress {
+            step: stats.steps,
+            total,
+            t_s: report.t_s,
+            h: report.h,
+            coverage: report.coverage,
+        });
     }
 
     let mut summary = sim.summary(&stats, interrupted);

@@ -11,4 +11,5 @@ mod hardening;
 mod run;
 mod session;
 mod validation;
+mod views;
 mod write;
