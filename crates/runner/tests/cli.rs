@@ -3,10 +3,6 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 fn gvcover(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gvcover"))
         .args(args)
@@ -15,7 +11,7 @@ fn gvcover(args: &[&str]) -> Output {
 }
 
 fn scenarios() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(workspace().join("scenarios"))
+    let mut files: Vec<PathBuf> = std::fs::read_dir(crate::common::scenarios())
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
@@ -125,7 +121,7 @@ fn eval_json_on_every_shipped_scenario_has_the_documented_keys_and_balances() {
 
 #[test]
 fn eval_table_names_the_figures() {
-    let file = workspace().join("scenarios/planning-square.toml");
+    let file = crate::common::scenarios().join("planning-square.toml");
     let out = gvcover(&["eval", file.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8(out.stdout).unwrap();
@@ -146,7 +142,7 @@ fn planning_square_start_matches_the_closed_form() {
     // Six nadir cameras at z = 0.5, δ = 20°, r^q = r^z = 0.05, paper erosion: each guaranteed
     // footprint is the disk of radius 0.45 tan 20° − 0.05 (the lower extreme); agents 0 and 1 are
     // 0.1 apart, so their disks overlap in a lens and tie (equal quality).
-    let file = workspace().join("scenarios/planning-square.toml");
+    let file = crate::common::scenarios().join("planning-square.toml");
     let out = gvcover(&["eval", file.to_str().unwrap(), "--json"]);
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     let r = 0.45 * 20f64.to_radians().tan() - 0.05;

@@ -5,6 +5,13 @@ use std::sync::atomic::AtomicBool;
 
 use gvcover_runner::{RunOptions, RunSummary, Scenario, run};
 
+/// The shipped scenario files (`scenarios/` at the repository root), as the tests see them:
+/// `tests/data/scenarios` is a symbolic link to that directory, which `cargo package` follows, so
+/// the packaged crate carries a copy and these tests run from it as well.
+pub fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenarios")
+}
+
 /// A fresh, empty (not yet created) directory under the system's temporary directory.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gvcover-test-{name}-{}", std::process::id()));

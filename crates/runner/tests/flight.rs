@@ -1,13 +1,10 @@
 //! Flown runs: the vehicle layer between the planner and the coverage evaluation.
 
-use std::path::Path;
-
-use crate::common::{run_to, scratch};
+use crate::common::{run_to, scenarios, scratch};
 use gvcover_runner::Scenario;
 
 fn square_text() -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios/paper/5.2-case1-square-flown.toml");
+    let path = scenarios().join("paper/5.2-case1-square-flown.toml");
     std::fs::read_to_string(path).unwrap()
 }
 

@@ -2,13 +2,13 @@ use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::common::{run_to, scratch};
+use crate::common::{run_to, scenarios, scratch};
 use gvcover_runner::{RunError, RunOptions, Scenario, evaluate, run};
 use serde_json::Value;
 
 /// The Section 5.2 square scenario shortened to `duration` seconds.
 fn short_square(duration: f64) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/planning-square.toml");
+    let path = scenarios().join("planning-square.toml");
     let text = std::fs::read_to_string(path)
         .unwrap()
         .replace("duration = 150.0", &format!("duration = {duration}"));
@@ -192,7 +192,7 @@ fn existing_results_are_kept_without_force() {
 #[test]
 fn gvcover_run_exit_codes() {
     let dir = scratch("cli");
-    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let scenarios = scenarios();
     let gvcover = |args: &[&str]| {
         Command::new(env!("CARGO_BIN_EXE_gvcover"))
             .args(args)
@@ -290,7 +290,7 @@ fn large_runs_need_yes_and_threads_do_not_change_results() {
     );
 
     // The same short run on one and on two threads writes the same bytes.
-    let square = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/planning-square.toml");
+    let square = scenarios().join("planning-square.toml");
     let short = std::fs::read_to_string(square)
         .unwrap()
         .replace("duration = 150.0", "duration = 1.0");
@@ -333,8 +333,7 @@ fn large_runs_need_yes_and_threads_do_not_change_results() {
 /// The control issue's acceptance run: the Section 5.2 square scenario for its whole 150 s.
 #[test]
 fn paper_square_run_raises_h_respects_limits_and_counts_falls_as_recounted() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper/5.2-case1-square.toml");
+    let path = scenarios().join("paper/5.2-case1-square.toml");
     let scenario = Scenario::load(&path).unwrap();
     let dir = scratch("paper-square");
     let summary = run_to(&scenario, &dir);
@@ -462,7 +461,7 @@ half_fov_deg = 18.0
 /// for three steps.
 #[test]
 fn every_shipped_scenario_runs_a_few_steps() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let root = scenarios();
     let mut files = Vec::new();
     for dir in [root.clone(), root.join("paper")] {
         for e in std::fs::read_dir(dir).unwrap() {

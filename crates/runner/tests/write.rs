@@ -1,10 +1,9 @@
-use std::path::Path;
-
+use crate::common::scenarios;
 use gvcover_runner::{Scenario, evaluate};
 
 #[test]
 fn shipped_scenarios_survive_writing_and_reading_back() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let dir = scenarios();
     let mut seen = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
