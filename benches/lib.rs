@@ -11,9 +11,9 @@
 //!   [`rayon_threads`]: the size of rayon's global pool (`RAYON_NUM_THREADS`);
 //!   [`process_cpu_ns`]: the process's on-CPU time, for timings on a loaded machine.
 //!
-//! Nothing here times anything; the timing lives in the bench targets (`benches/eval.rs`,
-//! `benches/gv_partition.rs`, `benches/control.rs`), and `docs/performance.md` reports what they
-//! measured. `benches/README.md` says how to run them.
+//! Nothing here times anything; the timing lives in the bench targets
+//! (`benches/benches/eval.rs`, `benches/benches/gv_partition.rs`, `benches/benches/control.rs`),
+//! and `docs/performance.md` reports what they measured. `benches/README.md` says how to run them.
 
 use gvcover_geometry::{Coord, Region};
 use gvcover_sensing::DiskAgent;

@@ -170,7 +170,8 @@ struct Variant {
     edits: Vec<(String, String)>,
 }
 
-/// The values the paper does not give, each over a plausible range (NOTES.md section 7).
+/// The values the paper does not give, each over a plausible range
+/// (`docs/model.md#7-values-the-paper-does-not-give-our-choices`).
 fn variants() -> Vec<Variant> {
     let mut v = Vec::new();
     for r in ["0.0", "0.025", "0.05", "0.1"] {
@@ -401,7 +402,7 @@ fn explanation(r: &crate::paper::Reported, o: &Outcome, ours: f64) -> String {
             let (cap, n) = at_cap(o);
             let rise = late_rise(o);
             format!(
-                "Not reproduced. At 150 s {cap} of {n} agents sit at the altitude cap z_max − r^z, and H rose by {:.1} % of its final value over the last 15 s, so the run had not converged. The paper does not give r^q, r^z or the initial δ (we use the public PTZ code's 0.05 m, 0.05 m and 20°); the sensitivity table below shows how much the end coverage moves with them, and NOTES.md section 7 records that the public MATLAB code itself reaches only 32 % at 40 s from this start. All six agents start with equal quality, so their overlaps start as ties, with no force between them. The start is also symmetric, and the run passes close to a symmetric state that it leaves by a sudden climb of H at a time set by rounding-level perturbations: versions of this code whose H agreed to 1e-9 for the first 180 to 480 steps left it at different times and ended up to 10 percentage points apart (case 1 of Section 5.2 ended at 58.7 %, 60.4 %, 66.8 % and 68.7 % in four versions of 14 December 2026, and the sensitivity rows from the same start moved by up to 27 points), so the end coverage of such a run is not a precise figure.",
+                "Not reproduced. At 150 s {cap} of {n} agents sit at the altitude cap z_max − r^z, and H rose by {:.1} % of its final value over the last 15 s, so the run had not converged. The paper does not give r^q, r^z or the initial δ (we use the public PTZ code's 0.05 m, 0.05 m and 20°); the sensitivity table below shows how much the end coverage moves with them, and the public MATLAB code itself reaches only 32 % at 40 s from this start ([docs/model.md §7](model.md#7-values-the-paper-does-not-give-our-choices)). All six agents start with equal quality, so their overlaps start as ties, with no force between them. The start is also symmetric, and the run passes close to a symmetric state that it leaves by a sudden climb of H at a time set by rounding-level perturbations: versions of this code whose H agreed to 1e-9 for the first 180 to 480 steps left it at different times and ended up to 10 percentage points apart (case 1 of Section 5.2 ended at 58.7 %, 60.4 %, 66.8 % and 68.7 % in four versions of 14 December 2026, and the sensitivity rows from the same start moved by up to 27 points), so the end coverage of such a run is not a precise figure.",
                 100.0 * rise
             )
         }

@@ -1,5 +1,5 @@
-//! The gradient of the disk-sensor objective with GV (or Voronoi) cells (NOTES.md sections 3, 5
-//! and 6).
+//! The gradient of the disk-sensor objective with GV (or Voronoi) cells ([`docs/model.md` §3](https://github.com/gvcover/gvcover/blob/main/docs/model.md#3-guaranteed-voronoi-cells-eqs-16-18),
+//! [`docs/model.md` §5](https://github.com/gvcover/gvcover/blob/main/docs/model.md#5-quality-partition-ties-neutral-zone-h-eqs-21-24-27-29) and [`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7)).
 //!
 //! `H = Σ_i ∫_{A_i} φ` with `A_i = V_i ∩ C_i ∩ Ω`, `C_i` the guaranteed disk of radius
 //! `ρ_i = r^s_i − r^u_i` about `q_i` and `V_i = ⋂_{j≠i} H_ij` the GV cell,

@@ -1,4 +1,5 @@
-//! Jacobians of a footprint boundary point with respect to the camera state (NOTES.md section 6).
+//! Jacobians of a footprint boundary point with respect to the camera state
+//! ([`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7), the Jacobians).
 //!
 //! The footprint at altitude `z'` (either extreme of the vertical uncertainty interval, so
 //! `∂z'/∂z = 1`) is the ellipse `γ(t) = c + R(θ) [A cos t, B sin t]` with

@@ -58,7 +58,7 @@ pub trait ControlLaw: Send + Sync {
     }
 }
 
-/// Gradient ascent on `H` (NOTES.md section 6): [`ptz_gradient`] or [`disk_gradient`].
+/// Gradient ascent on `H` ([`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7)): [`ptz_gradient`] or [`disk_gradient`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct GradientLaw;
 

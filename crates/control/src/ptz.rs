@@ -1,4 +1,5 @@
-//! The gradient of the PTZ coverage objective (NOTES.md sections 5 and 6).
+//! The gradient of the PTZ coverage objective ([`docs/model.md` §5](https://github.com/gvcover/gvcover/blob/main/docs/model.md#5-quality-partition-ties-neutral-zone-h-eqs-21-24-27-29)
+//! and [`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7)).
 //!
 //! `H = ∫_Ω max_{i : q ∈ C_i^gs} f_i φ`. For agent `i` and `ξ ∈ {x, y, z, θ, h, δ}`, by the Leibniz
 //! rule,

@@ -1,5 +1,5 @@
 //! The explicit stepper: single integrators (Eq. 7), one Euler step of `dt` per call, then the
-//! state limits of NOTES.md section 7.
+//! state limits of [`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7) (the stepper).
 //!
 //! A step moves every agent by `dt · K ⊙ v`, `v` the law's direction at the current state
 //! ([`Velocities`]) and `K` the [`Gains`] (`K_xy` for both ground coordinates). Then, for PTZ
@@ -9,8 +9,8 @@
 //!   uncertainty interval stays within the altitude limits;
 //! - `δ` is clamped to `[δ_min, δ_max]`, and below `90° − 2 ·` [`HORIZON_MARGIN_RAD`];
 //! - `|h|` is clamped to `h_max`, and further to `90° − δ −` [`HORIZON_MARGIN_RAD`], so that
-//!   `|h| + δ` stays strictly below `90°` and the footprint stays bounded (NOTES.md section 1 makes
-//!   a state beyond the horizon invalid input; the stepper never produces one);
+//!   `|h| + δ` stays strictly below `90°` and the footprint stays bounded ([`docs/model.md` §1](https://github.com/gvcover/gvcover/blob/main/docs/model.md#1-ptz-footprint-eqs-2-6)
+//!   makes a state beyond the horizon invalid input; the stepper never produces one);
 //! - the pan is not wrapped, and ground positions are not confined to `Ω` (the paper's case 2
 //!   leaves some outside).
 //!

@@ -1,4 +1,5 @@
-//! The PTZ quality partition (Eqs. 22-24, 29; NOTES.md section 5).
+//! The PTZ quality partition (Eqs. 22-24, 29;
+//! [`docs/model.md` §5](https://github.com/gvcover/gvcover/blob/main/docs/model.md#5-quality-partition-ties-neutral-zone-h-eqs-21-24-27-29)).
 //!
 //! `W_i = {q ∈ C_i^gs ∩ Ω : f_i > f_j for every j ≠ i with q ∈ C_j^gs}` (Eq. 22 with its missing
 //! condition restored). Qualities closer than [`Tolerance::quality`] are equal: they are grouped

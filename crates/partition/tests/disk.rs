@@ -141,8 +141,9 @@ fn collinear_agents_get_strips() {
 
 #[test]
 fn a_far_agent_with_a_large_radius_bounds_the_cell() {
-    // NOTES.md section 3: agents on a line at x = 0 (r 0.1), 2 (r 0.1), 3 (r 1.5). The agent at 3
-    // is not a Delaunay neighbour of the one at 0, yet it gives the tighter bound x ≤ 0.7.
+    // `docs/model.md#3-guaranteed-voronoi-cells-eqs-16-18`: agents on a line at x = 0 (r 0.1),
+    // 2 (r 0.1), 3 (r 1.5). The agent at 3 is not a Delaunay neighbour of the one at 0, yet it
+    // gives the tighter bound x ≤ 0.7.
     let region = Region::new(
         vec![c(-5.0, -5.0), c(5.0, -5.0), c(5.0, 5.0), c(-5.0, 5.0)],
         vec![],

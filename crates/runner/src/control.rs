@@ -6,7 +6,7 @@
 /// `|duration − round(duration / dt) · dt| ≤ STEP_MULTIPLE_REL_TOL · duration`.
 pub const STEP_MULTIPLE_REL_TOL: f64 = 1e-9;
 
-/// The control law (NOTES.md section 6).
+/// The control law ([`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ControlLaw {
     /// Gradient ascent on the objective `H`, `u_ξ = K_ξ ∂H/∂ξ` (Eqs. 30-37; Section 5.2 for PTZ

@@ -859,8 +859,8 @@ impl Checker<'_> {
         (position, u)
     }
 
-    /// A simulation keeps each agent's altitude in `[z_min + r^z, z_max − r^z]` (NOTES.md
-    /// section 7), which must not be empty.
+    /// A simulation keeps each agent's altitude in `[z_min + r^z, z_max − r^z]` (the
+    /// stepper of [`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7)), which must not be empty.
     fn altitude_room(
         &mut self,
         camera: &PtzCamera,

@@ -1,4 +1,5 @@
-//! The footprint guaranteed under position uncertainty (Eqs. 8-13; NOTES.md section 2).
+//! The footprint guaranteed under position uncertainty (Eqs. 8-13;
+//! [`docs/model.md` §2](https://github.com/gvcover/gvcover/blob/main/docs/model.md#2-guaranteed-footprint-eqs-8-13)).
 //!
 //! Over the altitude interval `[z − r^z, z + r^z]` every footprint is the same ellipse scaled about
 //! the nadir point `q`, so the intersection over the interval is the intersection of the two

@@ -1,5 +1,5 @@
-//! The exact erosion of an ellipse by a disk: its inner parallel set (NOTES.md section 2,
-//! `exact` erosion mode).
+//! The exact erosion of an ellipse by a disk: its inner parallel set (the `exact`
+//! erosion mode of [`docs/model.md` §2](https://github.com/gvcover/gvcover/blob/main/docs/model.md#2-guaranteed-footprint-eqs-8-13)).
 //!
 //! For an ellipse `E` with boundary `γ(t) = c + R(θ) [a cos t, b sin t]` and unit outward normal
 //! `n(t)`, the erosion by a disk of radius `r` is `E ⊖ r = {p : dist(p, ∁E) ≥ r}`. It is convex,

@@ -1,4 +1,5 @@
-//! The coverage quality `f` (Eq. 25; NOTES.md section 4).
+//! The coverage quality `f` (Eq. 25;
+//! [`docs/model.md` §4](https://github.com/gvcover/gvcover/blob/main/docs/model.md#4-coverage-quality-eqs-25-26)).
 
 use crate::guaranteed::Uncertainty;
 use crate::ptz::{PtzLimits, PtzPose};

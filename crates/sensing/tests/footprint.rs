@@ -15,7 +15,8 @@ fn pose(z: f64, pan: f64, tilt: f64, fov: f64) -> PtzPose {
     }
 }
 
-/// NOTES.md section 1: `(z, h, δ) → a, b_paper, b_exact, |q_c − q|`.
+/// The checked sample values of the footprint (`docs/model.md#1-ptz-footprint-eqs-2-6`):
+/// `(z, h, δ) → a, b_paper, b_exact, |q_c − q|`.
 const SAMPLES: [([f64; 3], [f64; 4]); 2] = [
     ([1.0, 0.3, 0.3], [0.342068, 0.326934, 0.325291, 0.342068]),
     ([2.0, 0.5, 0.26], [0.705735, 0.619803, 0.612765, 1.195168]),

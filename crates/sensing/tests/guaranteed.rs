@@ -36,8 +36,8 @@ fn clearance(inner: &dyn ConvexRegion, outer: &Ellipse, samples: u32) -> f64 {
 
 #[test]
 fn paper_erosion_falls_short_of_the_clearance_by_the_amounts_in_the_notes() {
-    // NOTES.md section 2: short by 1.4e-4 at a = 0.508, b = 0.441, r = 0.05, and by 0.016 at
-    // a = 1, b = 0.5, r = 0.2.
+    // `docs/model.md#2-guaranteed-footprint-eqs-8-13`: short by 1.4e-4 at a = 0.508, b = 0.441,
+    // r = 0.05, and by 0.016 at a = 1, b = 0.5, r = 0.2.
     for (a, b, r, short) in [(0.508, 0.441, 0.05, 1.4e-4), (1.0, 0.5, 0.2, 0.016)] {
         let outer = Ellipse::new(Coord { x: 0.3, y: 0.1 }, a, b, 0.7);
         let shrunk = Ellipse::new(outer.center, a - r, b - r, 0.7);
