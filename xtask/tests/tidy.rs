@@ -385,6 +385,32 @@ fn no_file_cites_the_reading_notes_outside_the_repository() {
 }
 
 #[test]
+fn no_crate_reads_files_outside_itself() {
+    // A published crate's tests run from its package, where `../../scenarios` does not exist:
+    // shipped files are reached through the crate (`crates/runner/tests/data/scenarios`).
+    let needle = ["\"", "../", "../"].concat();
+    let root = root();
+    let mut found = Vec::new();
+    for file in text_files(&root.join("crates")) {
+        if file.extension().is_none_or(|e| e != "rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            if line.contains(&needle) {
+                let rel = file.strip_prefix(&root).unwrap();
+                found.push(format!("{}:{}: {}", rel.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "paths outside the crate, missing from its package:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
 fn slugs_are_githubs() {
     assert_eq!(
         slug("1. PTZ footprint (Eqs. 2-6)"),

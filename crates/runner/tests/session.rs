@@ -1,15 +1,12 @@
 //! The stepping type `Simulation`: the steps of `gvcover run`, the caller's velocities, and the
 //! state checked against the limits.
 
-use std::path::Path;
-
+use crate::common::scenarios;
 use gvcover_runner::session::{DISK_STATE, PTZ_STATE, state};
 use gvcover_runner::{RunError, Scenario, Simulation, StateError};
 
 fn shipped(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(name);
+    let path = scenarios().join(name);
     Scenario::load(&path).unwrap()
 }
 
@@ -109,7 +106,7 @@ fn refused_states_name_the_agent_and_the_component_and_change_nothing() {
 #[test]
 fn a_tilt_at_the_horizon_is_refused() {
     // h_max = 60° and δ_max = 35°: each within its own limit, together beyond the horizon.
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/planning-square.toml");
+    let path = scenarios().join("planning-square.toml");
     let text = std::fs::read_to_string(path)
         .unwrap()
         .replace("tilt_max_deg = 30.0", "tilt_max_deg = 60.0");
