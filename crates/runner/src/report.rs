@@ -616,7 +616,7 @@ mod tests {
 
     fn shipped(name: &str) -> Scenario {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../scenarios")
+            .join("tests/data/scenarios")
             .join(name);
         Scenario::load(&path).expect("a shipped scenario")
     }

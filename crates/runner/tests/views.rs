@@ -12,7 +12,7 @@ use serde_json::Value;
 
 fn scenario(file: &str, duration: Option<f64>) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
+        .join("tests/data/scenarios")
         .join(file);
     let mut text = std::fs::read_to_string(&path).unwrap();
     if let Some(d) = duration {
@@ -109,7 +109,7 @@ fn the_paper_run_keeps_every_step_in_at_most_5_mb() {
 #[test]
 fn run_writes_replay_and_figures_unless_told_not_to_and_replay_needs_a_run() {
     let dir = scratch("views-cli");
-    let gv = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/gv-square.toml");
+    let gv = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenarios/gv-square.toml");
     let gvcover = |args: &[&str]| {
         Command::new(env!("CARGO_BIN_EXE_gvcover"))
             .args(args)
@@ -210,8 +210,8 @@ fn explorer_evaluates_exactly_as_eval_and_refuses_bad_requests() {
             .as_bytes(),
     );
     assert_eq!(a.status, 200);
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper/5.2-case1-square.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/scenarios/paper/5.2-case1-square.toml");
     let text = std::fs::read_to_string(&path).unwrap().replacen(
         "position = [0.5, 1.0, 0.5]",
         "position = [1.25, 2.0, 1.0]",
