@@ -33,3 +33,7 @@ pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
 pub use simulate::{RunError, RunOptions, RunSummary, run};
+
+// Studies: sweeps over parameters and seeds.
+pub mod sweep;
+pub use sweep::{Sweep, SweepError};

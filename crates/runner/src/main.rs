@@ -15,6 +15,8 @@ use clap::{Parser, Subcommand};
 use gvcover_runner::{Report, RunError, RunOptions, Scenario, evaluate, gradients, run};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+mod sweep_cmd;
+
 /// Cooperative visual area coverage by UAV swarms under position uncertainty (Liu et al., 2022).
 #[derive(Debug, Parser)]
 #[command(name = "gvcover", version, about, propagate_version = true)]
@@ -55,6 +57,9 @@ enum Command {
         #[arg(long)]
         yes: bool,
     },
+    /// Run a sweep file (many runs of one base scenario over parameters and seeds), or merge the
+    /// outputs of its shards (`gvcover sweep merge DIR... --out DIR`).
+    Sweep(sweep_cmd::SweepArgs),
 }
 
 /// How a command failed: the message to print and the exit code.
@@ -239,6 +244,7 @@ fn main() -> ExitCode {
             *quiet,
             *yes,
         ),
+        Command::Sweep(args) => sweep_cmd::sweep(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

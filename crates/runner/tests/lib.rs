@@ -8,5 +8,6 @@ mod common;
 mod flight;
 mod hardening;
 mod run;
+mod sweep;
 mod validation;
 mod write;
