@@ -12,6 +12,7 @@ mod figures;
 mod paper;
 mod perf;
 mod reproduce;
+mod studies;
 
 use std::path::PathBuf;
 

@@ -587,17 +587,45 @@ pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {
         .map(|(v, _)| v)
         .zip(sensitivity_outcomes)
         .collect();
-    let (md, json) = tables(&outcomes, &sensitivity)?;
+    let (mut md, json) = tables(&outcomes, &sensitivity)?;
+    // The studies (crate::studies): the Section 5.2 ensembles and the calibration table.
+    let ensembles = crate::studies::run_ensembles(root, &|case| {
+        outcomes
+            .get(case)
+            .map(|o| (o.summary.coverage, o.summary.quality_ratio))
+    })?;
+    let mut studies = crate::studies::ensemble_section(&ensembles);
+    studies.push_str(&crate::studies::calibration_section(root)?);
+    let at = md.find("## Figures").unwrap_or(md.len());
+    md.insert_str(at, &studies);
+    let ensemble_json = serde_json::to_string_pretty(&ensembles)? + "\n";
+    let ensemble_path = root.join("docs/reproduction-ensemble.json");
     let (md_path, json_path) = (
         root.join("docs/reproduction.md"),
         root.join("docs/reproduction.json"),
     );
     if options.check {
-        let stale: Vec<&Path> = [(&md_path, &md), (&json_path, &json)]
+        let mut stale: Vec<&Path> = [(&md_path, &md), (&json_path, &json)]
             .into_iter()
-            .filter(|(p, text)| std::fs::read_to_string(p).map_or(true, |old| &old != *text))
+            .filter(|(p, text)| {
+                std::fs::read_to_string(p).map_or(true, |old| {
+                    crate::studies::mask(&old) != crate::studies::mask(text)
+                })
+            })
             .map(|(p, _)| p.as_path())
             .collect();
+        let committed: Vec<crate::studies::Stats> = std::fs::read_to_string(&ensemble_path)
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or_default();
+        let moved = crate::studies::compare(&committed, &ensembles, crate::studies::TOLERANCE_PP);
+        if !moved.is_empty() {
+            eprintln!(
+                "the ensemble statistics moved beyond their tolerance:\n  {}",
+                moved.join("\n  ")
+            );
+            stale.push(ensemble_path.as_path());
+        }
         if !stale.is_empty() {
             let names: Vec<String> = stale.iter().map(|p| p.display().to_string()).collect();
             bail!(
@@ -609,7 +637,11 @@ pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {
         return Ok(());
     }
     let docs = root.join("docs");
-    for (name, text) in [("reproduction.md", &md), ("reproduction.json", &json)] {
+    for (name, text) in [
+        ("reproduction.md", &md),
+        ("reproduction.json", &json),
+        ("reproduction-ensemble.json", &ensemble_json),
+    ] {
         write_file(&docs, name, text.as_bytes()).with_context(|| format!("writing docs/{name}"))?;
     }
     if !options.no_figures {
