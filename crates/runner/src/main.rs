@@ -86,14 +86,7 @@ impl Failure {
 
 /// The error and every cause below it, `a: b: c`.
 fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
+    gvcover_runner::sweep::error::chain(error)
 }
 
 fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {

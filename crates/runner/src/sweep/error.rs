@@ -87,6 +87,18 @@ impl SweepError {
     }
 }
 
+/// An error and every cause below it, `a: b: c`: how the command prints errors.
+pub fn chain(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut source = error.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
+}
+
 fn lines(file: &std::path::Path, problems: &[String]) -> String {
     let shown: Vec<String> = problems
         .iter()

@@ -18,6 +18,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 use toml::Value;
 
+use super::error::chain;
 use super::plan::{BuildError, build, params_json};
 use super::results::{Appender, read_rows};
 use super::{FieldPath, Row, RunSpec, Shard, Sweep, SweepError, csv_table, run_id};
@@ -171,18 +172,6 @@ fn run_scenario(
         }
         Err(e) => Row::failed(id, params, seed, e, wall),
     }
-}
-
-/// The error and its causes, `a: b: c`.
-pub(crate) fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
 }
 
 /// The directory a run writes into.
