@@ -52,3 +52,6 @@ pub use replay::{ReplayError, ReplayInfo};
 pub use rundir::{RunData, RunDirError};
 pub use serve::{Explorer, ServeError, serve};
 pub use views::{Views, ViewsError, write_views};
+// Studies: sweeps over parameters and seeds.
+pub mod sweep;
+pub use sweep::{Sweep, SweepError};

@@ -21,6 +21,8 @@ use gvcover_runner::{
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+mod sweep_cmd;
+
 /// Cooperative visual area coverage by UAV swarms under position uncertainty (Liu et al., 2022).
 #[derive(Debug, Parser)]
 #[command(name = "gvcover", version, about, propagate_version = true)]
@@ -92,6 +94,9 @@ enum Command {
         #[arg(long, value_name = "P")]
         port: Option<u16>,
     },
+    /// Run a sweep file (many runs of one base scenario over parameters and seeds), or merge the
+    /// outputs of its shards (`gvcover sweep merge DIR... --out DIR`).
+    Sweep(sweep_cmd::SweepArgs),
 }
 
 /// How a command failed: the message to print and the exit code.
@@ -406,6 +411,7 @@ fn main() -> ExitCode {
         Command::Replay { dir, output } => views(dir, true, false, output.as_deref(), false),
         Command::Plot { dir } => views(dir, false, true, None, false),
         Command::Serve { scenario, port } => explore(scenario, port.unwrap_or(0)),
+        Command::Sweep(args) => sweep_cmd::sweep(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,6 +10,7 @@ mod flight;
 mod hardening;
 mod run;
 mod session;
+mod sweep;
 mod validation;
 mod views;
 mod write;
