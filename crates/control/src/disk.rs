@@ -29,8 +29,10 @@ use gvcover_geometry::{
     ConvexRegion, Coord, CurveId, CurvedPolygon, Density, HyperbolicHalfPlane, Region, Tolerance,
 };
 use gvcover_partition::gv::convex_cells;
-use gvcover_partition::gv::partition_radius;
-use gvcover_partition::{DiskPartitionKind, PartitionError};
+use gvcover_partition::{
+    DiskPartitionKind, PairBoundary, PairConstraint, PairWeight, PartitionError, pair_constraint,
+    pair_weights,
+};
 use gvcover_sensing::DiskAgent;
 use rayon::prelude::*;
 
@@ -91,10 +93,10 @@ pub fn disk_gradient_with_cells(
     convex: &[CurvedPolygon],
     tol: &Tolerance,
 ) -> Vec<Coord<f64>> {
-    let radii: Vec<f64> = agents.iter().map(|a| partition_radius(a, kind)).collect();
+    let weights = pair_weights(agents, kind);
     let parts: Vec<Terms> = (0..agents.len())
         .into_par_iter()
-        .map(|j| agent_terms(region, density, agents, &radii, convex, j, tol))
+        .map(|j| agent_terms(region, density, agents, &weights, convex, j, tol))
         .collect();
     let mut grad = vec![Coord { x: 0.0, y: 0.0 }; agents.len()];
     for (j, t) in parts.into_iter().enumerate() {
@@ -117,7 +119,7 @@ fn agent_terms(
     region: &Region,
     density: &Density,
     agents: &[DiskAgent],
-    radii: &[f64],
+    weights: &[PairWeight],
     convex: &[CurvedPolygon],
     j: usize,
     tol: &Tolerance,
@@ -143,14 +145,16 @@ fn agent_terms(
         .collect();
     tags.sort_unstable();
     tags.dedup();
-    let halves: Vec<(usize, HyperbolicHalfPlane)> = tags
+    // Each tagged neighbour's boundary: a branch around `q_j` with the cell inside (GV, and AWGV
+    // with a non-negative offset) or around `q_i` with the cell outside (AWGV, negative offset).
+    let halves: Vec<(usize, PairBoundary)> = tags
         .iter()
-        .map(|&i| {
-            (
-                i,
-                HyperbolicHalfPlane::new(qj, radii[j], agents[i].q, radii[i]),
-            )
-        })
+        .filter_map(
+            |&i| match pair_constraint(qj, weights[j], agents[i].q, weights[i]) {
+                PairConstraint::Bounded(b) => Some((i, b)),
+                PairConstraint::Empty | PairConstraint::Free => None,
+            },
+        )
         .collect();
     let pad = 2.0 * tol.chord_m + tol.merge_m;
     let disk_box = Aabb::of_ellipse(&disk, pad);
@@ -161,7 +165,7 @@ fn agent_terms(
     // disk lies outside it, `A_j` is empty.
     let (near_halves, far): (Vec<_>, Vec<_>) = halves
         .iter()
-        .partition(|(_, h)| hyperbola_may_meet(h, disk.center, disk.a + pad));
+        .partition(|(_, h)| hyperbola_may_meet(h.curve(), disk.center, disk.a + pad));
     if far.iter().any(|(_, h)| h.level(disk.center) > 0.0) {
         return terms;
     }
@@ -194,7 +198,11 @@ fn agent_terms(
     {
         let knots = ellipse_knots(&disk, tol);
         let mut cutters = region_cutters(region, &disk_box);
-        cutters.extend(near_halves.iter().map(|(_, h)| Cutter::Hyperbola(*h)));
+        cutters.extend(
+            near_halves
+                .iter()
+                .map(|(_, h)| Cutter::Hyperbola(*h.curve())),
+        );
         let weight_at = |p: Coord<f64>| f64::from(u8::from(in_cell(p, usize::MAX) && in_omega(p)));
         let weight = |t: f64| weight_at(disk.point(t));
         // A run of `GROUP` pieces of the circle strays from its chord by at most `ρ Δt² / 8`;
@@ -264,7 +272,9 @@ fn agent_terms(
     // widened ends twice where they overlap, and the gap between them has weight zero).
     let all_runs = runs(cell);
     // A hyperbola that cannot meet the disk bounds no part of `A_j` (the weight holds `[γ ∈ C_j]`).
-    for &(i, h) in &near_halves {
+    for &(i, boundary) in &near_halves {
+        let h = *boundary.curve();
+        let outer = matches!(boundary, PairBoundary::Outer(_));
         let mut run = all_runs.iter().filter(|r| r.curve == i).peekable();
         if run.peek().is_none() {
             continue;
@@ -330,8 +340,8 @@ fn agent_terms(
         cutters.extend(
             near_halves
                 .iter()
-                .filter(|(k, g)| *k != i && hyperbola_may_meet(g, centre, half_diagonal))
-                .map(|(_, g)| Cutter::Hyperbola(*g)),
+                .filter(|(k, g)| *k != i && hyperbola_may_meet(g.curve(), centre, half_diagonal))
+                .map(|(_, g)| Cutter::Hyperbola(*g.curve())),
         );
         let refined =
             refine_knots_with_points(|t| h.point(t), |p| h.param(p), &knots, &cutters, pad);
@@ -356,6 +366,9 @@ fn agent_terms(
                 .chain(disk_root)
                 .reduce(f64::min)
         };
+        // An outer boundary's branch has the neighbour as its own focus: the closed form and the
+        // integrand give the two halves the other way round.
+        let (qa, qb) = if outer { (qi, qj) } else { (qj, qi) };
         let v = if density.is_uniform() {
             let phi = density.value(qj);
             integrate_closed(&knots, &knot_weights, weight, locate, |t| {
@@ -371,11 +384,12 @@ fn agent_terms(
                 weight,
                 locate,
                 |t| {
-                    let (p, f) = focal_integrand(&h, qj, qi, t);
+                    let (p, f) = focal_integrand(&h, qa, qb, t);
                     f.map(|f| density.value(p) * f)
                 },
             )
         };
+        let v = if outer { [v[2], v[3], v[0], v[1]] } else { v };
         terms.own = terms.own + Coord { x: v[0], y: v[1] };
         terms.pushes.push((i, Coord { x: -v[2], y: -v[3] }));
     }

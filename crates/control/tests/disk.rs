@@ -11,11 +11,11 @@ use crate::common::{c, concave, disk, disk_fd, fine, square};
 /// Finite-difference step, metres (see the PTZ tests for the choice).
 const STEP: f64 = 1e-3;
 /// `|g − fd| ≤ REL · max(|fd|, FLOOR · max_i ‖fd_i‖∞)` per component.
-const REL: f64 = 1e-4;
+pub(crate) const REL: f64 = 1e-4;
 /// See [`REL`].
 const FLOOR: f64 = 1e-2;
 
-fn check(
+pub(crate) fn check(
     region: &Region,
     density: &Density,
     agents: &[DiskAgent],

@@ -43,7 +43,7 @@ impl EdgeTag {
         t1: 0.0,
     };
 
-    fn sub(self, s0: f64, s1: f64) -> Self {
+    pub(crate) fn sub(self, s0: f64, s1: f64) -> Self {
         let dt = self.t1 - self.t0;
         Self {
             curve: self.curve,
@@ -606,7 +606,7 @@ fn first_entry_point(b: &Builder) -> Coord<f64> {
 }
 
 /// Removes vertices within `eps` of their successor (the edge leaving the successor is kept).
-fn merge_close(poly: &mut CurvedPolygon, eps: f64) {
+pub(crate) fn merge_close(poly: &mut CurvedPolygon, eps: f64) {
     let n = poly.points.len();
     if n < 2 {
         return;

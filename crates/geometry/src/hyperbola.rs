@@ -39,9 +39,16 @@ pub struct HyperbolicHalfPlane {
 impl HyperbolicHalfPlane {
     /// The region of `i` against `j`, for centres `q_i`, `q_j` and uncertainty radii `r_i`, `r_j`.
     pub fn new(qi: Coord<f64>, ri: f64, qj: Coord<f64>, rj: f64) -> Self {
+        Self::with_alpha(qi, qj, 0.5 * (ri.max(0.0) + rj.max(0.0)))
+    }
+
+    /// `{q : ‖q − q_j‖ − ‖q − q_i‖ ≥ 2α}` for a given `α ≥ 0`: the region [`new`](Self::new)
+    /// builds from `α = (r_i + r_j)/2`, for any other offset between the two distances (the
+    /// additively weighted partition's, `docs/model.md`). Empty when `c ≤ α`; a negative or NaN
+    /// `α` gives the empty region too (the caller takes the other branch for a negative offset).
+    pub fn with_alpha(qi: Coord<f64>, qj: Coord<f64>, alpha: f64) -> Self {
         let d = qj - qi;
         let dist = fast_hypot(d.x, d.y);
-        let alpha = 0.5 * (ri.max(0.0) + rj.max(0.0));
         let c = 0.5 * dist;
         let ex = if dist > 0.0 {
             Coord {
@@ -56,7 +63,7 @@ impl HyperbolicHalfPlane {
         } else {
             0.0
         };
-        let empty = !(c > alpha && beta > 0.0 && beta.is_finite());
+        let empty = !(c > alpha && alpha >= 0.0 && beta > 0.0 && beta.is_finite());
         Self {
             mid: Coord {
                 x: 0.5 * (qi.x + qj.x),

@@ -26,6 +26,8 @@ pub use clip::{
     clip_convex_in_place, closed_polygon, flattened_ring, point_in_convex, ring_bounds,
     signed_area,
 };
+pub mod outside;
+pub use outside::{OutsideScratch, clip_outside_in_place};
 pub mod convex;
 pub use convex::{
     ConvexPiece, PieceOwner, convex_difference, convex_intersection, convex_piece,

@@ -201,7 +201,7 @@ pub fn evaluate_disk(
                     let seen = clip_convex(&convex[i], &disk, SENSING_CURVE, tol);
                     (
                         Footprint::disk(agent.q, disk.a),
-                        region.intersect_convex(&seen, tol),
+                        crate::awgv::cell_in_region(region, &seen, kind, tol),
                         footprint,
                         Some((agent.q, disk.a)),
                     )

@@ -11,16 +11,25 @@
 //! once `d_ij ≥ 2R + r_i + r_j`. Candidates come in increasing distance from a bucket grid (an
 //! R*-tree for swarms that would crowd it), so the scan stops at the first `j` with
 //! `d_ij ≥ 2R + r_i + r_max`.
+//!
+//! The additively weighted cells ([`crate::awgv`]) are built by the same scan: a pair with a
+//! negative offset cuts the cell by the other branch ([`clip_outside_in_place`]), and the bound is
+//! the same argument with the offset `2a_ij = r_i + r_j + s_j − s_i` for `r_i + r_j`: `j` cannot
+//! cut once `d_ij ≥ 2R + r_i + (r_j + s_j) − s_i`, so the scan stops at the first `j` with
+//! `d_ij ≥ 2R + r_i + max_k (r_k + s_k) − s_i` (with every `s = 0`, GV's bound, bit for bit).
 
 use gvcover_geometry::{
-    ClipScratch, ConvexRegion, Coord, CurveId, CurvedPolygon, HyperbolicHalfPlane, MultiPolygon,
-    Region, Tolerance, clip_convex_in_place,
+    ClipScratch, ConvexRegion, Coord, CurveId, CurvedPolygon, MultiPolygon, OutsideScratch, Region,
+    Tolerance, clip_convex_in_place, clip_outside_in_place,
 };
 use gvcover_sensing::DiskAgent;
 use rayon::prelude::*;
 use rstar::RTree;
 use rstar::primitives::GeomWithData;
 
+use crate::awgv::{
+    PairBoundary, PairConstraint, PairWeight, cell_in_region, pair_constraint, pair_weights,
+};
 use crate::grid::Grid;
 
 /// Which cells disk sensors get.
@@ -32,23 +41,30 @@ pub enum DiskPartitionKind {
     /// Ordinary Voronoi cells: the partition ignores the uncertainty (it still shrinks the
     /// guaranteed footprints).
     Voronoi,
+    /// Additively weighted GV cells ([`crate::awgv`]): GV with each agent's sensing radius
+    /// taken off its worst-case distance, so that a large sensor keeps more of its disk. Not
+    /// convex where a neighbour's sensing radius exceeds the agent's by more than the two
+    /// uncertainties.
+    Awgv,
 }
 
 /// GV (or Voronoi) cells, one per agent in input order.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct GvCells {
-    /// Each cell before the intersection with `Ω`: convex, within a box around `Ω`, edges tagged
-    /// `CurveId(j)` where they lie on the boundary against agent `j`. Empty when the agent's
-    /// uncertainty disk overlaps another's.
+    /// Each cell before the intersection with `Ω`: convex (GV, Voronoi; AWGV cells are
+    /// star-shaped about their agent), within a box around `Ω`, edges tagged `CurveId(j)` where
+    /// they lie on the boundary against agent `j`. Empty when the agent's uncertainty disk
+    /// overlaps another's (AWGV: when a neighbour's constraint leaves it nothing).
     pub convex: Vec<CurvedPolygon>,
     /// Each cell within `Ω`.
     pub cells: Vec<MultiPolygon<f64>>,
 }
 
-/// The radius the partition uses for agent `i`: its uncertainty for GV, zero for Voronoi.
+/// The radius the partition uses for agent `i`: its uncertainty for GV and AWGV, zero for
+/// Voronoi (AWGV's sensing radii are in [`pair_weights`]).
 pub fn partition_radius(agent: &DiskAgent, kind: DiskPartitionKind) -> f64 {
     match kind {
-        DiskPartitionKind::Gv => agent.uncertainty_m.max(0.0),
+        DiskPartitionKind::Gv | DiskPartitionKind::Awgv => agent.uncertainty_m.max(0.0),
         DiskPartitionKind::Voronoi => 0.0,
     }
 }
@@ -68,7 +84,7 @@ pub fn gv_cells(
     let convex = convex_cells(region, agents, kind, tol);
     let cells = convex
         .par_iter()
-        .map(|c| region.intersect_convex(c, tol))
+        .map(|c| cell_in_region(region, c, kind, tol))
         .collect();
     GvCells { convex, cells }
 }
@@ -80,10 +96,11 @@ pub fn convex_cells(
     kind: DiskPartitionKind,
     tol: &Tolerance,
 ) -> Vec<CurvedPolygon> {
-    let radii: Vec<f64> = agents.iter().map(|a| partition_radius(a, kind)).collect();
+    let weights = pair_weights(agents, kind);
     let finite = |a: &DiskAgent| a.q.x.is_finite() && a.q.y.is_finite();
     let index = Index::new(agents, finite);
-    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    // The largest `r_j + s_j` (the pruning bound of the module docs; `r_max` for GV).
+    let w_max = weights.iter().map(|w| w.r + w.s).fold(0.0, f64::max);
     let frame = window(region);
     // One cell per agent, independent of the others: in parallel on rayon's pool (the caller's
     // thread count), collected in index order, so the result does not depend on the threads.
@@ -93,7 +110,7 @@ pub fn convex_cells(
         .enumerate()
         .map_init(CellScratch::default, |scratch, (i, a)| {
             if finite(a) {
-                cell_of(i, agents, &radii, r_max, &index, &frame, tol, scratch)
+                cell_of(i, agents, &weights, w_max, &index, &frame, tol, scratch)
             } else {
                 CurvedPolygon::empty()
             }
@@ -147,6 +164,7 @@ impl Index {
 struct CellScratch {
     cell: CurvedPolygon,
     clip: ClipScratch,
+    outside: OutsideScratch,
 }
 
 /// A box around `Ω`, slightly larger so that no cell edge coincides with `∂Ω` by construction.
@@ -183,8 +201,8 @@ const WINDOW_GROWTH: f64 = 4.0;
 fn cell_of(
     i: usize,
     agents: &[DiskAgent],
-    radii: &[f64],
-    r_max: f64,
+    weights: &[PairWeight],
+    w_max: f64,
     index: &Index,
     frame: &CurvedPolygon,
     tol: &Tolerance,
@@ -195,7 +213,11 @@ fn cell_of(
     // clipping test that dismisses most of them).
     let mut near: Vec<(f64, usize)> = Vec::with_capacity(NEAR);
     near.extend(index.by_distance(qi).take(NEAR));
-    let CellScratch { cell, clip } = scratch;
+    let CellScratch {
+        cell,
+        clip,
+        outside,
+    } = scratch;
     // The finished cell, copied out at its size (`Vec::clone` allocates exactly its length).
     let finished = |cell: &CurvedPolygon| CurvedPolygon {
         points: cell.points.clone(),
@@ -203,7 +225,9 @@ fn cell_of(
     };
     let (Some((fmin, fmax)), Some(&(d, _))) = (frame.bounds(), near.get(WINDOW_NEIGHBOUR)) else {
         cell.set_from(frame);
-        clipped_cell(i, agents, radii, r_max, index, &near, cell, tol, clip);
+        clipped_cell(
+            i, agents, weights, w_max, index, &near, cell, tol, clip, outside,
+        );
         return finished(cell);
     };
     let mut half = d.max(tol.merge_m);
@@ -222,7 +246,9 @@ fn cell_of(
         } else {
             cell.set_rectangle(wmin, wmax);
         }
-        clipped_cell(i, agents, radii, r_max, index, &near, cell, tol, clip);
+        clipped_cell(
+            i, agents, weights, w_max, index, &near, cell, tol, clip, outside,
+        );
         // Sides of the window inside the frame; a vertex exactly on one means the cell was cut
         // by the window (clipping keeps points on straight edges exactly on them).
         let artificial = |p: &Coord<f64>| {
@@ -249,16 +275,17 @@ const NEAR: usize = 16;
 fn clipped_cell(
     i: usize,
     agents: &[DiskAgent],
-    radii: &[f64],
-    r_max: f64,
+    weights: &[PairWeight],
+    w_max: f64,
     index: &Index,
     near: &[(f64, usize)],
     cell: &mut CurvedPolygon,
     tol: &Tolerance,
     scratch: &mut ClipScratch,
+    outside: &mut OutsideScratch,
 ) {
     let qi = agents[i].q;
-    let ri = radii[i];
+    let wi = weights[i];
     let mut reach = max_distance(cell, qi);
     let mut corners = box_corners(cell);
     // The rest of the index, only if the scan gets past `near`.
@@ -267,29 +294,41 @@ fn clipped_cell(
         if j == i {
             continue;
         }
-        if d >= 2.0 * reach + ri + r_max {
+        if d >= 2.0 * reach + wi.r + w_max - wi.s {
             break;
         }
-        let (qj, rj) = (agents[j].q, radii[j]);
-        if d == 0.0 && ri + rj == 0.0 {
-            // Coincident agents without uncertainty: the lower index keeps the shared cell.
+        let (qj, wj) = (agents[j].q, weights[j]);
+        if d == 0.0 && crate::awgv::pair_offset(wi, wj) == 0.0 {
+            // Coincident agents with nothing between them: the lower index keeps the shared cell.
             if j < i {
                 cell.clear();
                 return;
             }
             continue;
         }
-        let h = HyperbolicHalfPlane::new(qi, ri, qj, rj);
-        if h.is_empty() {
-            cell.clear();
-            return;
-        }
-        // The half-plane is convex: holding the bounding box's corners, it holds the cell, and
-        // four level values replace one per vertex for most neighbours.
-        if corners.iter().all(|&p| h.level(p) <= 0.0) {
-            continue;
-        }
-        if clip_convex_in_place(cell, &h, CurveId(j as u32), tol, scratch) {
+        let cut = match pair_constraint(qi, wi, qj, wj) {
+            PairConstraint::Empty => {
+                cell.clear();
+                return;
+            }
+            PairConstraint::Free => continue,
+            PairConstraint::Bounded(PairBoundary::Inner(h)) => {
+                // The half-plane is convex: holding the bounding box's corners, it holds the
+                // cell, and four level values replace one per vertex for most neighbours.
+                if corners.iter().all(|&p| h.level(p) <= 0.0) {
+                    continue;
+                }
+                clip_convex_in_place(cell, &h, CurveId(j as u32), tol, scratch)
+            }
+            PairConstraint::Bounded(PairBoundary::Outer(k)) => {
+                // The blocker lies beyond its vertex's tangent, `x ≤ −α` in its frame.
+                if corners.iter().all(|&p| k.to_local(p).x > -k.alpha()) {
+                    continue;
+                }
+                clip_outside_in_place(cell, &k, CurveId(j as u32), tol, outside)
+            }
+        };
+        if cut {
             if cell.is_empty() {
                 cell.clear();
                 return;

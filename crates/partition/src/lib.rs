@@ -17,6 +17,8 @@
 mod grid;
 pub mod gv;
 pub use gv::{DiskPartitionKind, GvCells, gv_cells};
+pub mod awgv;
+pub use awgv::{PairBoundary, PairConstraint, PairWeight, pair_constraint, pair_weights};
 
 pub mod quality;
 pub use quality::{QualityPartition, Tie, quality_partition, quality_partition_convex};

@@ -2,6 +2,7 @@
 
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
+mod awgv;
 mod common;
 mod degenerate;
 mod disk;

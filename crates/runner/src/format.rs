@@ -99,6 +99,8 @@ pub(crate) enum PartitionKind {
     Quality,
     Gv,
     Voronoi,
+    /// The additively weighted GV partition (disk sensors).
+    Awgv,
 }
 
 /// `[partition]`.

@@ -36,7 +36,7 @@ pub fn sensor_name(swarm: &Swarm) -> &'static str {
     }
 }
 
-/// The partition kind as written in scenario files: `quality`, `gv` or `voronoi`.
+/// The partition kind as written in scenario files: `quality`, `gv`, `voronoi` or `awgv`.
 pub fn partition_name(swarm: &Swarm) -> &'static str {
     match swarm {
         Swarm::Ptz { .. } => "quality",
@@ -48,6 +48,10 @@ pub fn partition_name(swarm: &Swarm) -> &'static str {
             partition: DiskPartitionKind::Voronoi,
             ..
         } => "voronoi",
+        Swarm::Disk {
+            partition: DiskPartitionKind::Awgv,
+            ..
+        } => "awgv",
     }
 }
 

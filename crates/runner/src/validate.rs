@@ -715,6 +715,7 @@ impl Checker<'_> {
             PartitionKind::Quality => "quality",
             PartitionKind::Gv => "gv",
             PartitionKind::Voronoi => "voronoi",
+            PartitionKind::Awgv => "awgv",
         };
         match (kind?, chosen) {
             (SensorKind::Ptz, None) => Some(None),
@@ -735,12 +736,13 @@ impl Checker<'_> {
             (SensorKind::Disk, Some(k)) => match k.get_ref() {
                 PartitionKind::Gv => Some(Some(DiskPartitionKind::Gv)),
                 PartitionKind::Voronoi => Some(Some(DiskPartitionKind::Voronoi)),
+                PartitionKind::Awgv => Some(Some(DiskPartitionKind::Awgv)),
                 PartitionKind::Quality => {
                     self.report(
                         "partition.kind",
                         Some(k.span()),
                         Some("\"quality\"".into()),
-                        "disk sensors use kind = \"gv\" (the default) or \"voronoi\"",
+                        "disk sensors use kind = \"gv\" (the default), \"voronoi\" or \"awgv\"",
                     );
                     None
                 }

@@ -174,6 +174,7 @@ impl Scenario {
                 let kind = match partition {
                     DiskPartitionKind::Gv => "gv",
                     DiskPartitionKind::Voronoi => "voronoi",
+                    DiskPartitionKind::Awgv => "awgv",
                 };
                 root.insert(
                     "partition".into(),
