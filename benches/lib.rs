@@ -100,6 +100,35 @@ pub fn uniform_disk_swarm(
     (region, agents)
 }
 
+/// [`uniform_disk_swarm`] with heterogeneous sensing radii: the same positions, and each agent's
+/// radius drawn uniformly from `radius_range_m` by a second SplitMix64 stream (seed `!seed`), for
+/// the additively weighted partition's benchmarks.
+///
+/// # Panics
+///
+/// If `n == 0`.
+///
+/// ```
+/// use gvcover_benches::{heterogeneous_disk_swarm, uniform_disk_swarm};
+/// let (_, a) = heterogeneous_disk_swarm(100, 42, (0.3, 0.7), 0.05);
+/// let (_, u) = uniform_disk_swarm(100, 42, 0.5, 0.05);
+/// assert!(a.iter().zip(&u).all(|(a, u)| a.q == u.q));
+/// assert!(a.iter().all(|a| (0.3..0.7).contains(&a.radius_m)));
+/// ```
+pub fn heterogeneous_disk_swarm(
+    n: usize,
+    seed: u64,
+    radius_range_m: (f64, f64),
+    uncertainty_m: f64,
+) -> (Region, Vec<DiskAgent>) {
+    let (region, mut agents) = uniform_disk_swarm(n, seed, radius_range_m.0, uncertainty_m);
+    let mut rng = SplitMix64::new(!seed);
+    for a in &mut agents {
+        a.radius_m = radius_range_m.0 + (radius_range_m.1 - radius_range_m.0) * rng.next_f64();
+    }
+    (region, agents)
+}
+
 /// A least-squares fit of `ln t = k · ln n + c`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PowerFit {

@@ -7,6 +7,10 @@
 //! - group `gv_partition`: [`gv_cells`] with [`DiskPartitionKind::Gv`]; with
 //!   `GVCOVER_BENCH_LARGE=1` also `n = 30000` and `n = 100000` (the scale issue's "100,000 agents
 //!   in at most 3 s on one thread"; one run takes seconds, so these add a few minutes);
+//! - group `awgv_partition`: [`gv_cells`] with [`DiskPartitionKind::Awgv`] on the same positions
+//!   with heterogeneous sensing radii drawn uniformly from [`AWGV_RADII_M`]
+//!   ([`heterogeneous_disk_swarm`]), up to `n = 10000` (the AWGV issue's target: within 1.3× of
+//!   `gv_partition` at the same `n`);
 //! - group `evaluate_disk`: [`evaluate_disk`] (the partition, the guaranteed footprints, `H` and
 //!   the coverage). One run at `n = 10000` takes seconds, so ten samples would take well over a
 //!   minute: that size is measured only with `GVCOVER_BENCH_LARGE=1`, and larger ones never here
@@ -29,8 +33,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput};
 use gvcover_benches::{
-    fit_power_law, large_sizes, median, per_agent_ratio, process_cpu_ns, rayon_threads,
-    timing_loops, uniform_disk_swarm, wants_group,
+    fit_power_law, heterogeneous_disk_swarm, large_sizes, median, per_agent_ratio, process_cpu_ns,
+    rayon_threads, timing_loops, uniform_disk_swarm, wants_group,
 };
 use gvcover_geometry::{Density, Region, Tolerance};
 use gvcover_partition::{DiskPartitionKind, GvCells, evaluate_disk, gv_cells};
@@ -53,6 +57,31 @@ const UNCERTAINTY_M: f64 = 0.05;
 const LARGE_OBJECTIVE: usize = 10000;
 /// The largest size of the `evaluate_disk` group, whatever the environment.
 const MAX_OBJECTIVE: usize = 10000;
+
+/// The range the `awgv_partition` group draws sensing radii from, metres (mean 0.5, the GV
+/// workload's radius).
+const AWGV_RADII_M: (f64, f64) = (0.3, 0.7);
+
+/// The `awgv_partition` group's workloads: the sizes of [`SIZES`], heterogeneous radii.
+fn awgv_workloads() -> Vec<Workload> {
+    SIZES
+        .iter()
+        .map(|&n| {
+            let (region, agents) = heterogeneous_disk_swarm(n, SEED, AWGV_RADII_M, UNCERTAINTY_M);
+            let tol = Tolerance::for_extent(region.extent());
+            Workload {
+                n,
+                region,
+                tol,
+                agents,
+            }
+        })
+        .collect()
+}
+
+fn awgv_partition(w: &Workload) -> GvCells {
+    gv_cells(&w.region, &w.agents, DiskPartitionKind::Awgv, &w.tol)
+}
 
 /// The workloads of the `evaluate_disk` group and fit.
 fn objective_loads(loads: &[Workload]) -> impl Iterator<Item = &Workload> {
@@ -125,6 +154,16 @@ fn bench(c: &mut Criterion, loads: &[Workload]) {
         group.throughput(Throughput::Elements(w.n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(w.n), w, |b, w| {
             b.iter(|| partition(black_box(w)))
+        });
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("awgv_partition");
+    configure(&mut group);
+    for w in &awgv_workloads() {
+        group.throughput(Throughput::Elements(w.n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(w.n), w, |b, w| {
+            b.iter(|| awgv_partition(black_box(w)))
         });
     }
     group.finish();
@@ -248,6 +287,11 @@ fn main() {
     eprintln!("timing loops on {} rayon thread(s)", rayon_threads());
     if wants_group(filter, "gv_partition") {
         fit("gv_partition", &loads, |w| partition(w).cells.len() as f64);
+    }
+    if wants_group(filter, "awgv_partition") {
+        fit("awgv_partition", &awgv_workloads(), |w| {
+            awgv_partition(w).cells.len() as f64
+        });
     }
     if wants_group(filter, "evaluate_disk") {
         fit("evaluate_disk", objective_loads(&loads), objective);

@@ -229,6 +229,68 @@ fn fig2(root: &Path, dir: &Path, style: &Style) -> Result<()> {
     Ok(())
 }
 
+/// Section 5.1 case 1 with GV and with AWGV cells (our own comparison, issue 20): the two
+/// partitions side by side at the same start and at each run's end, and `H` of both over the run.
+fn awgv_vs_gv(dir: &Path, outcomes: &BTreeMap<String, Outcome>, style: &Style) -> Result<()> {
+    let (Some(gv), Some(aw)) = (
+        outcomes.get("5.1-case1-square"),
+        outcomes.get("5.1-case1-square-awgv"),
+    ) else {
+        return Ok(());
+    };
+    let wide = Style {
+        width: 2 * style.width,
+        ..*style
+    };
+    for (name, at_end) in [("start", false), ("end", true)] {
+        let k = |o: &Outcome| {
+            if at_end {
+                o.paths.first().map_or(0, |p| p.len().saturating_sub(1))
+            } else {
+                0
+            }
+        };
+        let (gs, ge) = evaluate_swarm(&gv.scenario, swarm_at(gv, k(gv)))?;
+        let (as_, ae) = evaluate_swarm(&aw.scenario, swarm_at(aw, k(aw)))?;
+        let t = if at_end {
+            format!("t = {} s", gv.summary.t_s)
+        } else {
+            "t = 0 s".to_owned()
+        };
+        partition_pair(
+            &dir.join(format!("awgv-vs-gv-{name}.png")),
+            [&format!("GV, {t}"), &format!("AWGV, {t}")],
+            [
+                (gv.scenario.region(), &gs, &ge),
+                (aw.scenario.region(), &as_, &ae),
+            ],
+            &wide,
+        )?;
+    }
+    let h = |o: &Outcome| o.series.iter().map(|r| (r[0], r[1])).collect::<Vec<_>>();
+    line_chart(
+        &dir.join("awgv-vs-gv-h.png"),
+        "5.1 case 1: H with GV and with AWGV cells",
+        "t (s)",
+        "H",
+        &[
+            Series {
+                name: "GV".into(),
+                points: h(gv),
+            },
+            Series {
+                name: "AWGV".into(),
+                points: h(aw),
+            },
+        ],
+        &Style {
+            height: style.height / 2,
+            ..*style
+        },
+    )?;
+    Ok(())
+}
+
 /// Draws every figure.
 pub(crate) fn all(root: &Path, outcomes: &BTreeMap<String, Outcome>) -> Result<()> {
     let dir = root.join("docs/figures");
@@ -239,6 +301,7 @@ pub(crate) fn all(root: &Path, outcomes: &BTreeMap<String, Outcome>) -> Result<(
         .map(|o| run_figures(&dir, o, &style).with_context(|| format!("figures of {}", o.id)))
         .collect::<Result<Vec<()>>>()?;
     fig2(root, &dir, &style)?;
+    awgv_vs_gv(&dir, outcomes, &style)?;
     hyperbola_panels(
         &dir.join("fig3-hyperbolas.png"),
         &[

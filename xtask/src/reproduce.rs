@@ -515,6 +515,7 @@ fn tables(
             gaussian_at_start(o)
         );
     }
+    awgv_table(&mut md, outcomes);
     md.push_str("\n## Flown runs (Figs. 11, 13, 15)\n\n");
     md.push_str("The paper shows each UAV's position and position error while it flies to its planned site, errors \"less than 0.2 m converging to 0\". In the `-flown` scenarios every agent is a quadrotor (`gvcover-vehicle`, the default 27 g vehicle) tracking the planned set-points; coverage is evaluated at the actual positions. Deviation = distance between actual and planned position after the first 2 s, against the planner's uncertainty radii.\n\n");
     md.push_str("| run | coverage (flown) | coverage (kinematic) | largest tracking error | after 2 s | horizontal deviation | vertical deviation | within r^q, r^z |\n|---|---|---|---|---|---|---|---|\n");
@@ -571,6 +572,47 @@ fn tables(
     md.push_str("- [Voronoi vs GV (Fig. 2)](figures/fig2-voronoi-vs-gv.png), [hyperbolic boundaries (Fig. 3)](figures/fig3-hyperbolas.png), [animation of Section 5.2 case 1](figures/5.2-case1-square.gif)\n");
     let json = serde_json::to_string_pretty(&entries)? + "\n";
     Ok((md, json))
+}
+
+/// Section 5.1 case 1 with GV and with AWGV cells over the run: our own comparison (issue 20),
+/// not a number of the paper.
+fn awgv_table(md: &mut String, outcomes: &BTreeMap<String, Outcome>) {
+    let (Some(gv), Some(aw)) = (
+        outcomes.get("5.1-case1-square"),
+        outcomes.get("5.1-case1-square-awgv"),
+    ) else {
+        return;
+    };
+    md.push_str(
+        "\n## Section 5.1 case 1 with the additively weighted GV partition (our own row)\n\n",
+    );
+    md.push_str("Not a number of the paper, which uses GV cells only: the same swarm, law, gain and step with\n");
+    md.push_str("`[partition] kind = \"awgv\"` (`scenarios/paper/5.1-case1-square-awgv.toml`; `docs/model.md` says\n");
+    md.push_str("when each partition is the right choice). Coverage is the union of the guaranteed disks and so\n");
+    md.push_str("depends on the partition only through where the agents go; `H` counts each disk within its own cell.\n\n");
+    md.push_str("| t (s) | coverage, GV | coverage, AWGV | H, GV | H, AWGV | H, AWGV / GV |\n|---|---|---|---|---|---|\n");
+    let at = |o: &Outcome, t: f64| {
+        o.series
+            .iter()
+            .min_by(|a, b| (a[0] - t).abs().total_cmp(&(b[0] - t).abs()))
+            .copied()
+    };
+    for t in [0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0] {
+        let (Some(g), Some(a)) = (at(gv, t), at(aw, t)) else {
+            continue;
+        };
+        let _ = writeln!(
+            md,
+            "| {:.1} | {:.2} % | {:.2} % | {:.4} | {:.4} | {:.3} |",
+            g[0],
+            pct(g[2]),
+            pct(a[2]),
+            g[1],
+            a[1],
+            if g[1] > 0.0 { a[1] / g[1] } else { f64::NAN }
+        );
+    }
+    md.push_str("\nFigures: [partitions at the start](figures/awgv-vs-gv-start.png), [at the end](figures/awgv-vs-gv-end.png), [H over the run](figures/awgv-vs-gv-h.png).\n");
 }
 
 pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {

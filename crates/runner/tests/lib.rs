@@ -3,6 +3,7 @@
 
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
+mod awgv;
 mod cli;
 mod common;
 mod flight;
