@@ -67,14 +67,10 @@ fn awgv_workloads() -> Vec<Workload> {
     SIZES
         .iter()
         .map(|&n| {
-            let (region, agents) = heterogeneous_disk_swarm(n, SEED, AWGV_RADII_M, UNCERTAINTY_M);
-            let tol = Tolerance::for_extent(region.extent());
-            Workload {
+            Workload::new(
                 n,
-                region,
-                tol,
-                agents,
-            }
+                heterogeneous_disk_swarm(n, SEED, AWGV_RADII_M, UNCERTAINTY_M),
+            )
         })
         .collect()
 }
@@ -99,22 +95,26 @@ struct Workload {
     agents: Vec<DiskAgent>,
 }
 
+impl Workload {
+    /// A generated swarm with the tolerances of its region.
+    fn new(n: usize, (region, agents): (Region, Vec<DiskAgent>)) -> Self {
+        let tol = Tolerance::for_extent(region.extent());
+        Self {
+            n,
+            region,
+            tol,
+            agents,
+        }
+    }
+}
+
 /// The workloads of every size asked for (the large ones only with `GVCOVER_BENCH_LARGE=1`).
 fn workloads() -> Vec<Workload> {
     let large: &[usize] = if large_sizes() { &LARGE_SIZES } else { &[] };
     SIZES
         .iter()
         .chain(large)
-        .map(|&n| {
-            let (region, agents) = uniform_disk_swarm(n, SEED, RADIUS_M, UNCERTAINTY_M);
-            let tol = Tolerance::for_extent(region.extent());
-            Workload {
-                n,
-                region,
-                tol,
-                agents,
-            }
-        })
+        .map(|&n| Workload::new(n, uniform_disk_swarm(n, SEED, RADIUS_M, UNCERTAINTY_M)))
         .collect()
 }
 

@@ -139,10 +139,23 @@ pub fn cell_in_region(
     tol: &Tolerance,
 ) -> MultiPolygon<f64> {
     if kind != DiskPartitionKind::Awgv || is_convex_ring(&cell.points) {
-        region.intersect_convex(cell, tol)
-    } else {
-        region.intersect(&cell.to_polygon())
+        return region.intersect_convex(cell, tol);
     }
+    // A convex Ω that holds the cell's bounding box holds the cell: no boolean operation.
+    if region.is_convex()
+        && let Some((min, max)) = cell.bounds()
+        && [
+            min,
+            Coord { x: max.x, y: min.y },
+            max,
+            Coord { x: min.x, y: max.y },
+        ]
+        .into_iter()
+        .all(|p| region.contains(p))
+    {
+        return MultiPolygon::new(vec![cell.to_polygon()]);
+    }
+    region.intersect(&cell.to_polygon())
 }
 
 /// Whether a counter-clockwise ring turns left (or goes straight) at every vertex.
