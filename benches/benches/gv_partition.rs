@@ -77,6 +77,7 @@ fn awgv_workloads() -> Vec<Workload> {
 
 fn awgv_partition(w: &Workload) -> GvCells {
     gv_cells(&w.region, &w.agents, DiskPartitionKind::Awgv, &w.tol)
+        .expect("generated agents are finite with non-negative radii")
 }
 
 /// The workloads of the `evaluate_disk` group and fit.
@@ -122,6 +123,7 @@ fn workloads() -> Vec<Workload> {
 /// inside the timing either way).
 fn partition(w: &Workload) -> GvCells {
     gv_cells(&w.region, &w.agents, DiskPartitionKind::Gv, &w.tol)
+        .expect("generated agents are finite with non-negative radii")
 }
 
 fn objective(w: &Workload) -> f64 {

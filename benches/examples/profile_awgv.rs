@@ -23,7 +23,8 @@ fn main() {
     };
     let (region, agents) = heterogeneous_disk_swarm(n, 42, (0.3, 0.7), 0.05);
     let tol = Tolerance::for_extent(region.extent());
-    let cells = gv_cells(&region, &agents, kind, &tol);
+    let cells = gv_cells(&region, &agents, kind, &tol)
+        .expect("generated agents are finite with non-negative radii");
     let vertices: usize = cells.convex.iter().map(|c| c.points.len()).sum();
     let empty = cells.convex.iter().filter(|c| c.is_empty()).count();
     eprintln!("{n} agents, {kind:?}: {vertices} cell vertices, {empty} empty cells");

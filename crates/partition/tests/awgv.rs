@@ -44,7 +44,7 @@ fn negative_offset_takes_the_other_branch() {
     let w = pair_weights(&agents, DiskPartitionKind::Awgv);
     let a = pair_offset(w[0], w[1]);
     assert!((a + 0.3).abs() < 1e-15, "{a}");
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol).unwrap();
     let left = multi_area(&cells.cells[0]);
     let want = 4.0 * l * l - branch_area(-a, cc, l);
     assert!((left - want).abs() < 1e-4 * want, "{left} vs {want}");
@@ -78,7 +78,7 @@ fn offsets_beyond_the_foci_empty_or_free_a_cell() {
     let tol = Tolerance::for_extent(region.extent());
     // d = 0.5, 2a for the small agent = 0 + 0 + 1.5 − 0.5 = 1 ≥ d.
     let agents = [agent(3.0, 3.0, 0.5, 0.0), agent(3.5, 3.0, 1.5, 0.0)];
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol).unwrap();
     assert!(cells.convex[0].is_empty());
     assert!(cells.cells[0].0.is_empty());
     assert!((multi_area(&cells.cells[1]) - 36.0).abs() < 1e-9);
@@ -90,7 +90,7 @@ fn zero_offset_is_the_bisector() {
     let region = square(6.0);
     let tol = Tolerance::for_extent(region.extent());
     let agents = [agent(1.0, 3.0, 0.8, 0.0), agent(3.0, 3.0, 0.8, 0.0)];
-    let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol);
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol).unwrap();
     assert!((multi_area(&cells.cells[0]) - 12.0).abs() < 1e-12);
     assert!((multi_area(&cells.cells[1]) - 24.0).abs() < 1e-12);
 }
@@ -184,7 +184,7 @@ proptest! {
     #[test]
     fn awgv_cells_are_disjoint_in_the_region_and_exact((region, agents) in swarm(0.3), seed in any::<u64>()) {
         let tol = Tolerance::for_extent(region.extent());
-        let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol);
+        let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol).unwrap();
         let slack = 1e-7 * region.area();
         let mut in_cells = 0.0;
         for i in 0..agents.len() {
@@ -236,8 +236,8 @@ proptest! {
     fn equal_sensing_radii_give_the_gv_cells((region, agents) in swarm(0.3), radius in 0.2..3.0f64) {
         let agents: Vec<DiskAgent> = agents.into_iter().map(|a| DiskAgent { radius_m: radius, ..a }).collect();
         let tol = Tolerance::for_extent(region.extent());
-        let gv = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol);
-        let aw = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol);
+        let gv = gv_cells(&region, &agents, DiskPartitionKind::Gv, &tol).unwrap();
+        let aw = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol).unwrap();
         prop_assert_eq!(gv, aw);
     }
 
@@ -247,7 +247,7 @@ proptest! {
     #[test]
     fn zero_uncertainty_gives_the_apollonius_diagram((region, agents) in swarm(0.0), seed in any::<u64>()) {
         let tol = Tolerance::for_extent(region.extent());
-        let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol);
+        let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol).unwrap();
         // Where the diagram's boundary is a branch seen from its concave side, that cell's chords
         // lie in the neighbour's cell, at most `chord_m` from the curve: the cells overlap along it
         // by less than `chord_m` times its length, on top of the boolean operations' snapping.
