@@ -12,7 +12,7 @@
 //! the smallest, so that equal radii give `s = 0` and the GV constraints bit for bit.
 //!
 //! In the pair frame (midpoint, x along `q_j − q_i`, `c = ‖q_j − q_i‖/2`) the boundary is a branch
-//! of the hyperbola with foci `q_i, q_j` and vertex at `x = −a` ([`pair_boundary`]):
+//! of the hyperbola with foci `q_i, q_j` and vertex at `x = −a` ([`pair_constraint`]):
 //! `a ≥ c` leaves `i` nothing, `0 < a < c` is the branch around `q_i` with the cell inside its
 //! convex side (as GV), `a = 0` the bisector, `−c < a < 0` the branch around `q_j` with the cell
 //! outside its convex side (the cell is then not convex, but star-shaped about `q_i`), and

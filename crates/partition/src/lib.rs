@@ -64,6 +64,8 @@
 //!
 //! **Partitions on their own**
 //! - [`gv_cells`] → [`GvCells`]: GV or Voronoi cells, with their hyperbolic edges tagged.
+//! - [`awgv`]: the additively weighted GV cells (`DiskPartitionKind::Awgv`) for unequal sensing
+//!   radii, and the pair constraints every disk partition is built from ([`pair_constraint`]).
 //! - [`quality_partition`] → [`QualityPartition`]: `W_i`, the [`Tie`] regions, the neutral
 //!   measure and `H`, for any convex footprints ([`ConvexFootprint`]) and qualities.
 //! - [`disk_union_measure`]: `∫ φ` over a union of disks within the region (the coverage).
