@@ -1,7 +1,7 @@
 //! Guaranteed Voronoi cells (Eq. 17) and ordinary Voronoi cells.
 //!
 //! `V_i^g = Ω ∩ ⋂_{j≠i} H_ij^g`, where each `H_ij^g` is the convex region bounded by one branch of
-//! a hyperbola ([`HyperbolicHalfPlane`]). The cell is built by clipping a window around `q_i` by
+//! a hyperbola ([`HyperbolicHalfPlane`](gvcover_geometry::HyperbolicHalfPlane)). The cell is built by clipping a window around `q_i` by
 //! the candidates' regions, nearest first, with exact crossings ([`clip_convex_in_place`]), then
 //! intersecting with `Ω`.
 //!
