@@ -6,8 +6,10 @@
 mod awgv;
 mod cli;
 mod common;
+mod fast;
 mod flight;
 mod hardening;
 mod run;
+mod session;
 mod validation;
 mod write;
