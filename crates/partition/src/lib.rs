@@ -64,6 +64,8 @@
 //!
 //! **Partitions on their own**
 //! - [`gv_cells`] → [`GvCells`]: GV or Voronoi cells, with their hyperbolic edges tagged.
+//! - [`awgv`]: the additively weighted GV cells (`DiskPartitionKind::Awgv`) for unequal sensing
+//!   radii, and the pair constraints every disk partition is built from ([`pair_constraint`]).
 //! - [`quality_partition`] → [`QualityPartition`]: `W_i`, the [`Tie`] regions, the neutral
 //!   measure and `H`, for any convex footprints ([`ConvexFootprint`]) and qualities.
 //! - [`disk_union_measure`]: `∫ φ` over a union of disks within the region (the coverage).
@@ -77,6 +79,8 @@ mod grid;
 pub mod gv;
 #[doc(inline)]
 pub use gv::{DiskPartitionKind, GvCells, gv_cells};
+pub mod awgv;
+pub use awgv::{PairBoundary, PairConstraint, PairWeight, pair_constraint, pair_weights};
 
 pub mod quality;
 #[allow(deprecated)]
