@@ -48,6 +48,26 @@ pub enum ControlError {
         /// `z_max − r^z`, metres.
         max_m: f64,
     },
+    /// A motion limit (`MotionLimits`) is not positive. Remedy: give positive limits
+    /// (`f64::INFINITY` for none).
+    #[error("the {field} limit must be positive, got {value}")]
+    InvalidLimit {
+        /// Which limit.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// Scale-free gains need a region of finite positive extent and density mass. Remedy: a
+    /// region with a non-zero area and a density that is not zero over it.
+    #[error(
+        "scale-free gains need a positive extent and density mass, got {extent_m} m and {mass}"
+    )]
+    InvalidScale {
+        /// The region's extent, metres.
+        extent_m: f64,
+        /// `∫_Ω φ`.
+        mass: f64,
+    },
     /// An evaluation handed in does not belong to the swarm (different number of agents). Remedy:
     /// evaluate the same swarm that the gradient is asked for.
     #[error("the evaluation has {got} agents, the swarm {expected}")]

@@ -4,7 +4,8 @@
 //! state component, tie regions included ([`ptz`]); the gradient of the disk-sensor objective with
 //! GV or Voronoi cells ([`disk`]); the centroidal direction of Section 5.1 ([`centroid`]); control
 //! laws that turn a state into directions ([`law`]); and an explicit stepper that applies gains,
-//! steps and the state limits ([`stepper`]). The Jacobians of footprint boundary points are in
+//! steps and the state limits ([`stepper`]), with the physical limits of a step and the scale-free
+//! form of the gains in [`limits`]. The Jacobians of footprint boundary points are in
 //! [`jacobian`], the arc integrals with piecewise-constant weights in [`arcs`].
 //!
 //! What it does not: it reads no files and no clock and prints nothing; the time of a run is the
@@ -33,5 +34,9 @@ pub mod swarm;
 pub use swarm::{Gains, Swarm};
 pub mod law;
 pub use law::{CentroidLaw, ControlLaw, GradientLaw, Velocities, law_by_name};
+pub mod limits;
+pub use limits::{MotionLimits, region_gains};
 pub mod stepper;
-pub use stepper::{HORIZON_MARGIN_RAD, StepReport, Stepper, StepperConfig, advance, evaluate};
+pub use stepper::{
+    HORIZON_MARGIN_RAD, StepReport, Stepper, StepperConfig, advance, advance_limited, evaluate,
+};

@@ -14,6 +14,10 @@
 //! - the pan is not wrapped, and ground positions are not confined to `Ω` (the paper's case 2
 //!   leaves some outside).
 //!
+//! Before the state limits, the displacement of each step is capped by the stepper's
+//! [`MotionLimits`] (horizontal speed, climb and descent rates, pan, tilt and zoom rates; none by
+//! default, set with [`Stepper::with_limits`]).
+//!
 //! Disk sensors move in `x, y` only. The limits apply after every step whatever the gains, so a
 //! state that starts outside them is brought inside by the first step.
 //!
@@ -32,7 +36,7 @@ use gvcover_geometry::{Coord, Density, Region, Tolerance};
 use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
-use crate::{ControlError, ControlLaw, Gains, Swarm, Velocities};
+use crate::{ControlError, ControlLaw, Gains, MotionLimits, Swarm, Velocities};
 
 /// How far below the horizon the stepper keeps `|h| + δ`, radians.
 pub const HORIZON_MARGIN_RAD: f64 = 1e-6;
@@ -86,6 +90,7 @@ pub struct Stepper {
     swarm: Swarm,
     law: Box<dyn ControlLaw>,
     config: StepperConfig,
+    limits: MotionLimits,
     tol: Tolerance,
     steps: u64,
     evaluation: Evaluation,
@@ -144,11 +149,25 @@ impl Stepper {
             swarm,
             law,
             config,
+            limits: MotionLimits::UNLIMITED,
             tol,
             steps: 0,
             evaluation,
             velocities,
         })
+    }
+
+    /// The same stepper with the displacement of every later step capped by `limits` (module
+    /// docs). Errors for a limit that is not positive.
+    pub fn with_limits(mut self, limits: MotionLimits) -> Result<Self, ControlError> {
+        limits.check()?;
+        self.limits = limits;
+        Ok(self)
+    }
+
+    /// The motion limits of a step.
+    pub fn limits(&self) -> &MotionLimits {
+        &self.limits
     }
 
     /// One step (module docs). On error the state is unchanged.
@@ -157,7 +176,13 @@ impl Stepper {
         let mut dt = self.config.dt_s;
         let mut halvings = 0;
         let (swarm, evaluation) = loop {
-            let candidate = advance(&self.swarm, &self.velocities, &self.config.gains, dt);
+            let candidate = advance_limited(
+                &self.swarm,
+                &self.velocities,
+                &self.config.gains,
+                dt,
+                &self.limits,
+            );
             let e = evaluate(&self.region, &self.density, &candidate, &self.tol)?;
             if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {
                 dt *= 0.5;
@@ -270,8 +295,21 @@ fn limit(x: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
-/// The state after moving by `dt · K ⊙ v` and applying the limits (module docs).
+/// The state after moving by `dt · K ⊙ v` and applying the state limits (module docs), without
+/// motion limits.
 pub fn advance(swarm: &Swarm, velocities: &Velocities, gains: &Gains, dt_s: f64) -> Swarm {
+    advance_limited(swarm, velocities, gains, dt_s, &MotionLimits::UNLIMITED)
+}
+
+/// The state after moving by `dt · K ⊙ v` with each displacement capped by `limits`, then the
+/// state limits (module docs).
+pub fn advance_limited(
+    swarm: &Swarm,
+    velocities: &Velocities,
+    gains: &Gains,
+    dt_s: f64,
+    limits: &MotionLimits,
+) -> Swarm {
     match (swarm, velocities) {
         (Swarm::Ptz { camera, agents }, Velocities::Ptz(v)) => Swarm::Ptz {
             camera: *camera,
@@ -280,7 +318,7 @@ pub fn advance(swarm: &Swarm, velocities: &Velocities, gains: &Gains, dt_s: f64)
                 .enumerate()
                 .map(|(i, a)| {
                     let g = v.get(i).copied().unwrap_or_default();
-                    move_ptz(camera, a, &g, gains, dt_s)
+                    move_ptz(camera, a, &g, gains, dt_s, limits)
                 })
                 .collect(),
         },
@@ -291,10 +329,17 @@ pub fn advance(swarm: &Swarm, velocities: &Velocities, gains: &Gains, dt_s: f64)
                 .enumerate()
                 .map(|(i, a)| {
                     let g = v.get(i).copied().unwrap_or(Coord { x: 0.0, y: 0.0 });
+                    let d = limits.horizontal(
+                        Coord {
+                            x: dt_s * gains.xy * g.x,
+                            y: dt_s * gains.xy * g.y,
+                        },
+                        dt_s,
+                    );
                     DiskAgent {
                         q: Coord {
-                            x: a.q.x + dt_s * gains.xy * g.x,
-                            y: a.q.y + dt_s * gains.xy * g.y,
+                            x: a.q.x + d.x,
+                            y: a.q.y + d.y,
                         },
                         ..*a
                     }
@@ -312,13 +357,14 @@ fn move_ptz(
     g: &crate::PtzGradient,
     k: &Gains,
     dt: f64,
+    m: &MotionLimits,
 ) -> PtzAgent {
     let l = &camera.limits;
     let p = &a.pose;
     let (z_lo, z_hi) = altitude_range(camera, a);
-    let z = limit(p.z_m + dt * k.z * g.z, z_lo, z_hi);
+    let z = limit(p.z_m + m.vertical(dt * k.z * g.z, dt), z_lo, z_hi);
     let fov = limit(
-        p.half_fov_rad + dt * k.zoom * g.zoom,
+        p.half_fov_rad + m.zoom(dt * k.zoom * g.zoom, dt),
         l.half_fov_min_rad,
         l.half_fov_max_rad.min(FRAC_PI_2 - 2.0 * HORIZON_MARGIN_RAD),
     );
@@ -326,14 +372,25 @@ fn move_ptz(
         .tilt_max_rad
         .min(FRAC_PI_2 - fov - HORIZON_MARGIN_RAD)
         .max(0.0);
-    let tilt = limit(p.tilt_rad + dt * k.tilt * g.tilt, -tilt_max, tilt_max);
+    let tilt = limit(
+        p.tilt_rad + m.tilt(dt * k.tilt * g.tilt, dt),
+        -tilt_max,
+        tilt_max,
+    );
+    let d = m.horizontal(
+        Coord {
+            x: dt * k.xy * g.x,
+            y: dt * k.xy * g.y,
+        },
+        dt,
+    );
     let mut out = *a;
     out.pose.q = Coord {
-        x: p.q.x + dt * k.xy * g.x,
-        y: p.q.y + dt * k.xy * g.y,
+        x: p.q.x + d.x,
+        y: p.q.y + d.y,
     };
     out.pose.z_m = z;
-    out.pose.pan_rad = p.pan_rad + dt * k.pan * g.pan;
+    out.pose.pan_rad = p.pan_rad + m.pan(dt * k.pan * g.pan, dt);
     out.pose.tilt_rad = tilt;
     out.pose.half_fov_rad = fov;
     out

@@ -7,6 +7,7 @@ mod common;
 mod degenerate;
 mod disk;
 mod gradient_check;
+mod limits;
 mod props;
 mod ptz;
 mod random_states;

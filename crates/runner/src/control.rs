@@ -30,6 +30,31 @@ impl ControlLaw {
 /// is `0` (that degree of freedom does not move).
 pub use gvcover_control::Gains;
 
+/// Per-step caps on the motion (`[control.limits]`), in SI units and radians per second.
+pub use gvcover_control::MotionLimits;
+
+/// How `[control.gains]` is read (`control.gains.scale`, docs/model.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GainScale {
+    /// The gains are the `K_ξ` of `u_ξ = K_ξ ∂H/∂ξ` as they are (the paper's values; the default).
+    #[default]
+    Absolute,
+    /// The gains are relative to the region: lengths times `D²/M`, angles times `1/M`, with `D`
+    /// the region's extent and `M = ∫_Ω φ` ([`gvcover_control::region_gains`]), so that the same
+    /// numbers give the same motion at every scale.
+    Region,
+}
+
+impl GainScale {
+    /// The name used in scenario files: `absolute` or `region`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GainScale::Absolute => "absolute",
+            GainScale::Region => "region",
+        }
+    }
+}
+
 /// Validated simulation settings: `dt > 0`, `duration > 0` and a whole number of steps of `dt`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlSpec {
@@ -39,6 +64,8 @@ pub struct ControlSpec {
     steps: u64,
     monotone: bool,
     gains: Gains,
+    gain_scale: GainScale,
+    limits: MotionLimits,
 }
 
 impl ControlSpec {
@@ -58,6 +85,44 @@ impl ControlSpec {
             steps,
             monotone,
             gains,
+            gain_scale: GainScale::Absolute,
+            limits: MotionLimits::UNLIMITED,
+        }
+    }
+
+    /// The same settings with gains read as `scale` and the motion capped by `limits`.
+    pub(crate) fn with_scale_and_limits(self, gain_scale: GainScale, limits: MotionLimits) -> Self {
+        Self {
+            gain_scale,
+            limits,
+            ..self
+        }
+    }
+
+    /// How the file's gains are read (`control.gains.scale`).
+    pub fn gain_scale(&self) -> GainScale {
+        self.gain_scale
+    }
+
+    /// The per-step motion limits (`[control.limits]`; unlimited without it).
+    pub fn limits(&self) -> MotionLimits {
+        self.limits
+    }
+
+    /// The gains `K_ξ` the stepper applies over `region` with density `density`: the file's gains
+    /// as they are, or made absolute by [`gvcover_control::region_gains`].
+    pub fn stepper_gains(
+        &self,
+        region: &gvcover_geometry::Region,
+        density: &gvcover_geometry::Density,
+    ) -> Result<Gains, gvcover_control::ControlError> {
+        match self.gain_scale {
+            GainScale::Absolute => Ok(self.gains),
+            GainScale::Region => gvcover_control::region_gains(
+                self.gains,
+                region.extent(),
+                density.integrate(region.multi_polygon()),
+            ),
         }
     }
 
@@ -87,7 +152,8 @@ impl ControlSpec {
         self.monotone
     }
 
-    /// The gains.
+    /// The gains as the file gives them (see [`ControlSpec::gain_scale`] and
+    /// [`ControlSpec::stepper_gains`]).
     pub fn gains(&self) -> Gains {
         self.gains
     }

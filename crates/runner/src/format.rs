@@ -37,6 +37,10 @@ pub(crate) struct RawScenario {
 pub(crate) struct RawRegion {
     pub(crate) outer: Option<Spanned<Vec<NumList>>>,
     pub(crate) holes: Option<Spanned<Vec<Spanned<Vec<NumList>>>>>,
+    /// A GeoJSON file (relative to the scenario) instead of `outer`/`holes` (issue 16).
+    pub(crate) geojson: Option<Spanned<String>>,
+    /// The local frame's origin, `[lon, lat]` in degrees (issue 16).
+    pub(crate) origin_lonlat: Option<NumList>,
 }
 
 /// `density.kind`.
@@ -118,6 +122,8 @@ pub(crate) struct RawAgent {
     pub(crate) half_fov_deg: Option<Num>,
     pub(crate) radius: Option<Num>,
     pub(crate) uncertainty: Option<Spanned<RawUncertainty>>,
+    /// `[lon, lat, alt_m]` instead of `position` (issue 16).
+    pub(crate) position_lonlat: Option<NumList>,
 }
 
 /// `control.law`.
@@ -137,12 +143,34 @@ pub(crate) struct RawControl {
     pub(crate) duration: Option<Num>,
     pub(crate) monotone: Option<Spanned<bool>>,
     pub(crate) gains: Option<Spanned<RawGains>>,
+    pub(crate) limits: Option<Spanned<RawLimits>>,
+}
+
+/// `control.gains.scale`: how the gains are read (docs/model.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum GainScaleKind {
+    Absolute,
+    Region,
+}
+
+/// `[control.limits]`: per-step caps on the motion (every field optional).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawLimits {
+    pub(crate) horizontal_speed: Option<Num>,
+    pub(crate) climb_rate: Option<Num>,
+    pub(crate) descent_rate: Option<Num>,
+    pub(crate) pan_rate_deg_s: Option<Num>,
+    pub(crate) tilt_rate_deg_s: Option<Num>,
+    pub(crate) zoom_rate_deg_s: Option<Num>,
 }
 
 /// `[control.gains]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawGains {
+    pub(crate) scale: Option<Spanned<GainScaleKind>>,
     pub(crate) xy: Option<Num>,
     pub(crate) z: Option<Num>,
     pub(crate) pan: Option<Num>,

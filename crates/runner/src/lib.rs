@@ -14,6 +14,7 @@ pub mod scenario;
 pub use scenario::{MAX_AGENTS, MAX_LENGTH_M, Scenario, Swarm, partition_name, sensor_name};
 pub mod control;
 pub use control::{ControlLaw, ControlSpec, Gains, STEP_MULTIPLE_REL_TOL};
+pub use control::{GainScale, MotionLimits};
 pub mod problem;
 pub use problem::{Problem, ScenarioError};
 mod format;
@@ -33,3 +34,7 @@ pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
 pub use simulate::{RunError, RunOptions, RunSummary, run};
+
+// Mission export (issue 16).
+pub mod export;
+pub use export::{ExportError, ExportFormat, ExportOptions, export};

@@ -1,4 +1,5 @@
-//! The `gvcover` command: evaluate a scenario file (`gvcover eval`) or simulate it (`gvcover run`).
+//! The `gvcover` command: evaluate a scenario file (`gvcover eval`), simulate it (`gvcover run`),
+//! or export a plan for ground stations (`gvcover export`).
 //!
 //! Exit codes: 0 on success, 2 for invalid input (a message naming the file, the field, its line
 //! and column and what is allowed; an output directory that already holds results), 1 for anything
@@ -55,6 +56,60 @@ enum Command {
         #[arg(long)]
         yes: bool,
     },
+    /// Export a run's planned swarm (its final.toml) or a scenario's agents as missions and maps
+    /// in WGS84: coverage.geojson, uav-<i>.plan (QGroundControl), uav-<i>.waypoints
+    /// (QGC WPL 110) or coverage.kml (docs/missions.md).
+    Export {
+        /// A run directory (from `gvcover run --out DIR`) or a scenario file.
+        input: PathBuf,
+        /// What to write.
+        #[arg(long, value_enum)]
+        format: ExportFormatArg,
+        /// The output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Hold time at the planned station, seconds.
+        #[arg(long, value_name = "S", default_value_t = 60.0)]
+        hold_s: f64,
+        /// Fly the planned path of the run, every K-th step (default 25), instead of going to the
+        /// end pose only.
+        #[arg(long, value_name = "K", num_args = 0..=1, default_missing_value = "25")]
+        trajectory: Option<u64>,
+        /// Margin added to the sum of two UAVs' horizontal uncertainties that their stations and
+        /// legs must keep, metres.
+        #[arg(long, value_name = "M", default_value_t = 1.0)]
+        min_separation_m: f64,
+    },
+}
+
+/// `gvcover export --format`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum ExportFormatArg {
+    /// coverage.geojson (RFC 7946).
+    Geojson,
+    /// uav-<i>.plan (QGroundControl plan, version 1).
+    QgcPlan,
+    /// uav-<i>.waypoints (QGC WPL 110).
+    Waypoints,
+    /// coverage.kml (Google Earth).
+    Kml,
+}
+
+fn export_command(
+    input: &std::path::Path,
+    options: &gvcover_runner::ExportOptions,
+) -> Result<(), Failure> {
+    match gvcover_runner::export(input, options) {
+        Ok(files) => {
+            let mut err = std::io::stderr().lock();
+            for f in files {
+                let _ = writeln!(err, "wrote {}", f.display());
+            }
+            Ok(())
+        }
+        Err(e) if e.is_input() => Err(Failure::input(chain(&e))),
+        Err(e) => Err(Failure::internal(chain(&e))),
+    }
 }
 
 /// How a command failed: the message to print and the exit code.
@@ -190,6 +245,18 @@ fn simulate(
             options.out_dir.display()
         );
     }
+    // A flown run whose vehicles left the uncertainty sets the plan assumed: its guarantees do not
+    // hold, so say so on stderr as well as in summary.json (even with --quiet).
+    if let Some(flight) = summary.vehicle.as_ref().filter(|f| !f.within_uncertainty) {
+        let _ = writeln!(
+            std::io::stderr().lock(),
+            "warning: {}: a vehicle left its uncertainty set after the {} s transient (largest deviation {:.3} m horizontally, {:.3} m vertically): the guaranteed footprints assumed r^q and r^z do not hold; see summary.json (vehicle.within_uncertainty = false)",
+            summary.scenario,
+            flight.transient_s,
+            flight.max_horizontal_deviation_m,
+            flight.max_vertical_deviation_m
+        );
+    }
     if summary.interrupted {
         return Err(Failure {
             code: 130,
@@ -238,6 +305,28 @@ fn main() -> ExitCode {
             },
             *quiet,
             *yes,
+        ),
+        Command::Export {
+            input,
+            format,
+            out,
+            hold_s,
+            trajectory,
+            min_separation_m,
+        } => export_command(
+            input,
+            &gvcover_runner::ExportOptions {
+                format: match format {
+                    ExportFormatArg::Geojson => gvcover_runner::ExportFormat::GeoJson,
+                    ExportFormatArg::QgcPlan => gvcover_runner::ExportFormat::QgcPlan,
+                    ExportFormatArg::Waypoints => gvcover_runner::ExportFormat::Waypoints,
+                    ExportFormatArg::Kml => gvcover_runner::ExportFormat::Kml,
+                },
+                out_dir: out.clone(),
+                hold_s: *hold_s,
+                trajectory_every: *trajectory,
+                min_separation_m: *min_separation_m,
+            },
         ),
     };
     match result {

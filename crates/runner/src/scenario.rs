@@ -74,6 +74,8 @@ pub struct Scenario {
     pub(crate) control: Option<ControlSpec>,
     /// The vehicles that fly the planned set-points, if the file has a `[vehicle]` table.
     pub(crate) vehicle: Option<gvcover_vehicle::TrackerConfig>,
+    /// The geographic frame of the local coordinates (`region.geojson` or `region.origin_lonlat`).
+    pub(crate) frame: Option<gvcover_mission::LocalFrame>,
 }
 
 impl Scenario {
@@ -126,7 +128,7 @@ impl Scenario {
         let raw: RawScenario =
             serde::Deserialize::deserialize(toml::de::Deserializer::from(root.clone()))
                 .map_err(|e| invalid(vec![source.toml_problem(&e, Some(root.get_ref()), false)]))?;
-        crate::validate::validate(raw, &source).map_err(invalid)
+        crate::validate::validate(raw, &source, file).map_err(invalid)
     }
 
     /// The scenario's name.
@@ -169,6 +171,12 @@ impl Scenario {
     /// flies its planned set-points (`gvcover-vehicle`); without it, runs are kinematic.
     pub fn vehicle(&self) -> Option<&gvcover_vehicle::TrackerConfig> {
         self.vehicle.as_ref()
+    }
+
+    /// The WGS84 frame of the scenario's metres, if the region is geographic (`region.geojson`,
+    /// or `region.origin_lonlat` with a region in metres): east is `x`, north is `y`.
+    pub fn geo_frame(&self) -> Option<&gvcover_mission::LocalFrame> {
+        self.frame.as_ref()
     }
 
     /// The control settings, if the file has a `[control]` table.

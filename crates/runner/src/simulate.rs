@@ -270,9 +270,12 @@ pub fn run(
     let tol = Tolerance::for_extent(region.extent());
     let law_name = spec.law().name();
     let law = law_by_name(law_name).ok_or(RunError::NoControl)?;
+    let gains = spec
+        .stepper_gains(&region, scenario.density())
+        .map_err(|source| RunError::Control { t_s: 0.0, source })?;
     let config = StepperConfig {
         dt_s: spec.dt_s(),
-        gains: spec.gains(),
+        gains,
         monotone: spec.monotone(),
         max_halvings: MAX_HALVINGS,
     };
@@ -285,6 +288,7 @@ pub fn run(
         config,
         tol,
     )
+    .and_then(|s| s.with_limits(spec.limits()))
     .map_err(control(0.0))?;
 
     let mut fleet = match scenario.vehicle() {

@@ -5,6 +5,9 @@
 //! altitude is not compared with an altitude range that is itself invalid).
 
 use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+mod geo;
 
 use gvcover_geometry::{Coord, Density, Gaussian, Region, RegionError, RingName};
 use gvcover_partition::{DiskPartitionKind, PtzAgent};
@@ -17,19 +20,25 @@ use toml::Spanned;
 
 use crate::control::whole_steps;
 use crate::format::{
-    DensityKind, LawKind, ModelChoice, Num, NumList, PartitionKind, RawAgent, RawControl,
-    RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty, RawVehicle,
-    SensorKind,
+    DensityKind, GainScaleKind, LawKind, ModelChoice, Num, NumList, PartitionKind, RawAgent,
+    RawControl, RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty,
+    RawVehicle, SensorKind,
 };
 use crate::problem::{Problem, Source};
 use crate::scenario::{DegreeLimits, MAX_AGENTS, MAX_LENGTH_M};
-use crate::{ControlLaw, ControlSpec, Gains, Scenario, Swarm};
+use crate::{ControlLaw, ControlSpec, GainScale, Gains, MotionLimits, Scenario, Swarm};
 
 /// Validates a parsed file.
-pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario, Vec<Problem>> {
+pub(crate) fn validate(
+    raw: RawScenario,
+    source: &Source<'_>,
+    file: &Path,
+) -> Result<Scenario, Vec<Problem>> {
+    let mut raw = raw;
     let mut c = Checker {
         source,
         problems: Vec::new(),
+        dir: file.parent().map(Path::to_path_buf).unwrap_or_default(),
     };
 
     let name = match &raw.name {
@@ -54,7 +63,13 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
         Some(n) => Some(n.get_ref().clone()),
     };
     let description = raw.description.as_ref().map(|d| d.get_ref().clone());
-    let region = c.region(raw.region.as_ref());
+    let (region, frame) = match c.region(raw.region.as_ref()) {
+        Some((r, f)) => (Some(r), f),
+        None => (None, None),
+    };
+    if let Some(list) = raw.agents.as_mut() {
+        c.lonlat_agents(list.get_mut(), frame.as_ref());
+    }
     let density = c.density(raw.density.as_ref());
     let sensor = c.sensor(raw.sensor.as_ref());
     let kind = sensor.as_ref().map(|s| s.kind());
@@ -121,6 +136,7 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
                 degree_limits,
                 control,
                 vehicle,
+                frame,
             })
         }
         _ if problems.is_empty() => Err(vec![internal(source)]),
@@ -165,6 +181,8 @@ enum Agents {
 struct Checker<'s> {
     source: &'s Source<'s>,
     problems: Vec<Problem>,
+    /// The scenario's directory, against which file names in it are resolved.
+    dir: PathBuf,
 }
 
 /// A number as TOML writes it (`nan`, `inf`, `-inf`, shortest round-trip form otherwise).
@@ -335,7 +353,10 @@ impl Checker<'_> {
         Some((lo, hi))
     }
 
-    fn region(&mut self, table: Option<&Spanned<RawRegion>>) -> Option<Region> {
+    fn region(
+        &mut self,
+        table: Option<&Spanned<RawRegion>>,
+    ) -> Option<(Region, Option<gvcover_mission::LocalFrame>)> {
         let table = self.require(
             "region",
             table,
@@ -343,6 +364,13 @@ impl Checker<'_> {
             "a [region] table with outer = [[x, y], …]",
         )?;
         let raw = table.get_ref();
+        if let Some(file) = &raw.geojson {
+            let dir = self.dir.clone();
+            return self
+                .geo_region(table, file, &dir)
+                .map(|(r, f)| (r, Some(f)));
+        }
+        let frame = self.local_origin(raw);
         let outer = self.require(
             "region.outer",
             raw.outer.as_ref(),
@@ -421,7 +449,7 @@ impl Checker<'_> {
             return None;
         }
         match Region::new(outer_ring, holes) {
-            Ok(r) => Some(r),
+            Ok(r) => Some((r, frame?)),
             Err(e) => {
                 self.report("region", Some(table.span()), None, e.to_string());
                 None
@@ -1280,15 +1308,110 @@ impl Checker<'_> {
             _ => None,
         };
         let monotone = raw.monotone.as_ref().is_some_and(|m| *m.get_ref());
-        let gains = self.gains(raw, kind);
-        Some(ControlSpec::new(
-            law?, dt?, duration?, steps?, monotone, gains?,
-        ))
+        let gains = self.gains(raw, kind, table.span());
+        let limits = self.limits(raw, kind);
+        let scale = match raw.gains.as_ref().and_then(|g| g.get_ref().scale.as_ref()) {
+            Some(s) if *s.get_ref() == GainScaleKind::Region => GainScale::Region,
+            _ => GainScale::Absolute,
+        };
+        Some(
+            ControlSpec::new(law?, dt?, duration?, steps?, monotone, gains?)
+                .with_scale_and_limits(scale, limits?),
+        )
     }
 
-    fn gains(&mut self, raw: &RawControl, kind: Option<SensorKind>) -> Option<Gains> {
+    /// `[control.limits]`: each limit positive and finite, unlimited where not given.
+    fn limits(&mut self, raw: &RawControl, kind: Option<SensorKind>) -> Option<MotionLimits> {
+        let Some(table) = &raw.limits else {
+            return Some(MotionLimits::UNLIMITED);
+        };
+        let l = table.get_ref();
+        let mut ok = true;
+        let mut limit = |c: &mut Self, name: &str, n: &Option<Num>, unit: &str, ptz_only: bool| {
+            let n = n.as_ref()?;
+            let path = format!("control.limits.{name}");
+            if ptz_only && kind == Some(SensorKind::Disk) {
+                c.report(
+                    &path,
+                    Some(n.span()),
+                    Some(num_text(*n.get_ref())),
+                    PTZ_ONLY,
+                );
+                ok = false;
+                return None;
+            }
+            match c.finite(&path, n) {
+                Some(v) if v > 0.0 => Some(v),
+                Some(v) => {
+                    c.report(
+                        &path,
+                        Some(n.span()),
+                        Some(num_text(v)),
+                        format!("must be positive ({unit}); leave it out for no limit"),
+                    );
+                    ok = false;
+                    None
+                }
+                None => {
+                    ok = false;
+                    None
+                }
+            }
+        };
+        let inf = f64::INFINITY;
+        let deg = |v: Option<f64>| v.map_or(inf, f64::to_radians);
+        let out = MotionLimits {
+            horizontal_speed_m_s: limit(
+                self,
+                "horizontal_speed",
+                &l.horizontal_speed,
+                "m/s",
+                false,
+            )
+            .unwrap_or(inf),
+            climb_m_s: limit(self, "climb_rate", &l.climb_rate, "m/s", true).unwrap_or(inf),
+            descent_m_s: limit(self, "descent_rate", &l.descent_rate, "m/s", true).unwrap_or(inf),
+            pan_rate_rad_s: deg(limit(
+                self,
+                "pan_rate_deg_s",
+                &l.pan_rate_deg_s,
+                "°/s",
+                true,
+            )),
+            tilt_rate_rad_s: deg(limit(
+                self,
+                "tilt_rate_deg_s",
+                &l.tilt_rate_deg_s,
+                "°/s",
+                true,
+            )),
+            zoom_rate_rad_s: deg(limit(
+                self,
+                "zoom_rate_deg_s",
+                &l.zoom_rate_deg_s,
+                "°/s",
+                true,
+            )),
+        };
+        ok.then_some(out)
+    }
+
+    fn gains(
+        &mut self,
+        raw: &RawControl,
+        kind: Option<SensorKind>,
+        at: Range<usize>,
+    ) -> Option<Gains> {
         let Some(table) = &raw.gains else {
-            return Some(Gains::default());
+            self.report(
+                "control.gains",
+                Some(at),
+                None,
+                "is required: a [control.gains] table, e.g. xy = 0.25, z = 0.25, pan = 0.0005, tilt = 0.0005, \
+                 zoom = 0.0005 (the paper's Section 5.2), or scale = \"region\" with gains relative to the region \
+                 (docs/model.md); a gain left out is 0 and freezes that degree of freedom",
+            );
+            return None;
         };
         let g = table.get_ref();
         let mut ok = true;

@@ -48,6 +48,25 @@ fn degrees(rad: f64, (lo_rad, hi_rad): (f64, f64), (lo_deg, hi_deg): (f64, f64))
     }
 }
 
+/// `[control.limits]` with the finite limits, in the file's units; `None` when nothing is limited.
+fn limits_table(l: &crate::MotionLimits, ptz: bool) -> Option<Value> {
+    let mut entries = Vec::new();
+    let mut put = |name: &'static str, v: f64| {
+        if v.is_finite() {
+            entries.push((name, float(v)));
+        }
+    };
+    put("horizontal_speed", l.horizontal_speed_m_s);
+    if ptz {
+        put("climb_rate", l.climb_m_s);
+        put("descent_rate", l.descent_m_s);
+        put("pan_rate_deg_s", l.pan_rate_rad_s.to_degrees());
+        put("tilt_rate_deg_s", l.tilt_rate_rad_s.to_degrees());
+        put("zoom_rate_deg_s", l.zoom_rate_rad_s.to_degrees());
+    }
+    (!entries.is_empty()).then(|| table(entries))
+}
+
 impl Scenario {
     /// The scenario as the text of a scenario file.
     ///
@@ -71,13 +90,15 @@ impl Scenario {
             .iter()
             .map(|h| ring(&h.0[..h.0.len().saturating_sub(1)]))
             .collect();
-        root.insert(
-            "region".into(),
-            table([
-                ("outer", ring(self.region.outer())),
-                ("holes", Value::Array(holes)),
-            ]),
-        );
+        let mut region = vec![
+            ("outer", ring(self.region.outer())),
+            ("holes", Value::Array(holes)),
+        ];
+        if let Some(f) = &self.frame {
+            let [lon, lat] = f.origin_lonlat();
+            region.push(("origin_lonlat", Value::Array(vec![float(lon), float(lat)])));
+        }
+        root.insert("region".into(), table(region));
         let density = match &self.density {
             Density::Uniform => table([("kind", Value::String("uniform".into()))]),
             Density::Gaussian(g) => table([
@@ -196,7 +217,10 @@ impl Scenario {
         };
         if let Some(c) = &self.control {
             let g = c.gains();
-            let mut gains = vec![("xy", float(g.xy))];
+            let mut gains = vec![
+                ("scale", Value::String(c.gain_scale().name().into())),
+                ("xy", float(g.xy)),
+            ];
             if matches!(self.swarm, Swarm::Ptz { .. }) {
                 gains.extend([
                     ("z", float(g.z)),
@@ -206,16 +230,18 @@ impl Scenario {
                 ]);
             }
             let law = c.law().name();
-            root.insert(
-                "control".into(),
-                table([
-                    ("law", Value::String(law.into())),
-                    ("dt", float(c.dt_s())),
-                    ("duration", float(c.duration_s())),
-                    ("monotone", Value::Boolean(c.monotone())),
-                    ("gains", table(gains)),
-                ]),
-            );
+            let mut control = vec![
+                ("law", Value::String(law.into())),
+                ("dt", float(c.dt_s())),
+                ("duration", float(c.duration_s())),
+                ("monotone", Value::Boolean(c.monotone())),
+                ("gains", table(gains)),
+            ];
+            let limits = limits_table(&c.limits(), matches!(self.swarm, Swarm::Ptz { .. }));
+            if let Some(l) = limits {
+                control.push(("limits", l));
+            }
+            root.insert("control".into(), table(control));
         }
         if let Some(v) = &self.vehicle {
             let p = &v.params;

@@ -7,6 +7,7 @@ mod cli;
 mod common;
 mod flight;
 mod hardening;
+mod missions;
 mod run;
 mod validation;
 mod write;
