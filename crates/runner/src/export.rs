@@ -165,7 +165,7 @@ fn trajectory_stations(
     let last = times.len().saturating_sub(1);
     let mut out = vec![Vec::new(); agents];
     for (k, i, s) in rows {
-        if (k as u64) % every == 0 || k == last {
+        if (k as u64).is_multiple_of(every) || k == last {
             out[i].push(s);
         }
     }
@@ -430,6 +430,8 @@ fn map_features(scenario: &Scenario, e: &gvcover_partition::Evaluation) -> Vec<M
             Some(i),
             Shape::Point { q: p.q, z_m: p.z_m },
             vec![
+                ("x_m", json!(p.q.x)),
+                ("y_m", json!(p.q.y)),
                 ("altitude_m", json!(p.z_m)),
                 ("pan_deg", json!(p.pan_rad.to_degrees())),
                 ("tilt_deg", json!(p.tilt_rad.to_degrees())),

@@ -215,7 +215,9 @@ fn non_positive_step_is_reported() {
 fn duration_that_is_not_a_multiple_of_the_step_is_reported() {
     let text = format!("{DISK}[control]\nlaw = \"gradient\"\ndt = 0.3\nduration = 1.0\n");
     assert_names(&text, &["control.duration = 1", "multiple of control.dt"]);
-    let ok = format!("{DISK}[control]\nlaw = \"gradient\"\ndt = 0.2\nduration = 150.0\n");
+    let ok = format!(
+        "{DISK}[control]\nlaw = \"gradient\"\ndt = 0.2\nduration = 150.0\n[control.gains]\nxy = 1.0\n"
+    );
     let s = Scenario::parse(&ok, "s.toml".as_ref()).unwrap();
     assert_eq!(s.control().unwrap().steps(), 750);
 }
