@@ -36,6 +36,8 @@ pub mod law;
 pub use law::{CentroidLaw, ControlLaw, GradientLaw, Velocities, law_by_name};
 pub mod limits;
 pub use limits::{MotionLimits, region_gains};
+pub mod keep_in;
+pub use keep_in::KeepIn;
 pub mod stepper;
 pub use stepper::{
     HORIZON_MARGIN_RAD, StepReport, Stepper, StepperConfig, advance, advance_limited, evaluate,

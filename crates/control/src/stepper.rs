@@ -36,7 +36,7 @@ use gvcover_geometry::{Coord, Density, Region, Tolerance};
 use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
-use crate::{ControlError, ControlLaw, Gains, MotionLimits, Swarm, Velocities};
+use crate::{ControlError, ControlLaw, Gains, KeepIn, MotionLimits, Swarm, Velocities};
 
 /// How far below the horizon the stepper keeps `|h| + δ`, radians.
 pub const HORIZON_MARGIN_RAD: f64 = 1e-6;
@@ -91,6 +91,7 @@ pub struct Stepper {
     law: Box<dyn ControlLaw>,
     config: StepperConfig,
     limits: MotionLimits,
+    keep_in: Option<KeepIn>,
     tol: Tolerance,
     steps: u64,
     evaluation: Evaluation,
@@ -150,6 +151,7 @@ impl Stepper {
             law,
             config,
             limits: MotionLimits::UNLIMITED,
+            keep_in: None,
             tol,
             steps: 0,
             evaluation,
@@ -165,6 +167,18 @@ impl Stepper {
         Ok(self)
     }
 
+    /// The same stepper with `keep_in_region`: after every later step each agent's uncertainty
+    /// disk lies in the region and outside its holes, and so did its path ([`KeepIn`]).
+    pub fn with_keep_in_region(mut self) -> Self {
+        self.keep_in = Some(KeepIn::new(&self.region, &self.tol));
+        self
+    }
+
+    /// Whether the stepper keeps the agents in the region ([`Stepper::with_keep_in_region`]).
+    pub fn keeps_in_region(&self) -> bool {
+        self.keep_in.is_some()
+    }
+
     /// The motion limits of a step.
     pub fn limits(&self) -> &MotionLimits {
         &self.limits
@@ -176,13 +190,16 @@ impl Stepper {
         let mut dt = self.config.dt_s;
         let mut halvings = 0;
         let (swarm, evaluation) = loop {
-            let candidate = advance_limited(
+            let mut candidate = advance_limited(
                 &self.swarm,
                 &self.velocities,
                 &self.config.gains,
                 dt,
                 &self.limits,
             );
+            if let Some(k) = &self.keep_in {
+                keep_in(k, &self.swarm, &mut candidate);
+            }
             let e = evaluate(&self.region, &self.density, &candidate, &self.tol)?;
             if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {
                 dt *= 0.5;
@@ -276,6 +293,23 @@ pub fn evaluate(
             evaluate_disk(region, density, agents, *partition, tol)?
         }
     })
+}
+
+/// Moves every agent of `next` (the step from `prev`) as [`KeepIn::constrain`] says.
+fn keep_in(k: &KeepIn, prev: &Swarm, next: &mut Swarm) {
+    match (prev, next) {
+        (Swarm::Ptz { agents: old, .. }, Swarm::Ptz { agents: new, .. }) => {
+            for (o, n) in old.iter().zip(new.iter_mut()) {
+                n.pose.q = k.constrain(o.pose.q, n.pose.q, n.uncertainty.horizontal_m);
+            }
+        }
+        (Swarm::Disk { agents: old, .. }, Swarm::Disk { agents: new, .. }) => {
+            for (o, n) in old.iter().zip(new.iter_mut()) {
+                n.q = k.constrain(o.q, n.q, n.uncertainty_m);
+            }
+        }
+        _ => {}
+    }
 }
 
 /// `[z_min + r^z, z_max − r^z]` for one agent.

@@ -7,6 +7,7 @@ mod common;
 mod degenerate;
 mod disk;
 mod gradient_check;
+mod keep_in;
 mod limits;
 mod props;
 mod ptz;

@@ -24,7 +24,7 @@ pub mod palette;
 
 // Figures.
 pub mod partition;
-pub use partition::{partition_figure, partition_pair};
+pub use partition::{DegreeAxes, partition_figure, partition_figure_geo, partition_pair};
 pub mod hyperbola;
 pub use hyperbola::hyperbola_panels;
 pub mod chart;

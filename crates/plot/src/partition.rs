@@ -232,6 +232,40 @@ pub(crate) struct Scene<'a> {
     pub(crate) evaluation: &'a Evaluation,
     pub(crate) paths: Option<&'a [Vec<Coord<f64>>]>,
     pub(crate) window: Window,
+    /// Second axes in degrees (top: longitude, right: latitude), for geographic scenarios.
+    pub(crate) degrees: Option<DegreeAxes>,
+}
+
+/// The linear map from the local frame's metres to degrees near its origin, for the second axes
+/// of [`partition_figure_geo`]: `lon = lon0 + x · deg_per_m_east`, `lat = lat0 + y ·
+/// deg_per_m_north` (exact to well below the axis resolution over a field).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DegreeAxes {
+    /// Longitude of the origin, degrees.
+    pub lon0_deg: f64,
+    /// Latitude of the origin, degrees.
+    pub lat0_deg: f64,
+    /// Degrees of longitude per metre east at the origin.
+    pub deg_per_m_east: f64,
+    /// Degrees of latitude per metre north at the origin.
+    pub deg_per_m_north: f64,
+}
+
+/// [`partition_figure`] with second axes in degrees (longitude on top, latitude on the right).
+#[allow(clippy::too_many_arguments)]
+pub fn partition_figure_geo(
+    path: &Path,
+    title: &str,
+    region: &Region,
+    swarm: &Swarm,
+    evaluation: &Evaluation,
+    paths: Option<&[Vec<Coord<f64>>]>,
+    degrees: DegreeAxes,
+    style: &Style,
+) -> Result<(), PlotError> {
+    let mut scene = Scene::new(title, region, swarm, evaluation, paths);
+    scene.degrees = Some(degrees);
+    save(path, style, &scene)
 }
 
 /// The coordinates of a partition picture's plotting area: metres on both axes.
@@ -267,6 +301,7 @@ impl<'a> Scene<'a> {
             evaluation,
             paths,
             window: window(region, agents.chain(travelled)),
+            degrees: None,
         }
     }
 
@@ -286,20 +321,61 @@ impl<'a> Scene<'a> {
         let view = self
             .window
             .with_aspect(f64::from(plot_w) / f64::from(plot_h));
+        let Some(d) = self.degrees else {
+            let mut chart = ChartBuilder::on(&area)
+                .margin(MARGIN_PX)
+                .x_label_area_size(X_LABEL_PX)
+                .y_label_area_size(Y_LABEL_PX)
+                .build_cartesian_2d(view.x0..view.x1, view.y0..view.y1)?;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc("x [m]")
+                .y_desc("y [m]")
+                .label_style(font::text(13.0))
+                .axis_desc_style(font::text(15.0))
+                .draw()?;
+            return self.finish(chart.plotting_area(), view);
+        };
         let mut chart = ChartBuilder::on(&area)
             .margin(MARGIN_PX)
             .x_label_area_size(X_LABEL_PX)
             .y_label_area_size(Y_LABEL_PX)
-            .build_cartesian_2d(view.x0..view.x1, view.y0..view.y1)?;
+            .top_x_label_area_size(X_LABEL_PX)
+            .right_y_label_area_size(Y_LABEL_PX + 24)
+            .build_cartesian_2d(view.x0..view.x1, view.y0..view.y1)?
+            .set_secondary_coord(
+                d.lon0_deg + view.x0 * d.deg_per_m_east..d.lon0_deg + view.x1 * d.deg_per_m_east,
+                d.lat0_deg + view.y0 * d.deg_per_m_north..d.lat0_deg + view.y1 * d.deg_per_m_north,
+            );
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("x [m]")
-            .y_desc("y [m]")
+            .x_desc("x (east) [m]")
+            .y_desc("y (north) [m]")
             .label_style(font::text(13.0))
             .axis_desc_style(font::text(15.0))
             .draw()?;
-        let plot = chart.plotting_area();
+        chart
+            .configure_secondary_axes()
+            .x_desc("longitude [°]")
+            .y_desc("latitude [°]")
+            .x_labels(5)
+            .y_labels(5)
+            .x_label_formatter(&|v| format!("{v:.4}"))
+            .y_label_formatter(&|v| format!("{v:.4}"))
+            .label_style(font::text(13.0))
+            .axis_desc_style(font::text(15.0))
+            .draw()?;
+        self.finish(chart.plotting_area(), view)
+    }
+
+    /// Fills the plotting area and draws the contents; returns where the data went.
+    fn finish<DB: FillBackend>(
+        &self,
+        plot: &DrawingArea<DB, Metres2d>,
+        view: Window,
+    ) -> Result<Mapping, DrawError> {
         plot.fill(&OUTSIDE)?;
         let m_per_px = view.width() / f64::from(plot.dim_in_pixel().0.max(1));
         self.draw_contents(plot, &view, m_per_px)?;

@@ -66,6 +66,7 @@ pub struct ControlSpec {
     gains: Gains,
     gain_scale: GainScale,
     limits: MotionLimits,
+    keep_in_region: bool,
 }
 
 impl ControlSpec {
@@ -87,6 +88,7 @@ impl ControlSpec {
             gains,
             gain_scale: GainScale::Absolute,
             limits: MotionLimits::UNLIMITED,
+            keep_in_region: false,
         }
     }
 
@@ -97,6 +99,20 @@ impl ControlSpec {
             limits,
             ..self
         }
+    }
+
+    /// The same settings with `keep_in_region` set.
+    pub(crate) fn with_keep_in_region(self, keep_in_region: bool) -> Self {
+        Self {
+            keep_in_region,
+            ..self
+        }
+    }
+
+    /// `control.keep_in_region` (default `false`): every step keeps each agent's horizontal
+    /// uncertainty disk in the region and out of its holes (`gvcover_control::KeepIn`).
+    pub fn keep_in_region(&self) -> bool {
+        self.keep_in_region
     }
 
     /// How the file's gains are read (`control.gains.scale`).

@@ -241,12 +241,24 @@ pub fn export(input_path: &Path, options: &ExportOptions) -> Result<Vec<PathBuf>
         ));
     };
     let paths = match options.trajectory_every {
-        None => agents.iter().map(|a| vec![station(a, None)]).collect(),
+        None => agents
+            .iter()
+            .map(|a| {
+                let focal = scenario.optics().map(|o| o.focal_mm(a.pose.half_fov_rad));
+                vec![station(a, focal)]
+            })
+            .collect(),
         Some(k) => {
             let csv_path = input_path.join("trajectory.csv");
             let csv = std::fs::read_to_string(&csv_path)
                 .map_err(|e| input(&csv_path, format!("cannot read: {e}")))?;
-            trajectory_stations(&csv, &csv_path, agents.len(), k)?
+            let mut paths = trajectory_stations(&csv, &csv_path, agents.len(), k)?;
+            if let Some(o) = scenario.optics() {
+                for s in paths.iter_mut().flatten() {
+                    s.focal_mm = Some(o.focal_mm(s.half_fov_rad));
+                }
+            }
+            paths
         }
     };
     let limits = scenario.control().map(crate::ControlSpec::limits);
@@ -436,6 +448,10 @@ fn map_features(scenario: &Scenario, e: &gvcover_partition::Evaluation) -> Vec<M
                 ("pan_deg", json!(p.pan_rad.to_degrees())),
                 ("tilt_deg", json!(p.tilt_rad.to_degrees())),
                 ("half_fov_deg", json!(p.half_fov_rad.to_degrees())),
+                (
+                    "focal_mm",
+                    json!(scenario.optics().map(|o| o.focal_mm(p.half_fov_rad))),
+                ),
                 (
                     "horizontal_uncertainty_m",
                     json!(a.uncertainty.horizontal_m),

@@ -86,6 +86,16 @@ pub(crate) struct RawSensor {
     pub(crate) half_fov_range_deg: Option<NumList>,
     pub(crate) footprint: Option<Spanned<ModelChoice>>,
     pub(crate) erosion: Option<Spanned<ModelChoice>>,
+    /// `[sensor.camera]` instead of `half_fov_range_deg` (issue 16).
+    pub(crate) camera: Option<Spanned<RawCamera>>,
+}
+
+/// `[sensor.camera]`: the sensor size and the zoom range, millimetres.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawCamera {
+    pub(crate) sensor_mm: Option<NumList>,
+    pub(crate) focal_mm_range: Option<NumList>,
 }
 
 /// `[uncertainty]`, and an agent's `uncertainty = { … }` override.
@@ -144,6 +154,8 @@ pub(crate) struct RawControl {
     pub(crate) monotone: Option<Spanned<bool>>,
     pub(crate) gains: Option<Spanned<RawGains>>,
     pub(crate) limits: Option<Spanned<RawLimits>>,
+    /// Keep every uncertainty disk in the region and out of its holes (issue 16).
+    pub(crate) keep_in_region: Option<Spanned<bool>>,
 }
 
 /// `control.gains.scale`: how the gains are read (docs/model.md).

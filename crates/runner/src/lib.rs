@@ -36,5 +36,7 @@ pub mod simulate;
 pub use simulate::{RunError, RunOptions, RunSummary, run};
 
 // Mission export (issue 16).
+pub mod camera;
+pub use camera::CameraOptics;
 pub mod export;
 pub use export::{ExportError, ExportFormat, ExportOptions, export};

@@ -119,6 +119,9 @@ pub struct AgentEntry {
     /// `∂H/∂ξ` of the agent, when computed ([`Report::with_gradients`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gradient: Option<GradientEntry>,
+    /// The zoom as a focal length, millimetres, for a camera with `[sensor.camera]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub focal_mm: Option<f64>,
 }
 
 /// The evaluation of a scenario, ready to print. Serialises to the JSON object of `gvcover eval
@@ -269,6 +272,12 @@ impl Report {
                         a.covered_measure,
                     )?,
                     gradient: None,
+                    focal_mm: match (scenario.optics(), scenario.swarm()) {
+                        (Some(o), crate::Swarm::Ptz { agents, .. }) => {
+                            agents.get(i).map(|a| o.focal_mm(a.pose.half_fov_rad))
+                        }
+                        _ => None,
+                    },
                 })
             })
             .collect::<Result<_, ReportError>>()?;

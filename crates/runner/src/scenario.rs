@@ -76,6 +76,8 @@ pub struct Scenario {
     pub(crate) vehicle: Option<gvcover_vehicle::TrackerConfig>,
     /// The geographic frame of the local coordinates (`region.geojson` or `region.origin_lonlat`).
     pub(crate) frame: Option<gvcover_mission::LocalFrame>,
+    /// The camera's optics, if the file has `[sensor.camera]`.
+    pub(crate) optics: Option<crate::CameraOptics>,
 }
 
 impl Scenario {
@@ -177,6 +179,11 @@ impl Scenario {
     /// or `region.origin_lonlat` with a region in metres): east is `x`, north is `y`.
     pub fn geo_frame(&self) -> Option<&gvcover_mission::LocalFrame> {
         self.frame.as_ref()
+    }
+
+    /// The camera's optics (`[sensor.camera]`): each agent's zoom as a focal length.
+    pub fn optics(&self) -> Option<&crate::CameraOptics> {
+        self.optics.as_ref()
     }
 
     /// The control settings, if the file has a `[control]` table.

@@ -289,6 +289,13 @@ pub fn run(
         tol,
     )
     .and_then(|s| s.with_limits(spec.limits()))
+    .map(|s| {
+        if spec.keep_in_region() {
+            s.with_keep_in_region()
+        } else {
+            s
+        }
+    })
     .map_err(control(0.0))?;
 
     let mut fleet = match scenario.vehicle() {

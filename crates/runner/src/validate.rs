@@ -71,7 +71,8 @@ pub(crate) fn validate(
         c.lonlat_agents(list.get_mut(), frame.as_ref());
     }
     let density = c.density(raw.density.as_ref());
-    let sensor = c.sensor(raw.sensor.as_ref());
+    let optics = c.camera(raw.sensor.as_ref());
+    let sensor = c.sensor(raw.sensor.as_ref(), optics.as_ref());
     let kind = sensor.as_ref().map(|s| s.kind());
     let uncertainty = c.uncertainty(
         "uncertainty",
@@ -137,6 +138,7 @@ pub(crate) fn validate(
                 control,
                 vehicle,
                 frame,
+                optics: optics.flatten(),
             })
         }
         _ if problems.is_empty() => Err(vec![internal(source)]),
@@ -575,7 +577,11 @@ impl Checker<'_> {
         Some([[r0[0], r0[1]], [r1[0], r1[1]]])
     }
 
-    fn sensor(&mut self, table: Option<&Spanned<RawSensor>>) -> Option<Sensor> {
+    fn sensor(
+        &mut self,
+        table: Option<&Spanned<RawSensor>>,
+        optics: Option<&Option<crate::CameraOptics>>,
+    ) -> Option<Sensor> {
         let table = self.require(
             "sensor",
             table,
@@ -604,11 +610,13 @@ impl Checker<'_> {
                 );
                 self.forbid("sensor.footprint", raw.footprint.as_ref(), PTZ_ONLY);
                 self.forbid("sensor.erosion", raw.erosion.as_ref(), PTZ_ONLY);
+                self.forbid("sensor.camera", raw.camera.as_ref(), PTZ_ONLY);
                 let clean = raw.altitude_range.is_none()
                     && raw.tilt_max_deg.is_none()
                     && raw.half_fov_range_deg.is_none()
                     && raw.footprint.is_none()
-                    && raw.erosion.is_none();
+                    && raw.erosion.is_none()
+                    && raw.camera.is_none();
                 clean.then_some(Sensor::Disk)
             }
             SensorKind::Ptz => {
@@ -651,25 +659,27 @@ impl Checker<'_> {
                     }
                     Some(v)
                 });
-                let fov = self.require(
-                    "sensor.half_fov_range_deg",
-                    raw.half_fov_range_deg.as_ref(),
-                    at,
-                    "[delta_min, delta_max] in degrees",
-                );
-                let fov = fov.and_then(|f| {
-                    let (lo, hi) = self.range("sensor.half_fov_range_deg", f)?;
-                    if !(lo > 0.0 && hi < 90.0) {
+                let from_camera = match optics {
+                    Some(Some(o)) if raw.half_fov_range_deg.is_none() => {
+                        Some(Some(o.half_fov_range_deg()))
+                    }
+                    Some(Some(_)) => {
                         self.report(
                             "sensor.half_fov_range_deg",
-                            Some(f.span()),
-                            Some(list_text(f.get_ref())),
-                            "half fields of view must lie strictly between 0 and 90",
+                            raw.half_fov_range_deg.as_ref().map(|f| f.span()),
+                            None,
+                            "give either half_fov_range_deg or [sensor.camera], not both",
                         );
-                        return None;
+                        Some(None)
                     }
-                    Some((lo, hi))
-                });
+                    // An invalid [sensor.camera] was reported already.
+                    None => Some(None),
+                    Some(None) => None,
+                };
+                let fov = match from_camera {
+                    Some(range) => range,
+                    None => self.half_fov_range(raw, at),
+                };
                 let footprint = match raw.footprint.as_ref().map(|f| *f.get_ref()) {
                     None | Some(ModelChoice::Paper) => FootprintModel::Paper,
                     Some(ModelChoice::Exact) => FootprintModel::Exact,
@@ -699,6 +709,83 @@ impl Checker<'_> {
                 ))
             }
         }
+    }
+
+    /// `[sensor.camera]`: `None` if it is invalid (reported), `Some(None)` if absent.
+    fn camera(
+        &mut self,
+        table: Option<&Spanned<RawSensor>>,
+    ) -> Option<Option<crate::CameraOptics>> {
+        let Some(cam) = table.and_then(|t| t.get_ref().camera.as_ref()) else {
+            return Some(None);
+        };
+        let raw = cam.get_ref();
+        let at = Some(cam.span());
+        let pair = |c: &mut Self, path: &str, list: Option<&NumList>, hint: &str| {
+            let list = c.require(path, list.map(|l| l as &Spanned<_>), at.clone(), hint)?;
+            let v = c.list(path, list, &[2], "2 values in millimetres", |c, p, n| {
+                c.finite(p, n)
+            })?;
+            if !(v[0] > 0.0 && v[1] > 0.0) {
+                c.report(
+                    path,
+                    Some(list.span()),
+                    Some(list_text(list.get_ref())),
+                    "must be positive (millimetres)",
+                );
+                return None;
+            }
+            Some((v[0], v[1], list.span()))
+        };
+        let sensor = pair(
+            self,
+            "sensor.camera.sensor_mm",
+            raw.sensor_mm.as_ref(),
+            "[width, height] of the image sensor in mm, e.g. [6.17, 4.55]",
+        );
+        let focal = pair(
+            self,
+            "sensor.camera.focal_mm_range",
+            raw.focal_mm_range.as_ref(),
+            "[shortest, longest] focal length in mm, e.g. [4.5, 108.0]",
+        );
+        let ((w, h, _), (f0, f1, span)) = (sensor?, focal?);
+        if f0 >= f1 {
+            self.report(
+                "sensor.camera.focal_mm_range",
+                Some(span),
+                None,
+                "the shortest focal length (first value) must be below the longest (second value)",
+            );
+            return None;
+        }
+        Some(Some(crate::CameraOptics {
+            sensor_mm: [w, h],
+            focal_mm_range: [f0, f1],
+        }))
+    }
+
+    /// `sensor.half_fov_range_deg`.
+    fn half_fov_range(&mut self, raw: &RawSensor, at: Option<Range<usize>>) -> Option<(f64, f64)> {
+        let fov = self.require(
+            "sensor.half_fov_range_deg",
+            raw.half_fov_range_deg.as_ref(),
+            at,
+            "[delta_min, delta_max] in degrees, or a [sensor.camera] table",
+        );
+        fov.and_then(|f| {
+            let (lo, hi) = self.range("sensor.half_fov_range_deg", f)?;
+            if !(lo > 0.0 && hi < 90.0) {
+                self.report(
+                    "sensor.half_fov_range_deg",
+                    Some(f.span()),
+                    Some(list_text(f.get_ref())),
+                    "half fields of view must lie strictly between 0 and 90",
+                );
+                return None;
+            }
+            Some((lo, hi))
+        })
     }
 
     /// `[uncertainty]` or an agent's override of it, on top of `base`.
@@ -1316,7 +1403,8 @@ impl Checker<'_> {
         };
         Some(
             ControlSpec::new(law?, dt?, duration?, steps?, monotone, gains?)
-                .with_scale_and_limits(scale, limits?),
+                .with_scale_and_limits(scale, limits?)
+                .with_keep_in_region(raw.keep_in_region.as_ref().is_some_and(|k| *k.get_ref())),
         )
     }
 

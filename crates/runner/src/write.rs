@@ -135,10 +135,34 @@ impl Scenario {
                             Value::Array(vec![float(l.z_min_m), float(l.z_max_m)]),
                         ),
                         ("tilt_max_deg", float(limits.tilt_max)),
-                        (
-                            "half_fov_range_deg",
-                            Value::Array(vec![float(limits.half_fov.0), float(limits.half_fov.1)]),
-                        ),
+                        match &self.optics {
+                            Some(o) => (
+                                "camera",
+                                table([
+                                    (
+                                        "sensor_mm",
+                                        Value::Array(vec![
+                                            float(o.sensor_mm[0]),
+                                            float(o.sensor_mm[1]),
+                                        ]),
+                                    ),
+                                    (
+                                        "focal_mm_range",
+                                        Value::Array(vec![
+                                            float(o.focal_mm_range[0]),
+                                            float(o.focal_mm_range[1]),
+                                        ]),
+                                    ),
+                                ]),
+                            ),
+                            None => (
+                                "half_fov_range_deg",
+                                Value::Array(vec![
+                                    float(limits.half_fov.0),
+                                    float(limits.half_fov.1),
+                                ]),
+                            ),
+                        },
                         (
                             "footprint",
                             model(camera.footprint == FootprintModel::Exact),
@@ -240,6 +264,9 @@ impl Scenario {
             let limits = limits_table(&c.limits(), matches!(self.swarm, Swarm::Ptz { .. }));
             if let Some(l) = limits {
                 control.push(("limits", l));
+            }
+            if c.keep_in_region() {
+                control.push(("keep_in_region", Value::Boolean(true)));
             }
             root.insert("control".into(), table(control));
         }

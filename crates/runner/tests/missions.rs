@@ -683,3 +683,114 @@ fn coverage_geojson_has_every_kind_and_closed_counter_clockwise_rings() {
     assert_eq!(text.matches("<Placemark>").count(), 1 + 1 + 8 * 4 + 1);
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn a_real_camera_gives_the_inscribed_cone_and_reports_focal_lengths() {
+    let s = Scenario::load(&field_dir().join("field.toml")).unwrap();
+    let o = s.optics().expect("[sensor.camera]");
+    let gvcover_runner::Swarm::Ptz { camera, agents } = s.swarm() else {
+        panic!()
+    };
+    // The cone inscribed in the 6.17 × 4.55 mm image: atan(2.275 / f).
+    let lo = (2.275f64 / 108.0).atan();
+    let hi = (2.275f64 / 4.5).atan();
+    assert!((camera.limits.half_fov_min_rad - lo).abs() < 1e-12);
+    assert!((camera.limits.half_fov_max_rad - hi).abs() < 1e-12);
+    // δ = 20° is f = 2.275 / tan 20° = 6.2505 mm.
+    let f = o.focal_mm(agents[0].pose.half_fov_rad);
+    assert!((f - 2.275 / 20f64.to_radians().tan()).abs() < 1e-9, "{f}");
+    let out = gvcover(&[
+        "eval",
+        field_dir().join("field.toml").to_str().unwrap(),
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let reported = v["agents"][0]["focal_mm"].as_f64().unwrap();
+    assert!((reported - f).abs() < 1e-9);
+    // The plan zooms by focal length (ZOOM_TYPE_FOCAL_LENGTH = 3).
+    let dir = scratch("focal");
+    let o2 = export(&field_dir().join("field.toml"), "waypoints", &dir, &[]);
+    assert_eq!(o2.status.code(), Some(0));
+    let text = std::fs::read_to_string(dir.join("uav-0.waypoints")).unwrap();
+    let zoom: Vec<&str> = text
+        .lines()
+        .find(|l| l.split('\t').nth(3) == Some("531"))
+        .unwrap()
+        .split('\t')
+        .collect();
+    assert_eq!(zoom[4].parse::<f64>().unwrap(), 3.0);
+    assert!((zoom[5].parse::<f64>().unwrap() - f).abs() < 1e-6);
+    let _ = std::fs::remove_dir_all(&dir);
+    // Both forms, or a bad camera, are refused.
+    let text = std::fs::read_to_string(field_dir().join("field.toml")).unwrap();
+    let both = text.replace(
+        "[sensor.camera]",
+        "half_fov_range_deg = [5.0, 20.0]\n[sensor.camera]",
+    );
+    let e = Scenario::parse(&both, &field_dir().join("x.toml"))
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not both"), "{e}");
+    let bad = text.replace(
+        "focal_mm_range = [4.5, 108.0]",
+        "focal_mm_range = [108.0, 4.5]",
+    );
+    let e = Scenario::parse(&bad, &field_dir().join("x.toml"))
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("sensor.camera.focal_mm_range") && e.contains("shortest"),
+        "{e}"
+    );
+    let bad = text.replace("sensor_mm = [6.17, 4.55]", "sensor_mm = [6.17, -4.55]");
+    let e = Scenario::parse(&bad, &field_dir().join("x.toml"))
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("sensor.camera.sensor_mm") && e.contains("positive"),
+        "{e}"
+    );
+}
+
+#[test]
+fn keep_in_region_moves_an_agent_off_the_barn_and_is_written_back() {
+    let s = Scenario::load(&field_dir().join("field.toml")).unwrap();
+    assert!(s.control().unwrap().keep_in_region());
+    let back = Scenario::parse(&s.to_toml(), &field_dir().join("back.toml")).unwrap();
+    assert!(back.control().unwrap().keep_in_region());
+    let barn = s.region().polygon().interiors()[0].0.clone();
+    let (cx, cy) = (0.5 * (barn[0].x + barn[2].x), 0.5 * (barn[0].y + barn[2].y));
+    let p = field_copy(
+        "keepin",
+        |t| {
+            t.replace("duration = 150.0", "duration = 1.0").replacen(
+                "position = [-160.0, -100.0, 40.0]",
+                &format!("position = [{cx}, {cy}, 40.0]"),
+                1,
+            )
+        },
+        |g| g,
+    );
+    let start = Scenario::load(&p).unwrap();
+    let run_dir = p.parent().unwrap().join("run");
+    let summary = run_to(&start, &run_dir);
+    assert_eq!(summary.steps, 5);
+    let fin = Scenario::load(&run_dir.join("final.toml")).unwrap();
+    let gvcover_runner::Swarm::Ptz { agents, .. } = fin.swarm() else {
+        panic!()
+    };
+    let q = agents[0].pose.q;
+    let (x0, x1) = (barn[0].x.min(barn[2].x), barn[0].x.max(barn[2].x));
+    let (y0, y1) = (barn[0].y.min(barn[2].y), barn[0].y.max(barn[2].y));
+    let dx = (x0 - q.x).max(0.0).max(q.x - x1);
+    let dy = (y0 - q.y).max(0.0).max(q.y - y1);
+    assert!(
+        dx.hypot(dy) >= 2.0 - 1e-6,
+        "{q:?} is {} m from the barn",
+        dx.hypot(dy)
+    );
+    let _ = std::fs::remove_dir_all(p.parent().unwrap());
+}
