@@ -1408,6 +1408,15 @@ impl Checker<'_> {
         )
     }
 
+    /// Reports `path` (a PTZ-only number) when the sensor is a disk; whether it did.
+    fn refuse_for_disk(&mut self, path: &str, n: &Num, kind: Option<SensorKind>) -> bool {
+        let disk = kind == Some(SensorKind::Disk);
+        if disk {
+            self.report(path, Some(n.span()), Some(num_text(*n.get_ref())), PTZ_ONLY);
+        }
+        disk
+    }
+
     /// `[control.limits]`: each limit positive and finite, unlimited where not given.
     fn limits(&mut self, raw: &RawControl, kind: Option<SensorKind>) -> Option<MotionLimits> {
         let Some(table) = &raw.limits else {
@@ -1418,13 +1427,7 @@ impl Checker<'_> {
         let mut limit = |c: &mut Self, name: &str, n: &Option<Num>, unit: &str, ptz_only: bool| {
             let n = n.as_ref()?;
             let path = format!("control.limits.{name}");
-            if ptz_only && kind == Some(SensorKind::Disk) {
-                c.report(
-                    &path,
-                    Some(n.span()),
-                    Some(num_text(*n.get_ref())),
-                    PTZ_ONLY,
-                );
+            if ptz_only && c.refuse_for_disk(&path, n, kind) {
                 ok = false;
                 return None;
             }
@@ -1506,13 +1509,7 @@ impl Checker<'_> {
         let mut gain = |c: &mut Self, name: &str, n: &Option<Num>, ptz_only: bool| -> f64 {
             let Some(n) = n else { return 0.0 };
             let path = format!("control.gains.{name}");
-            if ptz_only && kind == Some(SensorKind::Disk) {
-                c.report(
-                    &path,
-                    Some(n.span()),
-                    Some(num_text(*n.get_ref())),
-                    PTZ_ONLY,
-                );
+            if ptz_only && c.refuse_for_disk(&path, n, kind) {
                 ok = false;
                 return 0.0;
             }

@@ -395,22 +395,27 @@ fn export(input: &Path, format: &str, out: &Path, extra: &[&str]) -> std::proces
     gvcover(&args)
 }
 
-#[test]
-fn waypoints_come_back_to_the_planned_positions_within_a_centimetre() {
-    let s = Scenario::load(&field_dir().join("field.toml")).unwrap();
-    let frame = *s.geo_frame().unwrap();
-    let out = scratch("wpl");
-    let o = export(
-        &field_dir().join("field.toml"),
-        "waypoints",
-        &out,
-        &["--hold-s", "30"],
-    );
+/// `gvcover export`, which must succeed.
+fn export_ok(input: &Path, format: &str, out: &Path, extra: &[&str]) {
+    let o = export(input, format, out, extra);
     assert_eq!(
         o.status.code(),
         Some(0),
         "{}",
         String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn waypoints_come_back_to_the_planned_positions_within_a_centimetre() {
+    let s = Scenario::load(&field_dir().join("field.toml")).unwrap();
+    let frame = *s.geo_frame().unwrap();
+    let out = scratch("wpl");
+    export_ok(
+        &field_dir().join("field.toml"),
+        "waypoints",
+        &out,
+        &["--hold-s", "30"],
     );
     let gvcover_runner::Swarm::Ptz { agents, .. } = s.swarm() else {
         panic!()
@@ -444,13 +449,7 @@ fn waypoints_come_back_to_the_planned_positions_within_a_centimetre() {
 #[test]
 fn plan_files_have_the_fields_qgroundcontrol_reads() {
     let out = scratch("plan");
-    let o = export(&field_dir().join("field.toml"), "qgc-plan", &out, &[]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    export_ok(&field_dir().join("field.toml"), "qgc-plan", &out, &[]);
     let v: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("uav-3.plan")).unwrap()).unwrap();
     // QGroundControl's plan file format: fileType, version 1, groundStation, mission (version 2,
@@ -520,13 +519,7 @@ fn export_refuses_uavs_too_close_naming_the_pair_and_writes_nothing() {
     );
     assert!(!out.exists(), "nothing is written");
     // A smaller margin lets it through: 4 m ≥ 2 + 2 + 0.
-    let o = export(&p, "waypoints", &out, &["--min-separation-m", "0"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    export_ok(&p, "waypoints", &out, &["--min-separation-m", "0"]);
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
@@ -579,13 +572,7 @@ fn export_of_a_run_and_its_trajectory() {
         String::from_utf8_lossy(&o.stderr)
     );
     let out = p.parent().unwrap().join("plans");
-    let o = export(&run_dir, "waypoints", &out, &["--trajectory", "5"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    export_ok(&run_dir, "waypoints", &out, &["--trajectory", "5"]);
     let text = std::fs::read_to_string(out.join("uav-0.waypoints")).unwrap();
     // Steps 0, 5 and 10 of the 10-step run: three waypoints, each with gimbal and zoom.
     let waypoints = text
@@ -624,13 +611,7 @@ fn export_of_a_run_and_its_trajectory() {
 #[test]
 fn coverage_geojson_has_every_kind_and_closed_counter_clockwise_rings() {
     let out = scratch("geojson");
-    let o = export(&field_dir().join("field.toml"), "geojson", &out, &[]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    export_ok(&field_dir().join("field.toml"), "geojson", &out, &[]);
     let v: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("coverage.geojson")).unwrap()).unwrap();
     assert_eq!(v["type"], "FeatureCollection");
