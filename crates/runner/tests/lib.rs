@@ -9,5 +9,6 @@ mod flight;
 mod hardening;
 mod missions;
 mod run;
+mod session;
 mod validation;
 mod write;
