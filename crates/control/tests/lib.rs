@@ -8,6 +8,8 @@ mod common;
 mod degenerate;
 mod disk;
 mod gradient_check;
+mod keep_in;
+mod limits;
 mod props;
 mod ptz;
 mod random_states;

@@ -14,6 +14,7 @@ pub mod scenario;
 pub use scenario::{MAX_AGENTS, MAX_LENGTH_M, Scenario, Swarm, partition_name, sensor_name};
 pub mod control;
 pub use control::{ControlLaw, ControlSpec, Gains, STEP_MULTIPLE_REL_TOL};
+pub use control::{GainScale, MotionLimits};
 pub mod problem;
 pub use problem::{Problem, ScenarioError};
 pub use write::FINAL_AGENTS_CSV;
@@ -55,3 +56,8 @@ pub use views::{Views, ViewsError, write_views};
 // Studies: sweeps over parameters and seeds.
 pub mod sweep;
 pub use sweep::{Sweep, SweepError};
+// Mission export (issue 16).
+pub mod camera;
+pub use camera::CameraOptics;
+pub mod export;
+pub use export::{ExportError, ExportFormat, ExportOptions, export};

@@ -196,6 +196,9 @@ pub struct AgentEntry {
     /// `∂H/∂ξ` of the agent, when computed ([`Report::with_gradients`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gradient: Option<GradientEntry>,
+    /// The zoom as a focal length, millimetres, for a camera with `[sensor.camera]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub focal_mm: Option<f64>,
 }
 
 /// The evaluation of a scenario, ready to print: [`Report::write_json`] streams the JSON object
@@ -423,6 +426,12 @@ impl<'a> Report<'a> {
                 cell_measure: a.cell_measure,
                 covered_measure: a.covered_measure,
                 gradient: self.gradients.as_ref().and_then(|g| g.get(i).copied()),
+                focal_mm: match (self.scenario.optics(), self.scenario.swarm()) {
+                    (Some(o), crate::Swarm::Ptz { agents, .. }) => {
+                        agents.get(i).map(|a| o.focal_mm(a.pose.half_fov_rad))
+                    }
+                    _ => None,
+                },
             })
         };
         Some(entry())

@@ -81,6 +81,10 @@ pub struct Scenario {
     /// Whether the agents came from an `agents_csv` file (a run then writes its final agents as
     /// `final-agents.csv` too).
     pub(crate) agents_from_csv: bool,
+    /// The geographic frame of the local coordinates (`region.geojson` or `region.origin_lonlat`).
+    pub(crate) frame: Option<gvcover_mission::LocalFrame>,
+    /// The camera's optics, if the file has `[sensor.camera]`.
+    pub(crate) optics: Option<crate::CameraOptics>,
 }
 
 impl Scenario {
@@ -176,6 +180,17 @@ impl Scenario {
     /// flies its planned set-points (`gvcover-vehicle`); without it, runs are kinematic.
     pub fn vehicle(&self) -> Option<&gvcover_vehicle::TrackerConfig> {
         self.vehicle.as_ref()
+    }
+
+    /// The WGS84 frame of the scenario's metres, if the region is geographic (`region.geojson`,
+    /// or `region.origin_lonlat` with a region in metres): east is `x`, north is `y`.
+    pub fn geo_frame(&self) -> Option<&gvcover_mission::LocalFrame> {
+        self.frame.as_ref()
+    }
+
+    /// The camera's optics (`[sensor.camera]`): each agent's zoom as a focal length.
+    pub fn optics(&self) -> Option<&crate::CameraOptics> {
+        self.optics.as_ref()
     }
 
     /// The control settings, if the file has a `[control]` table.

@@ -373,9 +373,13 @@ impl Simulation {
         let tol = Tolerance::for_extent(region.extent());
         let law_name = spec.law().name();
         let law = law_by_name(law_name).ok_or(RunError::NoControl)?;
+        // Scale-free gains made absolute, motion limits and keep_in_region (issue 16).
+        let gains = spec
+            .stepper_gains(&region, scenario.density())
+            .map_err(|source| RunError::Control { t_s: 0.0, source })?;
         let config = StepperConfig {
             dt_s: spec.dt_s(),
-            gains: spec.gains(),
+            gains,
             monotone: spec.monotone(),
             max_halvings: MAX_HALVINGS,
         };
@@ -387,6 +391,14 @@ impl Simulation {
             config,
             tol,
         )
+        .and_then(|s| s.with_limits(spec.limits()))
+        .map(|s| {
+            if spec.keep_in_region() {
+                s.with_keep_in_region()
+            } else {
+                s
+            }
+        })
         .map_err(|source| RunError::Control { t_s: 0.0, source })?;
         let fleet = match scenario.vehicle() {
             Some(config) => Some(Fleet::new(config, stepper.swarm()).map_err(RunError::Vehicle)?),

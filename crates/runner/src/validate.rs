@@ -7,6 +7,8 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
+mod geo;
+
 use gvcover_geometry::{Coord, Density, Gaussian, Region, RegionError, RingName};
 use gvcover_partition::{DiskPartitionKind, PtzAgent};
 use gvcover_sensing::{
@@ -18,13 +20,13 @@ use toml::Spanned;
 
 use crate::control::whole_steps;
 use crate::format::{
-    DensityKind, LawKind, ModelChoice, Num, NumList, PartitionKind, RawAgent, RawControl,
-    RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty, RawVehicle,
-    SensorKind,
+    DensityKind, GainScaleKind, LawKind, ModelChoice, Num, NumList, PartitionKind, RawAgent,
+    RawControl, RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty,
+    RawVehicle, SensorKind,
 };
 use crate::problem::{Problem, Source};
 use crate::scenario::{DegreeLimits, MAX_AGENTS, MAX_LENGTH_M};
-use crate::{ControlLaw, ControlSpec, Gains, Scenario, Swarm};
+use crate::{ControlLaw, ControlSpec, GainScale, Gains, MotionLimits, Scenario, Swarm};
 
 /// Validates a parsed file.
 pub(crate) fn validate(
@@ -32,9 +34,11 @@ pub(crate) fn validate(
     source: &Source<'_>,
     file: &Path,
 ) -> Result<Scenario, Vec<Problem>> {
+    let mut raw = raw;
     let mut c = Checker {
         source,
         problems: Vec::new(),
+        dir: file.parent().map(Path::to_path_buf).unwrap_or_default(),
     };
 
     let name = match &raw.name {
@@ -59,9 +63,16 @@ pub(crate) fn validate(
         Some(n) => Some(n.get_ref().clone()),
     };
     let description = raw.description.as_ref().map(|d| d.get_ref().clone());
-    let region = c.region(raw.region.as_ref());
+    let (region, frame) = match c.region(raw.region.as_ref()) {
+        Some((r, f)) => (Some(r), f),
+        None => (None, None),
+    };
+    if let Some(list) = raw.agents.as_mut() {
+        c.lonlat_agents(list.get_mut(), frame.as_ref());
+    }
     let density = c.density(raw.density.as_ref());
-    let sensor = c.sensor(raw.sensor.as_ref());
+    let optics = c.camera(raw.sensor.as_ref());
+    let sensor = c.sensor(raw.sensor.as_ref(), optics.as_ref());
     let kind = sensor.as_ref().map(|s| s.kind());
     let uncertainty = c.uncertainty(
         "uncertainty",
@@ -143,6 +154,8 @@ pub(crate) fn validate(
                 control,
                 vehicle,
                 agents_from_csv: csv.is_some(),
+                frame,
+                optics: optics.flatten(),
             })
         }
         _ if problems.is_empty() => Err(vec![internal(source)]),
@@ -187,6 +200,8 @@ enum Agents {
 struct Checker<'s> {
     source: &'s Source<'s>,
     problems: Vec<Problem>,
+    /// The scenario's directory, against which file names in it are resolved.
+    dir: PathBuf,
 }
 
 /// A number as TOML writes it (`nan`, `inf`, `-inf`, shortest round-trip form otherwise).
@@ -357,7 +372,10 @@ impl Checker<'_> {
         Some((lo, hi))
     }
 
-    fn region(&mut self, table: Option<&Spanned<RawRegion>>) -> Option<Region> {
+    fn region(
+        &mut self,
+        table: Option<&Spanned<RawRegion>>,
+    ) -> Option<(Region, Option<gvcover_mission::LocalFrame>)> {
         let table = self.require(
             "region",
             table,
@@ -365,6 +383,13 @@ impl Checker<'_> {
             "a [region] table with outer = [[x, y], …]",
         )?;
         let raw = table.get_ref();
+        if let Some(file) = &raw.geojson {
+            let dir = self.dir.clone();
+            return self
+                .geo_region(table, file, &dir)
+                .map(|(r, f)| (r, Some(f)));
+        }
+        let frame = self.local_origin(raw);
         let outer = self.require(
             "region.outer",
             raw.outer.as_ref(),
@@ -443,7 +468,7 @@ impl Checker<'_> {
             return None;
         }
         match Region::new(outer_ring, holes) {
-            Ok(r) => Some(r),
+            Ok(r) => Some((r, frame?)),
             Err(e) => {
                 self.report("region", Some(table.span()), None, e.to_string());
                 None
@@ -569,7 +594,11 @@ impl Checker<'_> {
         Some([[r0[0], r0[1]], [r1[0], r1[1]]])
     }
 
-    fn sensor(&mut self, table: Option<&Spanned<RawSensor>>) -> Option<Sensor> {
+    fn sensor(
+        &mut self,
+        table: Option<&Spanned<RawSensor>>,
+        optics: Option<&Option<crate::CameraOptics>>,
+    ) -> Option<Sensor> {
         let table = self.require(
             "sensor",
             table,
@@ -598,11 +627,13 @@ impl Checker<'_> {
                 );
                 self.forbid("sensor.footprint", raw.footprint.as_ref(), PTZ_ONLY);
                 self.forbid("sensor.erosion", raw.erosion.as_ref(), PTZ_ONLY);
+                self.forbid("sensor.camera", raw.camera.as_ref(), PTZ_ONLY);
                 let clean = raw.altitude_range.is_none()
                     && raw.tilt_max_deg.is_none()
                     && raw.half_fov_range_deg.is_none()
                     && raw.footprint.is_none()
-                    && raw.erosion.is_none();
+                    && raw.erosion.is_none()
+                    && raw.camera.is_none();
                 clean.then_some(Sensor::Disk)
             }
             SensorKind::Ptz => {
@@ -645,25 +676,27 @@ impl Checker<'_> {
                     }
                     Some(v)
                 });
-                let fov = self.require(
-                    "sensor.half_fov_range_deg",
-                    raw.half_fov_range_deg.as_ref(),
-                    at,
-                    "[delta_min, delta_max] in degrees",
-                );
-                let fov = fov.and_then(|f| {
-                    let (lo, hi) = self.range("sensor.half_fov_range_deg", f)?;
-                    if !(lo > 0.0 && hi < 90.0) {
+                let from_camera = match optics {
+                    Some(Some(o)) if raw.half_fov_range_deg.is_none() => {
+                        Some(Some(o.half_fov_range_deg()))
+                    }
+                    Some(Some(_)) => {
                         self.report(
                             "sensor.half_fov_range_deg",
-                            Some(f.span()),
-                            Some(list_text(f.get_ref())),
-                            "half fields of view must lie strictly between 0 and 90",
+                            raw.half_fov_range_deg.as_ref().map(|f| f.span()),
+                            None,
+                            "give either half_fov_range_deg or [sensor.camera], not both",
                         );
-                        return None;
+                        Some(None)
                     }
-                    Some((lo, hi))
-                });
+                    // An invalid [sensor.camera] was reported already.
+                    None => Some(None),
+                    Some(None) => None,
+                };
+                let fov = match from_camera {
+                    Some(range) => range,
+                    None => self.half_fov_range(raw, at),
+                };
                 let footprint = match raw.footprint.as_ref().map(|f| *f.get_ref()) {
                     None | Some(ModelChoice::Paper) => FootprintModel::Paper,
                     Some(ModelChoice::Exact) => FootprintModel::Exact,
@@ -693,6 +726,83 @@ impl Checker<'_> {
                 ))
             }
         }
+    }
+
+    /// `[sensor.camera]`: `None` if it is invalid (reported), `Some(None)` if absent.
+    fn camera(
+        &mut self,
+        table: Option<&Spanned<RawSensor>>,
+    ) -> Option<Option<crate::CameraOptics>> {
+        let Some(cam) = table.and_then(|t| t.get_ref().camera.as_ref()) else {
+            return Some(None);
+        };
+        let raw = cam.get_ref();
+        let at = Some(cam.span());
+        let pair = |c: &mut Self, path: &str, list: Option<&NumList>, hint: &str| {
+            let list = c.require(path, list.map(|l| l as &Spanned<_>), at.clone(), hint)?;
+            let v = c.list(path, list, &[2], "2 values in millimetres", |c, p, n| {
+                c.finite(p, n)
+            })?;
+            if !(v[0] > 0.0 && v[1] > 0.0) {
+                c.report(
+                    path,
+                    Some(list.span()),
+                    Some(list_text(list.get_ref())),
+                    "must be positive (millimetres)",
+                );
+                return None;
+            }
+            Some((v[0], v[1], list.span()))
+        };
+        let sensor = pair(
+            self,
+            "sensor.camera.sensor_mm",
+            raw.sensor_mm.as_ref(),
+            "[width, height] of the image sensor in mm, e.g. [6.17, 4.55]",
+        );
+        let focal = pair(
+            self,
+            "sensor.camera.focal_mm_range",
+            raw.focal_mm_range.as_ref(),
+            "[shortest, longest] focal length in mm, e.g. [4.5, 108.0]",
+        );
+        let ((w, h, _), (f0, f1, span)) = (sensor?, focal?);
+        if f0 >= f1 {
+            self.report(
+                "sensor.camera.focal_mm_range",
+                Some(span),
+                None,
+                "the shortest focal length (first value) must be below the longest (second value)",
+            );
+            return None;
+        }
+        Some(Some(crate::CameraOptics {
+            sensor_mm: [w, h],
+            focal_mm_range: [f0, f1],
+        }))
+    }
+
+    /// `sensor.half_fov_range_deg`.
+    fn half_fov_range(&mut self, raw: &RawSensor, at: Option<Range<usize>>) -> Option<(f64, f64)> {
+        let fov = self.require(
+            "sensor.half_fov_range_deg",
+            raw.half_fov_range_deg.as_ref(),
+            at,
+            "[delta_min, delta_max] in degrees, or a [sensor.camera] table",
+        );
+        fov.and_then(|f| {
+            let (lo, hi) = self.range("sensor.half_fov_range_deg", f)?;
+            if !(lo > 0.0 && hi < 90.0) {
+                self.report(
+                    "sensor.half_fov_range_deg",
+                    Some(f.span()),
+                    Some(list_text(f.get_ref())),
+                    "half fields of view must lie strictly between 0 and 90",
+                );
+                return None;
+            }
+            Some((lo, hi))
+        })
     }
 
     /// `[uncertainty]` or an agent's override of it, on top of `base`.
@@ -1304,28 +1414,121 @@ impl Checker<'_> {
             _ => None,
         };
         let monotone = raw.monotone.as_ref().is_some_and(|m| *m.get_ref());
-        let gains = self.gains(raw, kind);
-        Some(ControlSpec::new(
-            law?, dt?, duration?, steps?, monotone, gains?,
-        ))
+        let gains = self.gains(raw, kind, table.span());
+        let limits = self.limits(raw, kind);
+        let scale = match raw.gains.as_ref().and_then(|g| g.get_ref().scale.as_ref()) {
+            Some(s) if *s.get_ref() == GainScaleKind::Region => GainScale::Region,
+            _ => GainScale::Absolute,
+        };
+        Some(
+            ControlSpec::new(law?, dt?, duration?, steps?, monotone, gains?)
+                .with_scale_and_limits(scale, limits?)
+                .with_keep_in_region(raw.keep_in_region.as_ref().is_some_and(|k| *k.get_ref())),
+        )
     }
 
-    fn gains(&mut self, raw: &RawControl, kind: Option<SensorKind>) -> Option<Gains> {
+    /// Reports `path` (a PTZ-only number) when the sensor is a disk; whether it did.
+    fn refuse_for_disk(&mut self, path: &str, n: &Num, kind: Option<SensorKind>) -> bool {
+        let disk = kind == Some(SensorKind::Disk);
+        if disk {
+            self.report(path, Some(n.span()), Some(num_text(*n.get_ref())), PTZ_ONLY);
+        }
+        disk
+    }
+
+    /// `[control.limits]`: each limit positive and finite, unlimited where not given.
+    fn limits(&mut self, raw: &RawControl, kind: Option<SensorKind>) -> Option<MotionLimits> {
+        let Some(table) = &raw.limits else {
+            return Some(MotionLimits::UNLIMITED);
+        };
+        let l = table.get_ref();
+        let mut ok = true;
+        let mut limit = |c: &mut Self, name: &str, n: &Option<Num>, unit: &str, ptz_only: bool| {
+            let n = n.as_ref()?;
+            let path = format!("control.limits.{name}");
+            if ptz_only && c.refuse_for_disk(&path, n, kind) {
+                ok = false;
+                return None;
+            }
+            match c.finite(&path, n) {
+                Some(v) if v > 0.0 => Some(v),
+                Some(v) => {
+                    c.report(
+                        &path,
+                        Some(n.span()),
+                        Some(num_text(v)),
+                        format!("must be positive ({unit}); leave it out for no limit"),
+                    );
+                    ok = false;
+                    None
+                }
+                None => {
+                    ok = false;
+                    None
+                }
+            }
+        };
+        let inf = f64::INFINITY;
+        let deg = |v: Option<f64>| v.map_or(inf, f64::to_radians);
+        let out = MotionLimits {
+            horizontal_speed_m_s: limit(
+                self,
+                "horizontal_speed",
+                &l.horizontal_speed,
+                "m/s",
+                false,
+            )
+            .unwrap_or(inf),
+            climb_m_s: limit(self, "climb_rate", &l.climb_rate, "m/s", true).unwrap_or(inf),
+            descent_m_s: limit(self, "descent_rate", &l.descent_rate, "m/s", true).unwrap_or(inf),
+            pan_rate_rad_s: deg(limit(
+                self,
+                "pan_rate_deg_s",
+                &l.pan_rate_deg_s,
+                "°/s",
+                true,
+            )),
+            tilt_rate_rad_s: deg(limit(
+                self,
+                "tilt_rate_deg_s",
+                &l.tilt_rate_deg_s,
+                "°/s",
+                true,
+            )),
+            zoom_rate_rad_s: deg(limit(
+                self,
+                "zoom_rate_deg_s",
+                &l.zoom_rate_deg_s,
+                "°/s",
+                true,
+            )),
+        };
+        ok.then_some(out)
+    }
+
+    fn gains(
+        &mut self,
+        raw: &RawControl,
+        kind: Option<SensorKind>,
+        at: Range<usize>,
+    ) -> Option<Gains> {
         let Some(table) = &raw.gains else {
-            return Some(Gains::default());
+            self.report(
+                "control.gains",
+                Some(at),
+                None,
+                "is required: a [control.gains] table, e.g. xy = 0.25, z = 0.25, pan = 0.0005, tilt = 0.0005, \
+                 zoom = 0.0005 (the paper's Section 5.2), or scale = \"region\" with gains relative to the region \
+                 (docs/model.md); a gain left out is 0 and freezes that degree of freedom",
+            );
+            return None;
         };
         let g = table.get_ref();
         let mut ok = true;
         let mut gain = |c: &mut Self, name: &str, n: &Option<Num>, ptz_only: bool| -> f64 {
             let Some(n) = n else { return 0.0 };
             let path = format!("control.gains.{name}");
-            if ptz_only && kind == Some(SensorKind::Disk) {
-                c.report(
-                    &path,
-                    Some(n.span()),
-                    Some(num_text(*n.get_ref())),
-                    PTZ_ONLY,
-                );
+            if ptz_only && c.refuse_for_disk(&path, n, kind) {
                 ok = false;
                 return 0.0;
             }
@@ -1426,6 +1629,7 @@ impl CsvAgents {
         let mut k = Checker {
             source: &source,
             problems: Vec::new(),
+            dir: c.dir.clone(),
         };
         let result = check(&mut k);
         c.problems.extend(k.problems.into_iter().map(|p| Problem {

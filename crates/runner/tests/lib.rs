@@ -9,6 +9,7 @@ mod common;
 mod fast;
 mod flight;
 mod hardening;
+mod missions;
 mod run;
 mod session;
 mod sweep;
