@@ -438,7 +438,7 @@ impl Simulation {
                 .fly(self.stepper.swarm(), dt_s, report.t_s)
                 .map_err(RunError::Vehicle)?;
             let actual = fleet.actual(self.stepper.swarm());
-            let e = gvcover_control::evaluate(
+            let e = gvcover_control::evaluate_swarm(
                 self.stepper.region(),
                 self.stepper.density(),
                 &actual,
