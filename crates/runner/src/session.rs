@@ -21,7 +21,7 @@ use thiserror::Error;
 
 use crate::flight::Fleet;
 use crate::simulate::{H_ROUNDING_REL, MAX_HALVINGS, RunError, RunSummary, agent_states};
-use crate::{MAX_LENGTH_M, Report, Scenario, Swarm, gradients};
+use crate::{MAX_LENGTH_M, Report, Scenario, Swarm, gradients_with};
 
 /// The state components of a PTZ camera, in row order: metres for `x, y, z`, radians for the
 /// angles.
@@ -562,11 +562,12 @@ impl Simulation {
     }
 
     /// The report of the current state with its gradients: `final.json` of a run, the object
-    /// `gvcover eval --json` prints for [`current_scenario`](Self::current_scenario).
-    pub fn report(&self) -> Result<Report, RunError> {
-        let scenario = self.current_scenario();
-        let gradient = gradients(&scenario).map_err(RunError::Final)?;
-        Report::new(&scenario, self.evaluation())
+    /// `gvcover eval --json` prints for `scenario`, which must be
+    /// [`current_scenario`](Self::current_scenario) (the report borrows it). The gradient reuses
+    /// the current evaluation's cells.
+    pub fn report<'a>(&'a self, scenario: &'a Scenario) -> Result<Report<'a>, RunError> {
+        let gradient = gradients_with(scenario, self.evaluation()).map_err(RunError::Final)?;
+        Report::new(scenario, self.evaluation())
             .and_then(|r| r.with_gradients(gradient))
             .map_err(RunError::Report)
     }

@@ -31,7 +31,7 @@ use thiserror::Error;
 use crate::flight::FlightSummary;
 use crate::output::{OutputFile, write_file};
 use crate::session::{RunStats, Simulation, StateError, state};
-use crate::{EvaluateError, ReportError, Scenario};
+use crate::{EvaluateError, Report, ReportError, Scenario};
 
 /// The most step halvings monotone mode tries before it accepts a step that lowers `H`.
 pub const MAX_HALVINGS: u32 = 10;
@@ -316,6 +316,27 @@ impl RunFiles {
         write_file(dir, "final.json", format!("{final_json}\n").as_bytes())
             .map_err(io_error(dir))?;
         write_file(dir, "final.toml", final_toml.as_bytes()).map_err(io_error(dir))?;
+        self.commit(summary)
+    }
+
+    /// [`RunFiles::finish`] with `final.json` streamed from `report` (never the whole document
+    /// in memory) and the final scenario written back (`final.toml`, and
+    /// `final-agents.csv` beside it for agents that came from a CSV file).
+    pub fn finish_streamed(
+        self,
+        report: &Report<'_>,
+        final_scenario: &Scenario,
+        summary: impl FnOnce() -> Result<String, RunError>,
+    ) -> Result<(), RunError> {
+        write_final_json(&self.dir, report)?;
+        crate::write::write_final_scenario(&self.dir, final_scenario)
+            .map_err(io_error(&self.dir))?;
+        self.commit(summary)
+    }
+
+    /// Commits the CSVs, then writes `summary.json` last.
+    fn commit(self, summary: impl FnOnce() -> Result<String, RunError>) -> Result<(), RunError> {
+        let dir = &self.dir;
         let series_path = self.series.path().to_path_buf();
         self.series.commit().map_err(io_error(&series_path))?;
         let trajectory_path = self.trajectory.path().to_path_buf();
@@ -374,10 +395,28 @@ pub fn run(
     }
 
     let mut summary = sim.summary(&stats, interrupted);
-    let json = sim.report()?.to_json().map_err(RunError::Report)?;
-    files.finish(&json, &sim.current_scenario().to_toml(), || {
+    let final_scenario = sim.current_scenario();
+    let report = sim.report(&final_scenario)?;
+    files.finish_streamed(&report, &final_scenario, || {
         summary.wall_time_s = started.elapsed().as_secs_f64();
         summary_json(&summary)
     })?;
     Ok(summary)
+}
+
+/// `final.json`, streamed into its [`OutputFile`] (the eval report's one JSON writer).
+fn write_final_json(dir: &Path, report: &Report<'_>) -> Result<(), RunError> {
+    let io = |source| RunError::Io {
+        path: dir.join("final.json"),
+        source,
+    };
+    let mut file = OutputFile::create(dir, "final.json").map_err(io)?;
+    match report.write_json(&mut file) {
+        Ok(()) => {}
+        Err(ReportError::Write(e)) => return Err(io(e)),
+        Err(e) => return Err(RunError::Report(e)),
+    }
+    file.write_all(b"\n").map_err(io)?;
+    file.commit().map_err(io)?;
+    Ok(())
 }
