@@ -8,7 +8,7 @@ use std::sync::{Arc, OnceLock};
 
 use gvcover_partition::Evaluation;
 use gvcover_runner::session::state_components;
-use gvcover_runner::{Report, Scenario, evaluate, gradients, sensor_name};
+use gvcover_runner::{AgentEntry, Report, Scenario, evaluate, gradients_with, sensor_name};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
@@ -25,7 +25,7 @@ pub(crate) struct PyEvaluation {
     scenario: Arc<Scenario>,
     evaluation: Arc<Evaluation>,
     /// The report without gradients (cells and footprints), built on first use.
-    report: OnceLock<Report>,
+    report: OnceLock<Vec<AgentEntry>>,
     /// `gvcover eval --json`, built on first use.
     json: OnceLock<String>,
 }
@@ -59,15 +59,23 @@ impl PyEvaluation {
         &self.scenario
     }
 
-    fn report(&self, py: Python<'_>) -> PyResult<&Report> {
+    fn report(&self, py: Python<'_>) -> PyResult<&[AgentEntry]> {
         if let Some(r) = self.report.get() {
             return Ok(r);
         }
         let (scenario, evaluation) = (&self.scenario, &self.evaluation);
-        let report = py
-            .detach(|| install(|| Report::new(scenario, evaluation)))
+        let n = evaluation.agents.len();
+        let entries = py
+            .detach(|| {
+                install(|| {
+                    let r = Report::new(scenario, evaluation)?;
+                    (0..n)
+                        .filter_map(|i| r.agent(i))
+                        .collect::<Result<Vec<_>, _>>()
+                })
+            })
             .map_err(|e| internal(&e))?;
-        Ok(self.report.get_or_init(|| report))
+        Ok(self.report.get_or_init(|| entries))
     }
 
     /// `gvcover eval --json` of this configuration, without the newline the command prints.
@@ -79,7 +87,7 @@ impl PyEvaluation {
         // What `gvcover eval --json` does: the report, its gradients, one line of JSON.
         let json = py.detach(|| {
             install(|| {
-                let gradient = gradients(scenario).map_err(|e| internal(&e))?;
+                let gradient = gradients_with(scenario, evaluation).map_err(|e| internal(&e))?;
                 Report::new(scenario, evaluation)
                     .and_then(|r| r.with_gradients(gradient))
                     .and_then(|r| r.to_json())
@@ -243,11 +251,12 @@ impl PyEvaluation {
     fn cells<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let report = self.report(py)?;
         let shapes = report
-            .agents
             .iter()
             .map(|a| {
                 let polygons = a
                     .cell
+                    .as_deref()
+                    .unwrap_or(&[])
                     .iter()
                     .map(|rings| {
                         let rings = rings
@@ -269,9 +278,8 @@ impl PyEvaluation {
     fn guaranteed_footprints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let report = self.report(py)?;
         let shapes = report
-            .agents
             .iter()
-            .map(|a| polygon(py, &a.guaranteed_footprint))
+            .map(|a| polygon(py, a.guaranteed_footprint.as_deref().unwrap_or(&[])))
             .collect::<PyResult<Vec<_>>>()?;
         self.geometries(py, shapes)
     }
@@ -281,9 +289,8 @@ impl PyEvaluation {
     fn footprints<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let report = self.report(py)?;
         let shapes = report
-            .agents
             .iter()
-            .map(|a| polygon(py, &a.footprint))
+            .map(|a| polygon(py, a.footprint.as_deref().unwrap_or(&[])))
             .collect::<PyResult<Vec<_>>>()?;
         self.geometries(py, shapes)
     }
