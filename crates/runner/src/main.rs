@@ -99,7 +99,7 @@ enum Command {
     /// outputs of its shards (`gvcover sweep merge DIR... --out DIR`).
     Sweep(sweep_cmd::SweepArgs),
     /// Export a run's planned swarm (its final.toml) or a scenario's agents as missions and maps
-    /// in WGS84: coverage.geojson, uav-<i>.plan (QGroundControl), uav-<i>.waypoints
+    /// in WGS84: coverage.geojson, uav-N.plan (QGroundControl), uav-N.waypoints
     /// (QGC WPL 110) or coverage.kml (docs/missions.md).
     Export {
         /// A run directory (from `gvcover run --out DIR`) or a scenario file.
@@ -129,9 +129,9 @@ enum Command {
 enum ExportFormatArg {
     /// coverage.geojson (RFC 7946).
     Geojson,
-    /// uav-<i>.plan (QGroundControl plan, version 1).
+    /// uav-N.plan (N the agent index) (QGroundControl plan, version 1).
     QgcPlan,
-    /// uav-<i>.waypoints (QGC WPL 110).
+    /// uav-N.waypoints (QGC WPL 110).
     Waypoints,
     /// coverage.kml (Google Earth).
     Kml,
