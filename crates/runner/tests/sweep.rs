@@ -364,7 +364,13 @@ fn sweep_killed_repeatedly_at_random_moments_ends_with_the_same_table() {
         "[[axis]]\nfield = \"control.duration\"\nvalues = [2.0, 3.0, 4.0]\n[ensemble]\nseeds = 6\nperturb_m = 1e-9\n",
     );
     let reference = dir.join("reference");
+    let started = std::time::Instant::now();
     let o = run_sweep(&file, &reference, &["--jobs", "1"]);
+    // Kill times are drawn within a sixth of the one-job sweep's time (a third of the work with
+    // two jobs per attempt at most, so at least three kills before it can finish), so that the kills
+    // land inside the work however fast the machine is (a fixed window let a quiet machine
+    // finish the whole sweep before the third kill).
+    let window_us = (started.elapsed().as_micros() as u64 / 6).max(20_000);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let want = timeless(&rows(&reference));
     assert_eq!(want.len(), 18);
@@ -387,8 +393,8 @@ fn sweep_killed_repeatedly_at_random_moments_ends_with_the_same_table() {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        // Between 0 and 150 ms: at start-up, mid-run, mid-append or at the final rewrite.
-        std::thread::sleep(Duration::from_micros(next(&mut rng) % 150_000));
+        // At start-up, mid-run, mid-append or at the final rewrite.
+        std::thread::sleep(Duration::from_micros(next(&mut rng) % window_us));
         match child.try_wait().unwrap() {
             Some(status) => {
                 assert_eq!(status.code(), Some(0));
