@@ -12,7 +12,7 @@ use crate::common::scratch;
 
 fn base() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios/planning-square.toml")
+        .join("tests/data/scenarios/planning-square.toml")
         .canonicalize()
         .unwrap()
 }
