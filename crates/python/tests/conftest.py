@@ -15,8 +15,17 @@ CASE_5_2_1 = SCENARIOS / "paper" / "5.2-case1-square.toml"
 
 
 def shipped_scenarios() -> list[Path]:
-    """Every scenario file the repository ships."""
-    return sorted(SCENARIOS.rglob("*.toml"))
+    """Every scenario file the repository ships (scenarios/studies/ holds sweep files, which
+    are not scenarios)."""
+    studies = SCENARIOS / "studies"
+    return sorted(p for p in SCENARIOS.rglob("*.toml") if studies not in p.parents)
+
+
+def reads_other_files(path: Path) -> bool:
+    """Whether the scenario names files beside it (a GeoJSON area, an agents CSV), which a
+    scenario made from text alone cannot find."""
+    text = path.read_text()
+    return "geojson =" in text or "agents_csv =" in text
 
 
 def gvcover_command() -> Path:

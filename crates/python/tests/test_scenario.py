@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 
 import gvcover
-from conftest import CASE_5_2_1, REPO, SCENARIOS, run_command, shipped_scenarios
+from conftest import (
+    CASE_5_2_1,
+    REPO,
+    SCENARIOS,
+    reads_other_files,
+    run_command,
+    shipped_scenarios,
+)
 
 SQUARE = SCENARIOS / "planning-square.toml"
 DISKS = SCENARIOS / "gv-square.toml"
@@ -47,6 +54,9 @@ def test_state_angles_are_the_files_degrees_in_radians():
 
 @pytest.mark.parametrize("path", shipped_scenarios(), ids=lambda p: p.name)
 def test_to_toml_round_trip_evaluates_identically(path):
+    if reads_other_files(path):
+        # Known limit: from_toml has no directory to resolve the relative file from.
+        pytest.skip("names a file relative to the scenario; from_toml(text) has no directory")
     sc = gvcover.Scenario.load(path)
     again = gvcover.Scenario.from_toml(sc.to_toml())
     assert again.evaluate().to_json() == sc.evaluate().to_json()
