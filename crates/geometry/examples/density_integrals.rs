@@ -23,9 +23,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?);
     let mass = phi.integrate(field.multi_polygon());
     println!("∫_Ω φ (Gaussian)      {mass:.12}");
-    // Outside the field: the strips x < 0 and y < 0, 3σ away: 1 − Φ(3)² ≈ 0.0027.
-    let phi3 = 0.998_650_101_968_369_9_f64; // Φ(3)
-    assert!((mass - phi3 * phi3).abs() < 1e-6);
+    // The rectangle's mass minus the hole's, from the normal CDF Φ at the edges' distances in σ:
+    // (Φ(7) − Φ(−3)) (Φ(5) − Φ(−3)) − (Φ(5) − Φ(3)) (Φ(4) − Φ(2)).
+    let cdf = |k: i32| match k {
+        -3 => 0.001_349_898_031_630_095_7,
+        2 => 0.977_249_868_051_820_8,
+        3 => 0.998_650_101_968_369_9,
+        4 => 0.999_968_328_758_166_9,
+        5 => 0.999_999_713_348_428_1,
+        _ => 0.999_999_999_998_720_1, // Φ(7)
+    };
+    let expected = (cdf(7) - cdf(-3)) * (cdf(5) - cdf(-3)) - (cdf(5) - cdf(3)) * (cdf(4) - cdf(2));
+    println!("closed form           {expected:.12}");
+    assert!((mass - expected).abs() < 1e-9);
 
     // The disk of radius 2 around the mean, flattened within the chord tolerance.
     let disk = CurvedPolygon::from_region(
