@@ -28,16 +28,9 @@ create_exception!(
      column from 1, or None where unknown)."
 );
 
-/// The error and every cause below it, `a: b: c`.
+/// The error and every cause below it, `a: b: c`, as the command prints it.
 pub(crate) fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
+    gvcover_runner::problem::error_chain(error)
 }
 
 /// A bug of gvcover (a valid input the Rust code failed on).

@@ -87,16 +87,9 @@ impl SweepError {
     }
 }
 
-/// An error and every cause below it, `a: b: c`: how the command prints errors.
+/// An error and every cause below it, `a: b: c`: [`crate::problem::error_chain`].
 pub fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
+    crate::problem::error_chain(error)
 }
 
 fn lines(file: &std::path::Path, problems: &[String]) -> String {
