@@ -33,3 +33,9 @@ pub use flight::FlightSummary;
 pub mod output;
 pub mod simulate;
 pub use simulate::{RunError, RunOptions, RunSummary, run};
+
+// Checking the guarantee against sampled truth.
+pub mod sampling;
+pub use sampling::{Distribution, Rng};
+pub mod verify;
+pub use verify::{Verification, VerifyError, VerifyOptions, verify};

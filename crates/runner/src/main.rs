@@ -1,9 +1,11 @@
-//! The `gvcover` command: evaluate a scenario file (`gvcover eval`) or simulate it (`gvcover run`).
+//! The `gvcover` command: evaluate a scenario file (`gvcover eval`), simulate it (`gvcover run`),
+//! or check its guarantee against sampled true positions (`gvcover verify`).
 //!
 //! Exit codes: 0 on success, 2 for invalid input (a message naming the file, the field, its line
 //! and column and what is allowed; an output directory that already holds results), 1 for anything
 //! else (a bug, or an I/O failure on output), 130 for a run stopped by Ctrl-C (its outputs are
-//! complete up to the last step and marked interrupted).
+//! complete up to the last step and marked interrupted); `gvcover verify` exits with 1 when a
+//! sample violates the guarantee.
 
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -11,8 +13,10 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use clap::{Parser, Subcommand};
-use gvcover_runner::{Report, RunError, RunOptions, Scenario, evaluate, gradients, run};
+use clap::{Parser, Subcommand, ValueEnum};
+use gvcover_runner::{
+    Distribution, Report, RunError, RunOptions, Scenario, VerifyOptions, evaluate, gradients, run,
+};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Cooperative visual area coverage by UAV swarms under position uncertainty (Liu et al., 2022).
@@ -55,6 +59,37 @@ enum Command {
         #[arg(long)]
         yes: bool,
     },
+    /// Check the guarantee by Monte Carlo: draw every agent's true position in its uncertainty
+    /// set, and check that each guaranteed footprint lies inside the true footprint and that the
+    /// true coverage is at least the guaranteed one. Exit 1 when a sample violates it.
+    Verify {
+        /// The scenario file (TOML, format version 1).
+        scenario: PathBuf,
+        /// Number of samples.
+        #[arg(long, value_name = "N", default_value_t = gvcover_runner::verify::DEFAULT_SAMPLES)]
+        samples: u64,
+        /// Seed of the draws: the same seed gives the same result.
+        #[arg(long, value_name = "S", default_value_t = 1)]
+        seed: u64,
+        /// How true positions are drawn in the uncertainty sets.
+        #[arg(long, value_enum, default_value_t = DistributionArg::Uniform)]
+        distribution: DistributionArg,
+        /// Print one JSON object instead of the summary.
+        #[arg(long)]
+        json: bool,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+}
+
+/// `--distribution`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum DistributionArg {
+    /// Uniform in the disk and in the altitude interval.
+    Uniform,
+    /// A normal distribution (standard deviation r/2 on each axis) truncated to the set.
+    Gaussian,
 }
 
 /// How a command failed: the message to print and the exit code.
@@ -107,15 +142,7 @@ fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {
     } else {
         report.table().to_string()
     };
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Ok(()) => Ok(()),
-        // A closed pipe (`gvcover eval … | head`) is not a failure of ours.
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(Failure::internal(format!(
-            "cannot write to standard output: {e}"
-        ))),
-    }
+    print(&text)
 }
 
 fn simulate(
@@ -199,6 +226,69 @@ fn simulate(
     Ok(())
 }
 
+/// Writes `text` to standard output; a closed pipe (`gvcover eval … | head`) is not a failure of
+/// ours.
+fn print(text: &str) -> Result<(), Failure> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::internal(format!(
+            "cannot write to standard output: {e}"
+        ))),
+    }
+}
+
+fn check(
+    path: &std::path::Path,
+    options: &VerifyOptions,
+    json: bool,
+    quiet: bool,
+) -> Result<(), Failure> {
+    if options.samples == 0 {
+        return Err(Failure::input("--samples must be at least 1"));
+    }
+    let scenario = Scenario::load(path).map_err(Failure::input)?;
+    let target = if quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(options.samples), target);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {pos}/{len} samples, {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_prefix(scenario.name().to_owned());
+    let result = gvcover_runner::verify(&scenario, options, &|done| bar.set_position(done));
+    bar.finish_and_clear();
+    let verification =
+        result.map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
+    let text = if json {
+        let mut s = verification
+            .to_json()
+            .map_err(|e| Failure::internal(chain(&e)))?;
+        s.push('\n');
+        s
+    } else {
+        verification.to_string()
+    };
+    print(&text)?;
+    if verification.violations > 0 {
+        return Err(Failure::internal(format!(
+            "{}: {} of {} samples violate the guarantee (the worst is sample {}): a bug in the model or the geometry",
+            path.display(),
+            verification.violations,
+            verification.samples,
+            verification.worst.sample
+        )));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -238,6 +328,26 @@ fn main() -> ExitCode {
             },
             *quiet,
             *yes,
+        ),
+        Command::Verify {
+            scenario,
+            samples,
+            seed,
+            distribution,
+            json,
+            quiet,
+        } => check(
+            scenario,
+            &VerifyOptions {
+                samples: *samples,
+                seed: *seed,
+                distribution: match distribution {
+                    DistributionArg::Uniform => Distribution::Uniform,
+                    DistributionArg::Gaussian => Distribution::Gaussian,
+                },
+            },
+            *json,
+            *quiet,
         ),
     };
     match result {

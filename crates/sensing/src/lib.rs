@@ -6,7 +6,9 @@
 //! - [`guaranteed`]: the footprint guaranteed under horizontal and vertical position uncertainty
 //!   (Eqs. 8-13), with the paper's semi-axis shrinking or the exact erosion;
 //! - [`disk`]: the disk sensor of Section 3 (Eq. 10);
-//! - [`quality`](mod@quality): the coverage quality `f` (Eq. 25).
+//! - [`quality`](mod@quality): the coverage quality `f` (Eq. 25);
+//! - [`containment`]: how deep a guaranteed footprint lies in a true footprint (the check of
+//!   `gvcover verify`).
 //!
 //! It depends only on `gvcover-geometry`, and it knows no neighbours: partitions live in
 //! `gvcover-partition`.
@@ -27,6 +29,9 @@ pub use nearest::{NearestPoint, nearest_on_ellipse};
 
 pub mod parallel;
 pub use parallel::InnerParallelEllipse;
+
+pub mod containment;
+pub use containment::{Margin, margin_in_ellipse};
 
 pub mod disk;
 pub use disk::{DiskAgent, disk_guaranteed_footprint};
