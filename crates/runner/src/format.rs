@@ -29,6 +29,7 @@ pub(crate) struct RawScenario {
     pub(crate) agents: Option<Spanned<Vec<Spanned<RawAgent>>>>,
     pub(crate) control: Option<Spanned<RawControl>>,
     pub(crate) vehicle: Option<Spanned<RawVehicle>>,
+    pub(crate) events: Option<Spanned<Vec<Spanned<RawEvent>>>>,
 }
 
 /// `[region]`: rings of `[x, y]` vertices in metres.
@@ -172,4 +173,12 @@ pub(crate) struct RawVehicleGains {
     pub(crate) velocity: Option<Num>,
     pub(crate) attitude: Option<Num>,
     pub(crate) angular_rate: Option<Num>,
+}
+
+/// One `[[events]]` entry: agents that fail at a time of a run.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawEvent {
+    pub(crate) at_s: Option<Num>,
+    pub(crate) fail: Option<Spanned<Vec<Spanned<i64>>>>,
 }

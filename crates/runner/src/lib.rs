@@ -31,6 +31,8 @@ pub mod flight;
 pub mod work;
 pub use flight::FlightSummary;
 pub mod output;
+pub mod failure;
+pub use failure::{FailedAgent, FailureEvent};
 pub mod simulate;
 pub use simulate::{RunError, RunOptions, RunSummary, run};
 

@@ -148,6 +148,10 @@ pub struct Report {
     pub ties: Vec<TieEntry>,
     /// One entry per agent, in the scenario's order.
     pub agents: Vec<AgentEntry>,
+    /// Agents that failed during a run (`[[events]]`): they are not in `agents`, whose `index`
+    /// and tie `agents` keep the scenario's numbering. Absent without failures.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub failed: Vec<crate::FailedAgent>,
 }
 
 /// Returns `value` if it is finite, else the error naming `field`.
@@ -285,7 +289,24 @@ impl Report {
             neutral_measure: finite(|| "neutral_measure".into(), e.neutral_measure)?,
             ties,
             agents,
+            failed: Vec::new(),
         })
+    }
+
+    /// The report of a run's survivors: entry `k` is the scenario's agent `alive[k]` (so are the
+    /// tie indices), and `failed` lists the others.
+    pub fn with_failures(mut self, alive: &[usize], failed: &[crate::FailedAgent]) -> Self {
+        let original = |k: usize| alive.get(k).copied().unwrap_or(k);
+        for a in &mut self.agents {
+            a.index = original(a.index);
+        }
+        for t in &mut self.ties {
+            for i in &mut t.agents {
+                *i = original(*i);
+            }
+        }
+        self.failed = failed.to_vec();
+        self
     }
 
     /// The report with each agent's gradient (one entry per agent, in order).

@@ -74,6 +74,8 @@ pub struct Scenario {
     pub(crate) control: Option<ControlSpec>,
     /// The vehicles that fly the planned set-points, if the file has a `[vehicle]` table.
     pub(crate) vehicle: Option<gvcover_vehicle::TrackerConfig>,
+    /// Agent failures during a run (`[[events]]`), in file order.
+    pub(crate) events: Vec<crate::FailureEvent>,
 }
 
 impl Scenario {
@@ -174,5 +176,19 @@ impl Scenario {
     /// The control settings, if the file has a `[control]` table.
     pub fn control(&self) -> Option<&ControlSpec> {
         self.control.as_ref()
+    }
+
+    /// Agent failures during a run (`[[events]]`), in file order; empty without failures.
+    pub fn events(&self) -> &[crate::FailureEvent] {
+        &self.events
+    }
+
+    /// The same scenario without its `[[events]]` (a run's survivors, whose indices the events
+    /// no longer match).
+    pub fn without_events(&self) -> Scenario {
+        Scenario {
+            events: Vec::new(),
+            ..self.clone()
+        }
     }
 }

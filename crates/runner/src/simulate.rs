@@ -29,6 +29,7 @@ use gvcover_geometry::Tolerance;
 use serde::Serialize;
 use thiserror::Error;
 
+use crate::failure::{FailedAgent, Survivors};
 use crate::flight::{Fleet, FlightSummary};
 use crate::output::{OutputFile, write_file};
 use crate::{EvaluateError, Report, ReportError, Scenario, gradients};
@@ -166,6 +167,9 @@ pub struct RunSummary {
     /// What the vehicles did, for flown runs (`[vehicle]` in the scenario).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vehicle: Option<FlightSummary>,
+    /// The agents that failed (`[[events]]`), in time order; absent without failures.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub failed: Vec<FailedAgent>,
 }
 
 /// The final states in the scenario file's terms.
@@ -286,6 +290,8 @@ pub fn run(
         tol,
     )
     .map_err(control(0.0))?;
+    // `[[events]]`: agents that fail drop out of the stepper's swarm (failure.rs).
+    let mut survivors = Survivors::new(scenario.swarm(), scenario.events());
 
     let mut fleet = match scenario.vehicle() {
         Some(config) => Some(Fleet::new(config, stepper.swarm()).map_err(RunError::Vehicle)?),
@@ -323,8 +329,14 @@ pub fn run(
             interrupted = true;
             break;
         }
-        let mut report = stepper.step().map_err(control(stepper.time_s()))?;
+        let t_s = steps as f64 * spec.dt_s();
+        if let Some(swarm) = survivors.fail_at(steps, t_s, stepper.swarm()) {
+            stepper = restart(&stepper, swarm, t_s)?;
+        }
+        let mut report = stepper.step().map_err(control(t_s))?;
         steps += 1;
+        // The stepper's clock restarts with the survivors: the run's clock is the step count.
+        report.t_s = steps as f64 * spec.dt_s();
         if let Some(fleet) = &mut fleet {
             fleet
                 .fly(stepper.swarm(), spec.dt_s(), report.t_s)
@@ -356,7 +368,10 @@ pub fn run(
             report.t_s, report.h, report.coverage, report.quality_ratio
         )
         .map_err(write_err(&series))?;
-        let shown = flown.as_ref().map_or(stepper.swarm(), |(swarm, _)| swarm);
+        let shown = match &flown {
+            Some((swarm, _)) => swarm,
+            None => survivors.all(stepper.swarm()),
+        };
         trajectory_rows(
             &mut trajectory,
             report.t_s,
@@ -367,21 +382,26 @@ pub fn run(
         progress(steps, total);
     }
 
+    let t_end = steps as f64 * spec.dt_s();
+    if !interrupted && let Some(swarm) = survivors.fail_at(steps, t_end, stepper.swarm()) {
+        stepper = restart(&stepper, swarm, t_end)?;
+    }
     let (final_swarm, e) = match &flown {
         Some((swarm, e)) => (swarm, e),
         None => (stepper.swarm(), stepper.evaluation()),
     };
-    let final_scenario = scenario.with_swarm(final_swarm.clone());
+    let final_scenario = scenario.with_swarm(final_swarm.clone()).without_events();
     let gradient = gradients(&final_scenario).map_err(RunError::Final)?;
     let report = Report::new(&final_scenario, e)
         .and_then(|r| r.with_gradients(gradient))
-        .map_err(RunError::Report)?;
+        .map_err(RunError::Report)?
+        .with_failures(survivors.alive(), survivors.failed());
     let mut summary = RunSummary {
         scenario: scenario.name().to_owned(),
         law: law_name,
         steps,
         steps_planned: total,
-        t_s: stepper.time_s(),
+        t_s: t_end,
         h: e.h,
         h_initial,
         coverage: e.coverage,
@@ -391,8 +411,12 @@ pub fn run(
         halvings,
         interrupted,
         wall_time_s: 0.0,
-        agents: agent_states(final_swarm),
+        agents: agent_states(match &flown {
+            Some(_) => final_swarm,
+            None => survivors.all(stepper.swarm()),
+        }),
         vehicle: fleet.as_ref().map(|f| f.summary().clone()),
+        failed: survivors.failed().to_vec(),
     };
     let json = report.to_json().map_err(RunError::Report)?;
     write_file(dir, "final.json", format!("{json}\n").as_bytes()).map_err(io(dir))?;
@@ -407,4 +431,19 @@ pub fn run(
     // The summary is written last: its presence says the set is complete.
     write_file(dir, "summary.json", format!("{text}\n").as_bytes()).map_err(io(dir))?;
     Ok(summary)
+}
+
+/// A stepper for the survivors `swarm` at time `t_s`, with `stepper`'s region, density, law and
+/// settings.
+fn restart(stepper: &Stepper, swarm: Swarm, t_s: f64) -> Result<Stepper, RunError> {
+    let law = law_by_name(stepper.law().name()).ok_or(RunError::NoControl)?;
+    Stepper::new(
+        stepper.region().clone(),
+        *stepper.density(),
+        swarm,
+        law,
+        *stepper.config(),
+        *stepper.tolerance(),
+    )
+    .map_err(|source| RunError::Control { t_s, source })
 }

@@ -71,6 +71,15 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
         None => Some(None),
         Some(t) => c.vehicle(t, kind, control.as_ref()).map(Some),
     };
+    // `[[events]]`: agent failures during a run (failure.rs).
+    let events = crate::failure::check(
+        raw.events.as_ref(),
+        raw.agents.as_ref().map(|a| a.get_ref().len()),
+        control.as_ref(),
+        raw.vehicle.is_some(),
+        source,
+        &mut c.problems,
+    );
     if let (Some(_), Some(Sensor::Ptz(camera, _)), Some(Agents::Ptz(agents)), Some(list)) =
         (&control, &sensor, &agents, &raw.agents)
     {
@@ -92,7 +101,7 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
         sensor,
         partition,
         agents,
-        problems.is_empty(),
+        problems.is_empty() && events.is_some(),
     ) {
         (
             Some(name),
@@ -121,6 +130,7 @@ pub(crate) fn validate(raw: RawScenario, source: &Source<'_>) -> Result<Scenario
                 degree_limits,
                 control,
                 vehicle,
+                events: events.unwrap_or_default(),
             })
         }
         _ if problems.is_empty() => Err(vec![internal(source)]),

@@ -5,8 +5,10 @@
 
 mod cli;
 mod common;
+mod failure;
 mod flight;
 mod hardening;
 mod run;
 mod validation;
+mod verify;
 mod write;

@@ -486,6 +486,9 @@ fn every_shipped_scenario_runs_a_few_steps() {
             .map(|l| {
                 if l.trim_start().starts_with("duration =") {
                     format!("duration = {}", 3.0 * dt)
+                } else if l.trim_start().starts_with("at_s =") {
+                    // `[[events]]` inside the shortened run.
+                    format!("at_s = {dt}")
                 } else {
                     l.to_owned()
                 }
