@@ -243,7 +243,10 @@ pub(crate) fn check(
                             path,
                             index.span(),
                             Some(v.to_string()),
-                            format!("is not an agent index: the scenario has agents 0 to {}", n.saturating_sub(1)),
+                            format!(
+                                "is not an agent index: the scenario has agents 0 to {}",
+                                n.saturating_sub(1)
+                            ),
                         ),
                         // The agents themselves are invalid: reported there.
                         (_, None) => ok = false,

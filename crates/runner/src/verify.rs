@@ -332,7 +332,8 @@ impl Context<'_> {
                         agent,
                         source,
                     };
-                    let ellipse = footprint_at(&pose, pose.z_m, camera.footprint).map_err(sensing)?;
+                    let ellipse =
+                        footprint_at(&pose, pose.z_m, camera.footprint).map_err(sensing)?;
                     axes_sum += ellipse.a.max(ellipse.b);
                     if let Some(m) = margin_in_ellipse(&ellipse, gs) {
                         note(m.margin_m, agent);

@@ -210,7 +210,10 @@ fn events_are_validated_with_the_field_named() {
             &["events", "at least one must remain"],
         ),
         ("[[events]]\nfail = [1]\n", &["events[0].at_s", "required"]),
-        ("[[events]]\nat_s = 1.0\nfail = []\n", &["events[0].fail", "at least one agent"]),
+        (
+            "[[events]]\nat_s = 1.0\nfail = []\n",
+            &["events[0].fail", "at least one agent"],
+        ),
         ("[[events]]\nat_s = 1.0\nfail = [1]\nwhen = 3\n", &["when"]),
     ];
     for (events, words) in cases {
@@ -222,8 +225,10 @@ fn events_are_validated_with_the_field_named() {
         assert!(e.contains("s.toml:"), "{e}");
     }
     // Events need a run, and not a flown one.
-    let no_control = with_events("[[events]]\nat_s = 1.0\nfail = [1]\n")
-        .replace("[control]\nlaw = \"centroid\"\ndt = 0.5\nduration = 10.0\n[control.gains]\nxy = 0.5\n", "");
+    let no_control = with_events("[[events]]\nat_s = 1.0\nfail = [1]\n").replace(
+        "[control]\nlaw = \"centroid\"\ndt = 0.5\nduration = 10.0\n[control.gains]\nxy = 0.5\n",
+        "",
+    );
     let e = error(&no_control);
     assert!(e.contains("events") && e.contains("[control]"), "{e}");
 }

@@ -87,7 +87,10 @@ fn the_guarantee_holds_on_every_shipped_scenario_with_both_footprint_and_erosion
             };
             for &distribution in distributions {
                 let v = check(&s, 100, 3, distribution);
-                let what = format!("{}: {footprint:?} {erosion:?} {distribution:?}", file.display());
+                let what = format!(
+                    "{}: {footprint:?} {erosion:?} {distribution:?}",
+                    file.display()
+                );
                 // The shipped starts are untilted: circular footprints, whose paper erosion is the
                 // exact one, so neither erosion model may be violated here.
                 assert_eq!(v.violations, 0, "{what}: {v:#?}");
@@ -95,7 +98,10 @@ fn the_guarantee_holds_on_every_shipped_scenario_with_both_footprint_and_erosion
                 if let Some(m) = v.worst.margin_m {
                     assert!(m >= 0.0, "{what}: margin {m}");
                 }
-                assert!(v.true_coverage.min >= v.guaranteed_coverage, "{what}: {v:#?}");
+                assert!(
+                    v.true_coverage.min >= v.guaranteed_coverage,
+                    "{what}: {v:#?}"
+                );
                 assert!(v.true_coverage.min <= v.true_coverage.p05);
                 assert!(v.true_coverage.p05 <= v.true_coverage.mean);
                 assert!(v.true_coverage.mean <= v.true_coverage.max);
@@ -144,7 +150,10 @@ fn paper_erosion_is_violated_on_eccentric_footprints_and_the_exact_one_is_not() 
             "{footprint:?}: sampled depth {depth}, bound {bound}"
         );
         // About a millimetre at r^q = 0.25 m on these footprints (docs/model.md).
-        assert!((5e-4..2e-3).contains(&bound), "{footprint:?}: bound {bound}");
+        assert!(
+            (5e-4..2e-3).contains(&bound),
+            "{footprint:?}: bound {bound}"
+        );
         let exact = check(
             &with_models(&nominal, footprint, ErosionMode::Exact),
             1000,
@@ -218,7 +227,13 @@ fn gvcover_verify_prints_the_documented_json_and_exit_codes() {
 
     // A violation: exit 1, the offending sample printed.
     let ecc = data("eccentric-footprints.toml");
-    let out = gvcover(&["verify", ecc.to_str().unwrap(), "--samples", "400", "--json"]);
+    let out = gvcover(&[
+        "verify",
+        ecc.to_str().unwrap(),
+        "--samples",
+        "400",
+        "--json",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["violations"].as_u64().unwrap() > 0);
