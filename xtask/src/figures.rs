@@ -25,7 +25,7 @@ use crate::reproduce::Outcome;
 const ANIMATION_FRAMES: usize = 40;
 
 /// The swarm of `scenario` with the states of trajectory row `k` of every agent.
-fn swarm_at(o: &Outcome, k: usize) -> Swarm {
+pub(crate) fn swarm_at(o: &Outcome, k: usize) -> Swarm {
     let mut swarm = o.scenario.swarm().clone();
     match &mut swarm {
         Swarm::Ptz { agents, .. } => {

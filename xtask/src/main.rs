@@ -7,7 +7,10 @@
 //! - `perf-plot [--criterion DIR] [--out FILE] [--table] [--no-plot]`: draw the criterion medians
 //!   of the scale benchmarks against `N` on log-log axes, with the C++ reference figures, in
 //!   `docs/figures/performance-loglog.png`; `--table` also prints a markdown table of the medians.
+//! - `failure-figure`: run the PTZ manuscript's failure case (`scenarios/failure-square.toml`)
+//!   and draw `docs/figures/failure-square-partition.png` and `failure-square-series.png`.
 
+mod failure;
 mod figures;
 mod paper;
 mod perf;
@@ -18,7 +21,8 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 
 const USAGE: &str = "usage: cargo xtask reproduce [--check] [--no-figures]
-       cargo xtask perf-plot [--criterion DIR] [--out FILE] [--table] [--no-plot]";
+       cargo xtask perf-plot [--criterion DIR] [--out FILE] [--table] [--no-plot]
+       cargo xtask failure-figure";
 
 /// The workspace root: the parent of this crate's directory.
 fn root() -> PathBuf {
@@ -62,6 +66,7 @@ fn main() -> Result<()> {
             }
             perf::perf_plot(&options)
         }
+        Some("failure-figure") => failure::failure_figure(&root()),
         Some("-h" | "--help") => {
             eprintln!("{USAGE}");
             Ok(())

@@ -83,7 +83,7 @@ fn num(s: &str) -> f64 {
 }
 
 /// Runs one job into `target/reproduce/ID`.
-fn run_job(root: &Path, job: &Job) -> Result<Outcome> {
+pub(crate) fn run_job(root: &Path, job: &Job) -> Result<Outcome> {
     let dir = root.join("target/reproduce").join(&job.id);
     let stop = AtomicBool::new(false);
     let summary = run(

@@ -102,9 +102,13 @@ fn the_guarantee_holds_on_every_shipped_scenario_with_both_footprint_and_erosion
                     v.true_coverage.min >= v.guaranteed_coverage,
                     "{what}: {v:#?}"
                 );
-                assert!(v.true_coverage.min <= v.true_coverage.p05);
-                assert!(v.true_coverage.p05 <= v.true_coverage.mean);
-                assert!(v.true_coverage.mean <= v.true_coverage.max);
+                // The mean of equal values (zero uncertainty) may differ from them by rounding.
+                let c = v.true_coverage;
+                let slack = 1e-12 * c.max;
+                assert!(
+                    c.min <= c.p05 && c.p05 <= c.mean + slack && c.mean <= c.max + slack,
+                    "{what}: {c:?}"
+                );
                 assert!(v.true_coverage.max <= 1.0 + 1e-12);
             }
         }
