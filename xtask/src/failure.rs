@@ -2,31 +2,19 @@
 //! run to its end, drawn in `docs/figures/`:
 //!
 //! - `failure-square-partition.png`: the partition of the six agents when two fail, and that of
-//!   the four survivors at the end (the titles name the failed agents, who are no longer drawn);
+//!   the four survivors at the end (the titles name the failed agents, who are no longer drawn,
+//!   and the survivors' scenario indices);
 //! - `failure-square-series.png`: coverage and quality ratio against time around the failure.
 
 use std::path::Path;
 
 use anyhow::{Result, anyhow};
 use gvcover_plot::{Series, Style, line_chart, partition_pair};
+use gvcover_runner::failure::subset;
 use gvcover_runner::{Scenario, Swarm, evaluate};
 
 use crate::figures::swarm_at;
 use crate::reproduce::{Job, run_job};
-
-/// The agents of `swarm` at `indices`.
-fn subset(swarm: &Swarm, indices: &[usize]) -> Swarm {
-    match swarm {
-        Swarm::Ptz { camera, agents } => Swarm::Ptz {
-            camera: *camera,
-            agents: indices.iter().map(|&i| agents[i]).collect(),
-        },
-        Swarm::Disk { partition, agents } => Swarm::Disk {
-            partition: *partition,
-            agents: indices.iter().map(|&i| agents[i]).collect(),
-        },
-    }
-}
 
 pub(crate) fn failure_figure(root: &Path) -> Result<()> {
     let file = "scenarios/failure-square.toml";
@@ -60,9 +48,14 @@ pub(crate) fn failure_figure(root: &Path) -> Result<()> {
         [
             &format!("t = {t_fail:.0} s: agents {} fail", failed.join(" and ")),
             &format!(
-                "t = {} s: the {} survivors ({} failed)",
+                "t = {} s: survivors {} drawn as 0-{} ({} failed)",
                 o.summary.t_s,
-                alive.len(),
+                alive
+                    .iter()
+                    .map(usize::to_string)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                alive.len().saturating_sub(1),
                 failed.join(", ")
             ),
         ],

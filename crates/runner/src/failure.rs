@@ -45,16 +45,23 @@ pub struct FailedAgent {
     pub at_s: f64,
 }
 
-/// The agents of `swarm` at `indices`, in that order.
-pub(crate) fn subset(swarm: &Swarm, indices: &[usize]) -> Swarm {
+/// The agents of `swarm` at `indices`, in that order (the survivors' swarm); indices outside the
+/// swarm are skipped.
+pub fn subset(swarm: &Swarm, indices: &[usize]) -> Swarm {
     match swarm {
         Swarm::Ptz { camera, agents } => Swarm::Ptz {
             camera: *camera,
-            agents: indices.iter().map(|&i| agents[i]).collect(),
+            agents: indices
+                .iter()
+                .filter_map(|&i| agents.get(i).copied())
+                .collect(),
         },
         Swarm::Disk { partition, agents } => Swarm::Disk {
             partition: *partition,
-            agents: indices.iter().map(|&i| agents[i]).collect(),
+            agents: indices
+                .iter()
+                .filter_map(|&i| agents.get(i).copied())
+                .collect(),
         },
     }
 }

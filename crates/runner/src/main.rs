@@ -175,20 +175,7 @@ fn simulate(
         }
     }
     let steps = scenario.control().map_or(0, |c| c.steps());
-    let target = if quiet || !std::io::stderr().is_terminal() {
-        ProgressDrawTarget::hidden()
-    } else {
-        ProgressDrawTarget::stderr()
-    };
-    let bar = ProgressBar::with_draw_target(Some(steps), target);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {pos}/{len} steps, {elapsed} (eta {eta})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar.set_prefix(scenario.name().to_owned());
+    let bar = progress_bar(steps, "steps", scenario.name(), quiet);
     let result = run(&scenario, options, &stop, &mut |done, _| {
         bar.set_position(done)
     });
@@ -226,6 +213,26 @@ fn simulate(
     Ok(())
 }
 
+/// A progress bar on stderr counting `len` `unit`s, hidden with `--quiet` or when stderr is not a
+/// terminal.
+fn progress_bar(len: u64, unit: &str, name: &str, quiet: bool) -> ProgressBar {
+    let target = if quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(len), target);
+    bar.set_style(
+        ProgressStyle::with_template(&format!(
+            "{{prefix}} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{elapsed}} (eta {{eta}})"
+        ))
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_prefix(name.to_owned());
+    bar
+}
+
 /// Writes `text` to standard output; a closed pipe (`gvcover eval … | head`) is not a failure of
 /// ours.
 fn print(text: &str) -> Result<(), Failure> {
@@ -249,20 +256,7 @@ fn check(
         return Err(Failure::input("--samples must be at least 1"));
     }
     let scenario = Scenario::load(path).map_err(Failure::input)?;
-    let target = if quiet || !std::io::stderr().is_terminal() {
-        ProgressDrawTarget::hidden()
-    } else {
-        ProgressDrawTarget::stderr()
-    };
-    let bar = ProgressBar::with_draw_target(Some(options.samples), target);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {pos}/{len} samples, {elapsed} (eta {eta})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar.set_prefix(scenario.name().to_owned());
+    let bar = progress_bar(options.samples, "samples", scenario.name(), quiet);
     let result = gvcover_runner::verify(&scenario, options, &|done| bar.set_position(done));
     bar.finish_and_clear();
     let verification =
