@@ -23,11 +23,11 @@
 use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use gvcover_geometry::{Coord, Density, Tolerance};
-use gvcover_partition::{PartitionError, PtzAgent, disk_union_measure, evaluate_ptz};
+use gvcover_geometry::{Coord, CurveId, CurvedPolygon, Density, Tolerance};
+use gvcover_partition::{PtzAgent, disk_union_measure, quality_partition_convex};
 use gvcover_sensing::{
-    ErosionMode, PtzCamera, SensingError, Uncertainty, footprint_at, guaranteed_footprint,
-    margin_in_ellipse,
+    PtzCamera, SensingError, Uncertainty, footprint_at, guaranteed_footprint, margin_in_ellipse,
+    quality,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -80,15 +80,6 @@ pub enum VerifyError {
         /// Why.
         #[source]
         source: SensingError,
-    },
-    /// The partition of a sampled truth failed: a bug.
-    #[error("sample {sample}: evaluating the true footprints failed")]
-    Partition {
-        /// The sample's index.
-        sample: u64,
-        /// Why.
-        #[source]
-        source: PartitionError,
     },
     /// A result is NaN or infinite: a bug in the geometry.
     #[error("sample {sample}: {field} is not finite ({value})")]
@@ -311,7 +302,8 @@ impl Context<'_> {
                 agents,
                 guaranteed,
             } => {
-                let mut truth = Vec::with_capacity(agents.len());
+                let mut footprints = Vec::with_capacity(agents.len());
+                let mut qualities = Vec::with_capacity(agents.len());
                 for (agent, (a, gs)) in agents.iter().zip(guaranteed).enumerate() {
                     let u = a.uncertainty;
                     let [dx, dy, dz] = rng.offset(distribution, u.horizontal_m, u.vertical_m);
@@ -338,24 +330,19 @@ impl Context<'_> {
                     if let Some(m) = margin_in_ellipse(&ellipse, gs) {
                         note(m.margin_m, agent);
                     }
-                    truth.push(PtzAgent {
-                        pose,
-                        uncertainty: Uncertainty::default(),
-                    });
+                    footprints.push(CurvedPolygon::from_region(&ellipse, CurveId(0), &self.tol));
+                    qualities.push(quality(&camera.limits, &pose, &Uncertainty::default()));
                 }
-                // Zero uncertainty: the "guaranteed" footprints are the true ones (the paper's
-                // erosion by zero is the ellipse itself).
-                let truth_camera = PtzCamera {
-                    erosion: ErosionMode::Paper,
-                    ..*camera
-                };
-                evaluate_ptz(region, self.density, &truth_camera, &truth, &self.tol)
-                    .map_err(|source| VerifyError::Partition {
-                        sample: index,
-                        source,
-                    })?
-                    .coverage
-                    * self.region_measure
+                // The union of the true footprints over Ω, as `eval` measures the guaranteed
+                // ones: the quality partition's cells and ties, summed in that order.
+                let p = quality_partition_convex(
+                    region,
+                    self.density,
+                    &footprints,
+                    &qualities,
+                    &self.tol,
+                );
+                p.cell_measures.iter().sum::<f64>() + p.ties.iter().map(|t| t.measure).sum::<f64>()
             }
             Prepared::Disk { agents } => {
                 let mut disks = Vec::with_capacity(agents.len());
