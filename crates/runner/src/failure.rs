@@ -12,7 +12,7 @@
 //! scenario's order (`trajectory.csv` repeats a failed agent's last state) and say which failed
 //! and when (`summary.json` and `final.json`: `failed`). `final.toml` holds the survivors.
 //!
-//! Validation ([`check`]) rejects indices outside the swarm, an agent failing twice, a failure
+//! Validation rejects indices outside the swarm, an agent failing twice, a failure
 //! of every agent, times outside `(0, control.duration)`, and events without a `[control]` table
 //! or with a `[vehicle]` table (flown runs do not lose agents yet).
 
