@@ -24,10 +24,9 @@ use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use gvcover_geometry::{Coord, CurveId, CurvedPolygon, Density, Tolerance};
-use gvcover_partition::{PtzAgent, disk_union_measure, quality_partition_convex};
+use gvcover_partition::{PartitionError, PtzAgent, disk_union_measure, quality_partition};
 use gvcover_sensing::{
-    PtzCamera, SensingError, Uncertainty, footprint_at, guaranteed_footprint, margin_in_ellipse,
-    quality,
+    PtzCamera, SensingError, footprint_at, guaranteed_footprint, margin_in_ellipse, quality,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -80,6 +79,15 @@ pub enum VerifyError {
         /// Why.
         #[source]
         source: SensingError,
+    },
+    /// The partition of a sampled truth failed: a bug.
+    #[error("sample {sample}: measuring the true footprints failed")]
+    Partition {
+        /// The sample's index.
+        sample: u64,
+        /// Why.
+        #[source]
+        source: PartitionError,
     },
     /// A result is NaN or infinite: a bug in the geometry.
     #[error("sample {sample}: {field} is not finite ({value})")]
@@ -161,6 +169,10 @@ enum Prepared {
         agents: Vec<PtzAgent>,
         /// The vertices of each guaranteed footprint (empty for an empty one).
         guaranteed: Vec<Vec<Coord<f64>>>,
+        /// Each agent's nominal quality: the partition of the true footprints uses it (the
+        /// coverage, a union, does not depend on it; a true altitude may leave the limits
+        /// where the quality is defined).
+        qualities: Vec<f64>,
     },
     Disk {
         /// `(centre, sensing radius, uncertainty radius)`.
@@ -197,10 +209,24 @@ pub fn verify(
                         })
                 })
                 .collect::<Result<_, _>>()?;
+            let qualities = agents
+                .iter()
+                .enumerate()
+                .map(|(agent, a)| {
+                    quality(&camera.limits, &a.pose, &a.uncertainty).map_err(|source| {
+                        VerifyError::Sensing {
+                            sample: 0,
+                            agent,
+                            source,
+                        }
+                    })
+                })
+                .collect::<Result<_, _>>()?;
             Prepared::Ptz {
                 camera: *camera,
                 agents: agents.clone(),
                 guaranteed,
+                qualities,
             }
         }
         Swarm::Disk { agents, .. } => Prepared::Disk {
@@ -301,6 +327,7 @@ impl Context<'_> {
                 camera,
                 agents,
                 guaranteed,
+                qualities: nominal_qualities,
             } => {
                 let mut footprints = Vec::with_capacity(agents.len());
                 let mut qualities = Vec::with_capacity(agents.len());
@@ -331,17 +358,15 @@ impl Context<'_> {
                         note(m.margin_m, agent);
                     }
                     footprints.push(CurvedPolygon::from_region(&ellipse, CurveId(0), &self.tol));
-                    qualities.push(quality(&camera.limits, &pose, &Uncertainty::default()));
+                    qualities.push(nominal_qualities[agent]);
                 }
                 // The union of the true footprints over Ω, as `eval` measures the guaranteed
                 // ones: the quality partition's cells and ties, summed in that order.
-                let p = quality_partition_convex(
-                    region,
-                    self.density,
-                    &footprints,
-                    &qualities,
-                    &self.tol,
-                );
+                let p = quality_partition(region, self.density, &footprints, &qualities, &self.tol)
+                    .map_err(|source| VerifyError::Partition {
+                        sample: index,
+                        source,
+                    })?;
                 p.cell_measures.iter().sum::<f64>() + p.ties.iter().map(|t| t.measure).sum::<f64>()
             }
             Prepared::Disk { agents } => {
