@@ -16,7 +16,7 @@
 //! is a boundary point at distance `(1 − s)|u|`; outside, symmetrically, `E` plus a disk of radius
 //! `(s − 1) b_min` lies in `s E`). Only the vertices whose lower bound does not exceed the
 //! smallest upper bound can hold the minimum, and only those get the exact distance
-//! ([`nearest_on_ellipse`](crate::nearest_on_ellipse)).
+//! ([`nearest_on_ellipse`]).
 
 use gvcover_geometry::{ConvexRegion, Coord, Ellipse};
 

@@ -5,7 +5,7 @@
 //! footprint, an ellipse (Eqs. 2-6, with the sign typos corrected; [`footprint`]); the footprint it
 //! is *guaranteed* to see whatever its true position within a horizontal disk of radius `r^q` and
 //! a vertical interval `±r^z` ([`guaranteed_footprint`], Eqs. 8-13), with the paper's erosion or
-//! the exact one ([`ErosionMode`]); its coverage quality `f` (Eq. 25, [`quality`]); and the disk
+//! the exact one ([`ErosionMode`]); its coverage quality `f` (Eq. 25, [`quality()`]); and the disk
 //! sensor of Section 3 ([`DiskAgent`], Eq. 10). Undefined states (outside the camera's limits,
 //! `|h| + δ ≥ 90°`, non-finite numbers, negative radii) are [`SensingError`]s, never clamped.
 //!
@@ -46,7 +46,7 @@
 //! - [`PtzPose`]: one camera's state; [`PtzPose::from_degrees`].
 //! - [`footprint`], [`footprint_at`]: the nominal footprint ellipse; [`check_pose`].
 //! - [`guaranteed_footprint`] → [`GuaranteedFootprint`] under an [`Uncertainty`].
-//! - [`quality`], [`quality_gradient`]: the coverage quality and its derivatives.
+//! - [`quality()`], [`quality_gradient`]: the coverage quality and its derivatives.
 //!
 //! **Disk sensors**: [`DiskAgent`] (with [`DiskAgent::guaranteed_disk`]),
 //! [`disk_guaranteed_footprint`].
