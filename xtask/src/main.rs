@@ -15,6 +15,7 @@ mod figures;
 mod paper;
 mod perf;
 mod reproduce;
+mod studies;
 
 use std::path::PathBuf;
 

@@ -170,7 +170,8 @@ struct Variant {
     edits: Vec<(String, String)>,
 }
 
-/// The values the paper does not give, each over a plausible range (NOTES.md section 7).
+/// The values the paper does not give, each over a plausible range
+/// (`docs/model.md#7-values-the-paper-does-not-give-our-choices`).
 fn variants() -> Vec<Variant> {
     let mut v = Vec::new();
     for r in ["0.0", "0.025", "0.05", "0.1"] {
@@ -401,7 +402,7 @@ fn explanation(r: &crate::paper::Reported, o: &Outcome, ours: f64) -> String {
             let (cap, n) = at_cap(o);
             let rise = late_rise(o);
             format!(
-                "Not reproduced. At 150 s {cap} of {n} agents sit at the altitude cap z_max − r^z, and H rose by {:.1} % of its final value over the last 15 s, so the run had not converged. The paper does not give r^q, r^z or the initial δ (we use the public PTZ code's 0.05 m, 0.05 m and 20°); the sensitivity table below shows how much the end coverage moves with them, and NOTES.md section 7 records that the public MATLAB code itself reaches only 32 % at 40 s from this start. All six agents start with equal quality, so their overlaps start as ties, with no force between them. The start is also symmetric, and the run passes close to a symmetric state that it leaves by a sudden climb of H at a time set by rounding-level perturbations: versions of this code whose H agreed to 1e-9 for the first 180 to 480 steps left it at different times and ended up to 10 percentage points apart (case 1 of Section 5.2 ended at 58.7 %, 60.4 %, 66.8 % and 68.7 % in four versions of 14 December 2026, and the sensitivity rows from the same start moved by up to 27 points), so the end coverage of such a run is not a precise figure.",
+                "Not reproduced. At 150 s {cap} of {n} agents sit at the altitude cap z_max − r^z, and H rose by {:.1} % of its final value over the last 15 s, so the run had not converged. The paper does not give r^q, r^z or the initial δ (we use the public PTZ code's 0.05 m, 0.05 m and 20°); the sensitivity table below shows how much the end coverage moves with them, and the public MATLAB code itself reaches only 32 % at 40 s from this start ([docs/model.md §7](model.md#7-values-the-paper-does-not-give-our-choices)). All six agents start with equal quality, so their overlaps start as ties, with no force between them. The start is also symmetric, and the run passes close to a symmetric state that it leaves by a sudden climb of H at a time set by rounding-level perturbations: versions of this code whose H agreed to 1e-9 for the first 180 to 480 steps left it at different times and ended up to 10 percentage points apart (case 1 of Section 5.2 ended at 58.7 %, 60.4 %, 66.8 % and 68.7 % in four versions of 14 December 2026, and the sensitivity rows from the same start moved by up to 27 points), so the end coverage of such a run is not a precise figure.",
                 100.0 * rise
             )
         }
@@ -515,6 +516,7 @@ fn tables(
             gaussian_at_start(o)
         );
     }
+    awgv_table(&mut md, outcomes);
     md.push_str("\n## Flown runs (Figs. 11, 13, 15)\n\n");
     md.push_str("The paper shows each UAV's position and position error while it flies to its planned site, errors \"less than 0.2 m converging to 0\". In the `-flown` scenarios every agent is a quadrotor (`gvcover-vehicle`, the default 27 g vehicle) tracking the planned set-points; coverage is evaluated at the actual positions. Deviation = distance between actual and planned position after the first 2 s, against the planner's uncertainty radii.\n\n");
     md.push_str("| run | coverage (flown) | coverage (kinematic) | largest tracking error | after 2 s | horizontal deviation | vertical deviation | within r^q, r^z |\n|---|---|---|---|---|---|---|---|\n");
@@ -573,6 +575,47 @@ fn tables(
     Ok((md, json))
 }
 
+/// Section 5.1 case 1 with GV and with AWGV cells over the run: our own comparison (issue 20),
+/// not a number of the paper.
+fn awgv_table(md: &mut String, outcomes: &BTreeMap<String, Outcome>) {
+    let (Some(gv), Some(aw)) = (
+        outcomes.get("5.1-case1-square"),
+        outcomes.get("5.1-case1-square-awgv"),
+    ) else {
+        return;
+    };
+    md.push_str(
+        "\n## Section 5.1 case 1 with the additively weighted GV partition (our own row)\n\n",
+    );
+    md.push_str("Not a number of the paper, which uses GV cells only: the same swarm, law, gain and step with\n");
+    md.push_str("`[partition] kind = \"awgv\"` (`scenarios/paper/5.1-case1-square-awgv.toml`; `docs/model.md` says\n");
+    md.push_str("when each partition is the right choice). Coverage is the union of the guaranteed disks and so\n");
+    md.push_str("depends on the partition only through where the agents go; `H` counts each disk within its own cell.\n\n");
+    md.push_str("| t (s) | coverage, GV | coverage, AWGV | H, GV | H, AWGV | H, AWGV / GV |\n|---|---|---|---|---|---|\n");
+    let at = |o: &Outcome, t: f64| {
+        o.series
+            .iter()
+            .min_by(|a, b| (a[0] - t).abs().total_cmp(&(b[0] - t).abs()))
+            .copied()
+    };
+    for t in [0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0] {
+        let (Some(g), Some(a)) = (at(gv, t), at(aw, t)) else {
+            continue;
+        };
+        let _ = writeln!(
+            md,
+            "| {:.1} | {:.2} % | {:.2} % | {:.4} | {:.4} | {:.3} |",
+            g[0],
+            pct(g[2]),
+            pct(a[2]),
+            g[1],
+            a[1],
+            if g[1] > 0.0 { a[1] / g[1] } else { f64::NAN }
+        );
+    }
+    md.push_str("\nFigures: [partitions at the start](figures/awgv-vs-gv-start.png), [at the end](figures/awgv-vs-gv-end.png), [H over the run](figures/awgv-vs-gv-h.png).\n");
+}
+
 pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {
     let jobs = paper_jobs(root)?;
     let variants = variant_jobs(root)?;
@@ -587,17 +630,45 @@ pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {
         .map(|(v, _)| v)
         .zip(sensitivity_outcomes)
         .collect();
-    let (md, json) = tables(&outcomes, &sensitivity)?;
+    let (mut md, json) = tables(&outcomes, &sensitivity)?;
+    // The studies (crate::studies): the Section 5.2 ensembles and the calibration table.
+    let ensembles = crate::studies::run_ensembles(root, &|case| {
+        outcomes
+            .get(case)
+            .map(|o| (o.summary.coverage, o.summary.quality_ratio))
+    })?;
+    let mut studies = crate::studies::ensemble_section(&ensembles);
+    studies.push_str(&crate::studies::calibration_section(root)?);
+    let at = md.find("## Figures").unwrap_or(md.len());
+    md.insert_str(at, &studies);
+    let ensemble_json = serde_json::to_string_pretty(&ensembles)? + "\n";
+    let ensemble_path = root.join("docs/reproduction-ensemble.json");
     let (md_path, json_path) = (
         root.join("docs/reproduction.md"),
         root.join("docs/reproduction.json"),
     );
     if options.check {
-        let stale: Vec<&Path> = [(&md_path, &md), (&json_path, &json)]
+        let mut stale: Vec<&Path> = [(&md_path, &md), (&json_path, &json)]
             .into_iter()
-            .filter(|(p, text)| std::fs::read_to_string(p).map_or(true, |old| &old != *text))
+            .filter(|(p, text)| {
+                std::fs::read_to_string(p).map_or(true, |old| {
+                    crate::studies::mask(&old) != crate::studies::mask(text)
+                })
+            })
             .map(|(p, _)| p.as_path())
             .collect();
+        let committed: Vec<crate::studies::Stats> = std::fs::read_to_string(&ensemble_path)
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or_default();
+        let moved = crate::studies::compare(&committed, &ensembles, crate::studies::TOLERANCE_PP);
+        if !moved.is_empty() {
+            eprintln!(
+                "the ensemble statistics moved beyond their tolerance:\n  {}",
+                moved.join("\n  ")
+            );
+            stale.push(ensemble_path.as_path());
+        }
         if !stale.is_empty() {
             let names: Vec<String> = stale.iter().map(|p| p.display().to_string()).collect();
             bail!(
@@ -609,7 +680,11 @@ pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {
         return Ok(());
     }
     let docs = root.join("docs");
-    for (name, text) in [("reproduction.md", &md), ("reproduction.json", &json)] {
+    for (name, text) in [
+        ("reproduction.md", &md),
+        ("reproduction.json", &json),
+        ("reproduction-ensemble.json", &ensemble_json),
+    ] {
         write_file(&docs, name, text.as_bytes()).with_context(|| format!("writing docs/{name}"))?;
     }
     if !options.no_figures {

@@ -61,6 +61,10 @@
 //! - [`Stepper`] with [`StepperConfig`] → [`StepReport`]; [`advance_ptz`], [`advance_disk`] and
 //!   [`advance`] for one step of your own; [`evaluate_swarm`].
 //!
+//! - Physical limits of a step and the scale-free gains: [`MotionLimits`] ([`Stepper::with_limits`],
+//!   [`advance_limited`]) and [`region_gains`]; no-fly zones: [`KeepIn`]
+//!   ([`Stepper::with_keep_in_region`]).
+//!
 //! **Errors**: [`ControlError`].
 
 pub use gvcover_partition as partition;
@@ -91,12 +95,18 @@ pub use swarm::{Gains, Swarm};
 pub mod law;
 #[doc(inline)]
 pub use law::{CentroidLaw, ControlLaw, GradientLaw, Velocities, law_by_name};
+pub mod limits;
+#[doc(inline)]
+pub use limits::{MotionLimits, region_gains};
+pub mod keep_in;
+#[doc(inline)]
+pub use keep_in::KeepIn;
 pub mod stepper;
 #[allow(deprecated)]
 #[doc(inline)]
 pub use stepper::{
-    HORIZON_MARGIN_RAD, StepReport, Stepper, StepperConfig, advance, advance_disk, advance_ptz,
-    evaluate, evaluate_swarm,
+    HORIZON_MARGIN_RAD, StepReport, Stepper, StepperConfig, advance, advance_disk, advance_limited,
+    advance_ptz, evaluate, evaluate_swarm,
 };
 
 #[doc(no_inline)]

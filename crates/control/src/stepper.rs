@@ -1,5 +1,5 @@
 //! The explicit stepper: single integrators (Eq. 7), one Euler step of `dt` per call, then the
-//! state limits of NOTES.md section 7.
+//! state limits of [`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7) (the stepper).
 //!
 //! A step moves every agent by `dt · K ⊙ v`, `v` the law's direction at the current state
 //! ([`Velocities`]) and `K` the [`Gains`] (`K_xy` for both ground coordinates). Then, for PTZ
@@ -9,10 +9,15 @@
 //!   uncertainty interval stays within the altitude limits;
 //! - `δ` is clamped to `[δ_min, δ_max]`, and below `90° − 2 ·` [`HORIZON_MARGIN_RAD`];
 //! - `|h|` is clamped to `h_max`, and further to `90° − δ −` [`HORIZON_MARGIN_RAD`], so that
-//!   `|h| + δ` stays strictly below `90°` and the footprint stays bounded (NOTES.md section 1 makes
-//!   a state beyond the horizon invalid input; the stepper never produces one);
+//!   `|h| + δ` stays strictly below `90°` and the footprint stays bounded ([`docs/model.md` §1](https://github.com/gvcover/gvcover/blob/main/docs/model.md#1-ptz-footprint-eqs-2-6)
+//!   makes a state beyond the horizon invalid input; the stepper never produces one);
 //! - the pan is not wrapped, and ground positions are not confined to `Ω` (the paper's case 2
 //!   leaves some outside).
+//!
+//! Before the state limits, the displacement of each step is capped by the stepper's
+//! [`MotionLimits`] (horizontal speed, climb and descent rates, pan, tilt and zoom rates; none by
+//! default, set with [`Stepper::with_limits`]), and with [`Stepper::with_keep_in_region`] each
+//! agent's uncertainty disk is kept in the region and out of its holes ([`KeepIn`]).
 //!
 //! Disk sensors move in `x, y` only. The limits apply after every step whatever the gains, so a
 //! state that starts outside them is brought inside by the first step.
@@ -32,7 +37,9 @@ use gvcover_geometry::{Coord, Density, Region, Tolerance};
 use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
-use crate::{ControlError, ControlLaw, Gains, PtzGradient, Swarm, Velocities};
+use crate::{
+    ControlError, ControlLaw, Gains, KeepIn, MotionLimits, PtzGradient, Swarm, Velocities,
+};
 
 /// How far below the horizon the stepper keeps `|h| + δ`, radians.
 pub const HORIZON_MARGIN_RAD: f64 = 1e-6;
@@ -86,6 +93,8 @@ pub struct Stepper {
     swarm: Swarm,
     law: Box<dyn ControlLaw>,
     config: StepperConfig,
+    limits: MotionLimits,
+    keep_in: Option<KeepIn>,
     tol: Tolerance,
     steps: u64,
     evaluation: Evaluation,
@@ -144,11 +153,38 @@ impl Stepper {
             swarm,
             law,
             config,
+            limits: MotionLimits::UNLIMITED,
+            keep_in: None,
             tol,
             steps: 0,
             evaluation,
             velocities,
         })
+    }
+
+    /// The same stepper with the displacement of every later step capped by `limits` (module
+    /// docs). Errors for a limit that is not positive.
+    pub fn with_limits(mut self, limits: MotionLimits) -> Result<Self, ControlError> {
+        limits.check()?;
+        self.limits = limits;
+        Ok(self)
+    }
+
+    /// The same stepper with `keep_in_region`: after every later step each agent's uncertainty
+    /// disk lies in the region and outside its holes, and so did its path ([`KeepIn`]).
+    pub fn with_keep_in_region(mut self) -> Self {
+        self.keep_in = Some(KeepIn::new(&self.region, &self.tol));
+        self
+    }
+
+    /// Whether the stepper keeps the agents in the region ([`Stepper::with_keep_in_region`]).
+    pub fn keeps_in_region(&self) -> bool {
+        self.keep_in.is_some()
+    }
+
+    /// The motion limits of a step.
+    pub fn limits(&self) -> &MotionLimits {
+        &self.limits
     }
 
     /// One step (module docs). On error the state is unchanged.
@@ -157,7 +193,16 @@ impl Stepper {
         let mut dt = self.config.dt_s;
         let mut halvings = 0;
         let (swarm, evaluation) = loop {
-            let candidate = advance(&self.swarm, &self.velocities, &self.config.gains, dt);
+            let mut candidate = advance_limited(
+                &self.swarm,
+                &self.velocities,
+                &self.config.gains,
+                dt,
+                &self.limits,
+            );
+            if let Some(k) = &self.keep_in {
+                keep_in(k, &self.swarm, &mut candidate);
+            }
             let e = evaluate_swarm(&self.region, &self.density, &candidate, &self.tol)?;
             if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {
                 dt *= 0.5;
@@ -184,6 +229,50 @@ impl Stepper {
             quality_ratio: self.evaluation.quality_ratio,
             h_change: self.evaluation.h - h_before,
             halvings,
+        })
+    }
+
+    /// Replaces the state, keeping the clock: evaluates the new state and the law's direction
+    /// there. The caller keeps the state within the limits (the runner validates it). On error
+    /// the stepper is unchanged.
+    pub fn set_swarm(&mut self, swarm: Swarm) -> Result<(), ControlError> {
+        let evaluation = evaluate_swarm(&self.region, &self.density, &swarm, &self.tol)?;
+        let velocities = self.law.velocities_evaluated(
+            &self.region,
+            &self.density,
+            &swarm,
+            &evaluation,
+            &self.tol,
+        )?;
+        self.swarm = swarm;
+        self.evaluation = evaluation;
+        self.velocities = velocities;
+        Ok(())
+    }
+
+    /// One step with the caller's velocities in place of the law's: every agent moves by
+    /// `dt · v` (no gains, no halving in monotone mode), then the state limits apply as in
+    /// [`step`](Self::step) (module docs). Velocities of the other kind of sensor move nothing,
+    /// agents beyond the end of `velocities` do not move. On error the state is unchanged.
+    pub fn step_with(&mut self, velocities: &Velocities) -> Result<StepReport, ControlError> {
+        let h_before = self.evaluation.h;
+        let unit = Gains {
+            xy: 1.0,
+            z: 1.0,
+            pan: 1.0,
+            tilt: 1.0,
+            zoom: 1.0,
+        };
+        let candidate = advance(&self.swarm, velocities, &unit, self.config.dt_s);
+        self.set_swarm(candidate)?;
+        self.steps += 1;
+        Ok(StepReport {
+            t_s: self.time_s(),
+            h: self.evaluation.h,
+            coverage: self.evaluation.coverage,
+            quality_ratio: self.evaluation.quality_ratio,
+            h_change: self.evaluation.h - h_before,
+            halvings: 0,
         })
     }
 
@@ -273,6 +362,23 @@ pub fn evaluate(
     evaluate_swarm(region, density, swarm, tol)
 }
 
+/// Moves every agent of `next` (the step from `prev`) as [`KeepIn::constrain`] says.
+fn keep_in(k: &KeepIn, prev: &Swarm, next: &mut Swarm) {
+    match (prev, next) {
+        (Swarm::Ptz { agents: old, .. }, Swarm::Ptz { agents: new, .. }) => {
+            for (o, n) in old.iter().zip(new.iter_mut()) {
+                n.pose.q = k.constrain(o.pose.q, n.pose.q, n.uncertainty.horizontal_m);
+            }
+        }
+        (Swarm::Disk { agents: old, .. }, Swarm::Disk { agents: new, .. }) => {
+            for (o, n) in old.iter().zip(new.iter_mut()) {
+                n.q = k.constrain(o.q, n.q, n.uncertainty_m);
+            }
+        }
+        _ => {}
+    }
+}
+
 /// `[z_min + r^z, z_max − r^z]` for one agent.
 fn altitude_range(camera: &PtzCamera, agent: &PtzAgent) -> (f64, f64) {
     let rz = agent.uncertainty.vertical_m;
@@ -295,14 +401,53 @@ fn limit(x: f64, lo: f64, hi: f64) -> f64 {
 /// Directions of the other kind of swarm move nothing. [`advance_ptz`] and [`advance_disk`] do
 /// the same for a list of agents of one kind, without the enum.
 pub fn advance(swarm: &Swarm, velocities: &Velocities, gains: &Gains, dt_s: f64) -> Swarm {
+    advance_limited(swarm, velocities, gains, dt_s, &MotionLimits::UNLIMITED)
+}
+
+/// The state after moving by `dt · K ⊙ v` with each displacement capped by `limits`, then the
+/// state limits (module docs).
+pub fn advance_limited(
+    swarm: &Swarm,
+    velocities: &Velocities,
+    gains: &Gains,
+    dt_s: f64,
+    limits: &MotionLimits,
+) -> Swarm {
     match (swarm, velocities) {
         (Swarm::Ptz { camera, agents }, Velocities::Ptz(v)) => Swarm::Ptz {
             camera: *camera,
-            agents: advance_ptz(camera, agents, v, gains, dt_s),
+            agents: agents
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    let g = v.get(i).copied().unwrap_or_default();
+                    move_ptz(camera, a, &g, gains, dt_s, limits)
+                })
+                .collect(),
         },
         (Swarm::Disk { partition, agents }, Velocities::Disk(v)) => Swarm::Disk {
             partition: *partition,
-            agents: advance_disk(agents, v, gains, dt_s),
+            agents: agents
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    let g = v.get(i).copied().unwrap_or(Coord { x: 0.0, y: 0.0 });
+                    let d = limits.horizontal(
+                        Coord {
+                            x: dt_s * gains.xy * g.x,
+                            y: dt_s * gains.xy * g.y,
+                        },
+                        dt_s,
+                    );
+                    DiskAgent {
+                        q: Coord {
+                            x: a.q.x + d.x,
+                            y: a.q.y + d.y,
+                        },
+                        ..*a
+                    }
+                })
+                .collect(),
         },
         // Directions of the other kind of swarm: nothing moves.
         (s, _) => s.clone(),
@@ -336,7 +481,7 @@ pub fn advance_ptz(
         .enumerate()
         .map(|(i, a)| {
             let g = directions.get(i).copied().unwrap_or_default();
-            move_ptz(camera, a, &g, gains, dt_s)
+            move_ptz(camera, a, &g, gains, dt_s, &MotionLimits::UNLIMITED)
         })
         .collect()
 }
@@ -376,13 +521,20 @@ pub fn advance_disk(
         .collect()
 }
 
-fn move_ptz(camera: &PtzCamera, a: &PtzAgent, g: &PtzGradient, k: &Gains, dt: f64) -> PtzAgent {
+fn move_ptz(
+    camera: &PtzCamera,
+    a: &PtzAgent,
+    g: &crate::PtzGradient,
+    k: &Gains,
+    dt: f64,
+    m: &MotionLimits,
+) -> PtzAgent {
     let l = &camera.limits;
     let p = &a.pose;
     let (z_lo, z_hi) = altitude_range(camera, a);
-    let z = limit(p.z_m + dt * k.z * g.z, z_lo, z_hi);
+    let z = limit(p.z_m + m.vertical(dt * k.z * g.z, dt), z_lo, z_hi);
     let fov = limit(
-        p.half_fov_rad + dt * k.zoom * g.zoom,
+        p.half_fov_rad + m.zoom(dt * k.zoom * g.zoom, dt),
         l.half_fov_min_rad,
         l.half_fov_max_rad.min(FRAC_PI_2 - 2.0 * HORIZON_MARGIN_RAD),
     );
@@ -390,14 +542,25 @@ fn move_ptz(camera: &PtzCamera, a: &PtzAgent, g: &PtzGradient, k: &Gains, dt: f6
         .tilt_max_rad
         .min(FRAC_PI_2 - fov - HORIZON_MARGIN_RAD)
         .max(0.0);
-    let tilt = limit(p.tilt_rad + dt * k.tilt * g.tilt, -tilt_max, tilt_max);
+    let tilt = limit(
+        p.tilt_rad + m.tilt(dt * k.tilt * g.tilt, dt),
+        -tilt_max,
+        tilt_max,
+    );
+    let d = m.horizontal(
+        Coord {
+            x: dt * k.xy * g.x,
+            y: dt * k.xy * g.y,
+        },
+        dt,
+    );
     let mut out = *a;
     out.pose.q = Coord {
-        x: p.q.x + dt * k.xy * g.x,
-        y: p.q.y + dt * k.xy * g.y,
+        x: p.q.x + d.x,
+        y: p.q.y + d.y,
     };
     out.pose.z_m = z;
-    out.pose.pan_rad = p.pan_rad + dt * k.pan * g.pan;
+    out.pose.pan_rad = p.pan_rad + m.pan(dt * k.pan * g.pan, dt);
     out.pose.tilt_rad = tilt;
     out.pose.half_fov_rad = fov;
     out

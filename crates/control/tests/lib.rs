@@ -3,10 +3,13 @@
 
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
+mod awgv;
 mod common;
 mod degenerate;
 mod disk;
 mod gradient_check;
+mod keep_in;
+mod limits;
 mod props;
 mod ptz;
 mod random_states;

@@ -130,10 +130,15 @@ impl Survivors {
         Some(subset(&self.all, &self.alive))
     }
 
-    /// Every agent's latest state with the stepper's state `live`.
-    pub(crate) fn all(&mut self, live: &Swarm) -> &Swarm {
-        self.update(live);
-        &self.all
+    /// Every agent's latest state with the stepper's state `live`, without recording it:
+    /// `live` itself while no agent has failed.
+    pub(crate) fn merged<'s>(&'s self, live: &'s Swarm) -> std::borrow::Cow<'s, Swarm> {
+        if self.failed.is_empty() {
+            return std::borrow::Cow::Borrowed(live);
+        }
+        let mut copy = self.clone();
+        copy.update(live);
+        std::borrow::Cow::Owned(copy.all)
     }
 
     /// The indices of the agents alive.

@@ -27,6 +27,9 @@ pub(crate) struct RawScenario {
     pub(crate) uncertainty: Option<Spanned<RawUncertainty>>,
     pub(crate) partition: Option<Spanned<RawPartition>>,
     pub(crate) agents: Option<Spanned<Vec<Spanned<RawAgent>>>>,
+    /// `agents_csv = "agents.csv"`: the agents as the rows of a CSV file, relative to the
+    /// scenario file (`agents_csv.rs`), instead of `[[agents]]`.
+    pub(crate) agents_csv: Option<Spanned<String>>,
     pub(crate) control: Option<Spanned<RawControl>>,
     pub(crate) vehicle: Option<Spanned<RawVehicle>>,
     pub(crate) events: Option<Spanned<Vec<Spanned<RawEvent>>>>,
@@ -38,6 +41,10 @@ pub(crate) struct RawScenario {
 pub(crate) struct RawRegion {
     pub(crate) outer: Option<Spanned<Vec<NumList>>>,
     pub(crate) holes: Option<Spanned<Vec<Spanned<Vec<NumList>>>>>,
+    /// A GeoJSON file (relative to the scenario) instead of `outer`/`holes` (issue 16).
+    pub(crate) geojson: Option<Spanned<String>>,
+    /// The local frame's origin, `[lon, lat]` in degrees (issue 16).
+    pub(crate) origin_lonlat: Option<NumList>,
 }
 
 /// `density.kind`.
@@ -83,6 +90,16 @@ pub(crate) struct RawSensor {
     pub(crate) half_fov_range_deg: Option<NumList>,
     pub(crate) footprint: Option<Spanned<ModelChoice>>,
     pub(crate) erosion: Option<Spanned<ModelChoice>>,
+    /// `[sensor.camera]` instead of `half_fov_range_deg` (issue 16).
+    pub(crate) camera: Option<Spanned<RawCamera>>,
+}
+
+/// `[sensor.camera]`: the sensor size and the zoom range, millimetres.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawCamera {
+    pub(crate) sensor_mm: Option<NumList>,
+    pub(crate) focal_mm_range: Option<NumList>,
 }
 
 /// `[uncertainty]`, and an agent's `uncertainty = { … }` override.
@@ -100,6 +117,8 @@ pub(crate) enum PartitionKind {
     Quality,
     Gv,
     Voronoi,
+    /// The additively weighted GV partition (disk sensors).
+    Awgv,
 }
 
 /// `[partition]`.
@@ -119,6 +138,8 @@ pub(crate) struct RawAgent {
     pub(crate) half_fov_deg: Option<Num>,
     pub(crate) radius: Option<Num>,
     pub(crate) uncertainty: Option<Spanned<RawUncertainty>>,
+    /// `[lon, lat, alt_m]` instead of `position` (issue 16).
+    pub(crate) position_lonlat: Option<NumList>,
 }
 
 /// `control.law`.
@@ -138,12 +159,36 @@ pub(crate) struct RawControl {
     pub(crate) duration: Option<Num>,
     pub(crate) monotone: Option<Spanned<bool>>,
     pub(crate) gains: Option<Spanned<RawGains>>,
+    pub(crate) limits: Option<Spanned<RawLimits>>,
+    /// Keep every uncertainty disk in the region and out of its holes (issue 16).
+    pub(crate) keep_in_region: Option<Spanned<bool>>,
+}
+
+/// `control.gains.scale`: how the gains are read (docs/model.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum GainScaleKind {
+    Absolute,
+    Region,
+}
+
+/// `[control.limits]`: per-step caps on the motion (every field optional).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawLimits {
+    pub(crate) horizontal_speed: Option<Num>,
+    pub(crate) climb_rate: Option<Num>,
+    pub(crate) descent_rate: Option<Num>,
+    pub(crate) pan_rate_deg_s: Option<Num>,
+    pub(crate) tilt_rate_deg_s: Option<Num>,
+    pub(crate) zoom_rate_deg_s: Option<Num>,
 }
 
 /// `[control.gains]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawGains {
+    pub(crate) scale: Option<Spanned<GainScaleKind>>,
     pub(crate) xy: Option<Num>,
     pub(crate) z: Option<Num>,
     pub(crate) pan: Option<Num>,

@@ -14,17 +14,24 @@ pub mod scenario;
 pub use scenario::{MAX_AGENTS, MAX_LENGTH_M, Scenario, Swarm, partition_name, sensor_name};
 pub mod control;
 pub use control::{ControlLaw, ControlSpec, Gains, STEP_MULTIPLE_REL_TOL};
+pub use control::{GainScale, MotionLimits};
 pub mod problem;
 pub use problem::{Problem, ScenarioError};
+pub use write::FINAL_AGENTS_CSV;
+mod agents_csv;
 mod format;
 mod validate;
 mod write;
 
 // Evaluation and output.
 pub mod evaluate;
-pub use evaluate::{EvaluateError, evaluate, gradients};
+pub use evaluate::{
+    EvalReportError, EvaluateError, eval_json, evaluate, gradients, gradients_with,
+};
 pub mod report;
-pub use report::{AgentEntry, GradientEntry, Report, ReportError, TieEntry};
+pub use report::{
+    AgentEntry, Geometry, GradientEntry, Report, ReportError, TieEntry, UnknownGeometry,
+};
 
 // Simulation.
 pub mod flight;
@@ -34,10 +41,31 @@ pub mod failure;
 pub mod output;
 pub use failure::{FailedAgent, FailureEvent};
 pub mod simulate;
-pub use simulate::{RunError, RunOptions, RunSummary, run};
+pub use simulate::{Progress, RunError, RunFiles, RunOptions, RunSummary, run, run_with_progress};
+pub mod session;
+pub use session::{RunStats, Simulation, StateError};
 
 // Checking the guarantee against sampled truth.
 pub mod sampling;
 pub use sampling::{Distribution, Rng};
 pub mod verify;
 pub use verify::{Verification, VerifyError, VerifyOptions, verify};
+
+// Seeing a run: reading a run directory back, the replay page, the figures, the live explorer.
+pub mod figures;
+pub mod replay;
+pub mod rundir;
+pub mod serve;
+pub mod views;
+pub use replay::{ReplayError, ReplayInfo};
+pub use rundir::{RunData, RunDirError};
+pub use serve::{Explorer, ServeError, serve};
+pub use views::{Views, ViewsError, write_views};
+// Studies: sweeps over parameters and seeds.
+pub mod sweep;
+pub use sweep::{Sweep, SweepError};
+// Mission export (issue 16).
+pub mod camera;
+pub use camera::CameraOptics;
+pub mod export;
+pub use export::{ExportError, ExportFormat, ExportOptions, export};

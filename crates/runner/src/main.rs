@@ -1,5 +1,8 @@
-//! The `gvcover` command: evaluate a scenario file (`gvcover eval`), simulate it (`gvcover run`),
-//! or check its guarantee against sampled true positions (`gvcover verify`).
+//! The `gvcover` command: evaluate a scenario file (`gvcover eval`), simulate it (`gvcover run`,
+//! which also writes `replay.html` and `figures/`), redraw a run (`gvcover replay`, `gvcover
+//! plot`), explore it live in a browser (`gvcover serve`), run studies (`gvcover sweep`),
+//! export a plan for ground stations (`gvcover export`), or check a scenario's guarantee against
+//! sampled true positions (`gvcover verify`).
 //!
 //! Exit codes: 0 on success, 2 for invalid input (a message naming the file, the field, its line
 //! and column and what is allowed; an output directory that already holds results), 1 for anything
@@ -7,17 +10,21 @@
 //! complete up to the last step and marked interrupted); `gvcover verify` exits with 1 when a
 //! sample violates the guarantee.
 
-use std::io::{IsTerminal, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand, ValueEnum};
+use gvcover_runner::problem::error_chain as chain;
 use gvcover_runner::{
-    Distribution, Report, RunError, RunOptions, Scenario, VerifyOptions, evaluate, gradients, run,
+    Distribution, Explorer, Geometry, Progress, Report, ReportError, RunError, RunOptions,
+    Scenario, VerifyOptions, evaluate, gradients_with, run_with_progress, serve, write_views,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+mod sweep_cmd;
 
 /// Cooperative visual area coverage by UAV swarms under position uncertainty (Liu et al., 2022).
 #[derive(Debug, Parser)]
@@ -37,9 +44,13 @@ enum Command {
     Eval {
         /// The scenario file (TOML, format version 1).
         scenario: PathBuf,
-        /// Print one JSON object instead of the table.
+        /// Print one JSON object instead of the table (with each agent's gradient).
         #[arg(long)]
         json: bool,
+        /// With --json: the rings in each agent's entry (none: numbers only; footprints: the
+        /// footprint and guaranteed footprint; all: those and the cell).
+        #[arg(long, value_enum, value_name = "WHAT", requires = "json", default_value_t = Geometry::All)]
+        geometry: Geometry,
     },
     /// Simulate a scenario with its `[control]` settings and write the results to a directory:
     /// summary.json, final.toml, final.json, timeseries.csv, trajectory.csv.
@@ -52,12 +63,18 @@ enum Command {
         /// Replace results already in the output directory.
         #[arg(long)]
         force: bool,
-        /// No progress bar.
+        /// No progress (the bar on a terminal, a line every few seconds elsewhere) and no summary.
         #[arg(long, short)]
         quiet: bool,
         /// Run even when the estimated time exceeds the limit (gvcover_runner::work).
         #[arg(long)]
         yes: bool,
+        /// Do not write DIR/replay.html.
+        #[arg(long)]
+        no_replay: bool,
+        /// Do not draw DIR/figures/.
+        #[arg(long)]
+        no_figures: bool,
     },
     /// Check the guarantee by Monte Carlo: draw every agent's true position in its uncertainty
     /// set, and check that each guaranteed footprint lies inside the true footprint and that the
@@ -81,6 +98,84 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Make the replay page of a run directory: one self-contained HTML file (no network).
+    Replay {
+        /// A directory written by `gvcover run`.
+        dir: PathBuf,
+        /// The page to write (default: DIR/replay.html).
+        #[arg(long, short, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// Draw the figures of a run directory into DIR/figures/.
+    Plot {
+        /// A directory written by `gvcover run`.
+        dir: PathBuf,
+    },
+    /// Serve a live explorer of a scenario on 127.0.0.1 (Ctrl-C stops it).
+    Serve {
+        /// The scenario file (TOML, format version 1).
+        scenario: PathBuf,
+        /// The port (default: a free one); the address is printed.
+        #[arg(long, value_name = "P")]
+        port: Option<u16>,
+    },
+    /// Run a sweep file (many runs of one base scenario over parameters and seeds), or merge the
+    /// outputs of its shards (`gvcover sweep merge DIR... --out DIR`).
+    Sweep(sweep_cmd::SweepArgs),
+    /// Export a run's planned swarm (its final.toml) or a scenario's agents as missions and maps
+    /// in WGS84: coverage.geojson, uav-<i>.plan (QGroundControl), uav-<i>.waypoints
+    /// (QGC WPL 110) or coverage.kml (docs/missions.md).
+    Export {
+        /// A run directory (from `gvcover run --out DIR`) or a scenario file.
+        input: PathBuf,
+        /// What to write.
+        #[arg(long, value_enum)]
+        format: ExportFormatArg,
+        /// The output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Hold time at the planned station, seconds.
+        #[arg(long, value_name = "S", default_value_t = 60.0)]
+        hold_s: f64,
+        /// Fly the planned path of the run, every K-th step (default 25), instead of going to the
+        /// end pose only.
+        #[arg(long, value_name = "K", num_args = 0..=1, default_missing_value = "25")]
+        trajectory: Option<u64>,
+        /// Margin added to the sum of two UAVs' horizontal uncertainties that their stations and
+        /// legs must keep, metres.
+        #[arg(long, value_name = "M", default_value_t = 1.0)]
+        min_separation_m: f64,
+    },
+}
+
+/// `gvcover export --format`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum ExportFormatArg {
+    /// coverage.geojson (RFC 7946).
+    Geojson,
+    /// uav-<i>.plan (QGroundControl plan, version 1).
+    QgcPlan,
+    /// uav-<i>.waypoints (QGC WPL 110).
+    Waypoints,
+    /// coverage.kml (Google Earth).
+    Kml,
+}
+
+fn export_command(
+    input: &std::path::Path,
+    options: &gvcover_runner::ExportOptions,
+) -> Result<(), Failure> {
+    match gvcover_runner::export(input, options) {
+        Ok(files) => {
+            let mut err = std::io::stderr().lock();
+            for f in files {
+                let _ = writeln!(err, "wrote {}", f.display());
+            }
+            Ok(())
+        }
+        Err(e) if e.is_input() => Err(Failure::input(chain(&e))),
+        Err(e) => Err(Failure::internal(chain(&e))),
+    }
 }
 
 /// `--distribution`.
@@ -114,35 +209,36 @@ impl Failure {
     }
 }
 
-/// The error and every cause below it, `a: b: c`.
-fn chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
-}
-
-fn eval(path: &std::path::Path, json: bool) -> Result<(), Failure> {
+fn eval(path: &std::path::Path, json: bool, geometry: Geometry) -> Result<(), Failure> {
     let scenario = Scenario::load(path).map_err(Failure::input)?;
-    let evaluation = evaluate(&scenario)
-        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
-    let gradient = gradients(&scenario)
-        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
-    let report = Report::new(&scenario, &evaluation)
-        .and_then(|r| r.with_gradients(gradient))
-        .map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
-    let text = if json {
-        let mut s = report.to_json().map_err(|e| Failure::internal(chain(&e)))?;
-        s.push('\n');
-        s
+    let failed =
+        |e: &dyn std::error::Error| Failure::internal(format!("{}: {}", path.display(), chain(e)));
+    let evaluation = evaluate(&scenario).map_err(|e| failed(&e))?;
+    let report = Report::new(&scenario, &evaluation).map_err(|e| failed(&e))?;
+    let mut out = BufWriter::new(std::io::stdout().lock());
+    let written = if json {
+        // The gradient reuses the evaluation's cells; the table prints none, so it computes none.
+        let gradient = gradients_with(&scenario, &evaluation).map_err(|e| failed(&e))?;
+        let report = report
+            .with_gradients(gradient)
+            .map_err(|e| failed(&e))?
+            .with_geometry(geometry);
+        match report.write_json(&mut out) {
+            Ok(()) => writeln!(out),
+            Err(ReportError::Write(e)) => Err(e),
+            Err(e) => return Err(failed(&e)),
+        }
     } else {
-        report.table().to_string()
+        write!(out, "{}", report.table())
     };
-    print(&text)
+    match written.and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        // A closed pipe (`gvcover eval … | head`) is not a failure of ours.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::internal(format!(
+            "cannot write to standard output: {e}"
+        ))),
+    }
 }
 
 fn simulate(
@@ -175,9 +271,28 @@ fn simulate(
         }
     }
     let steps = scenario.control().map_or(0, |c| c.steps());
-    let bar = progress_bar(steps, "steps", scenario.name(), quiet);
-    let result = run(&scenario, options, &stop, &mut |done, _| {
-        bar.set_position(done)
+    let terminal = std::io::stderr().is_terminal();
+    let target = if quiet || !terminal {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(steps), target);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {pos}/{len} steps, {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_prefix(scenario.name().to_owned());
+    // Off a terminal (a log, a pipe), a line every few seconds instead of the bar.
+    let mut lines = (!quiet && !terminal).then(|| ProgressLines::new(scenario.name()));
+    let result = run_with_progress(&scenario, options, &stop, &mut |p| {
+        bar.set_position(p.step);
+        if let Some(lines) = &mut lines {
+            lines.report(p);
+        }
     });
     bar.finish_and_clear();
     let summary = result.map_err(|e| match e {
@@ -202,6 +317,18 @@ fn simulate(
             summary.largest_h_fall,
             summary.wall_time_s,
             options.out_dir.display()
+        );
+    }
+    // A flown run whose vehicles left the uncertainty sets the plan assumed: its guarantees do not
+    // hold, so say so on stderr as well as in summary.json (even with --quiet).
+    if let Some(flight) = summary.vehicle.as_ref().filter(|f| !f.within_uncertainty) {
+        let _ = writeln!(
+            std::io::stderr().lock(),
+            "warning: {}: a vehicle left its uncertainty set after the {} s transient (largest deviation {:.3} m horizontally, {:.3} m vertically): the guaranteed footprints assumed r^q and r^z do not hold; see summary.json (vehicle.within_uncertainty = false)",
+            summary.scenario,
+            flight.transient_s,
+            flight.max_horizontal_deviation_m,
+            flight.max_vertical_deviation_m
         );
     }
     if summary.interrupted {
@@ -283,6 +410,122 @@ fn check(
     Ok(())
 }
 
+/// Seconds between two progress lines off a terminal.
+const PROGRESS_LINE_S: f64 = 5.0;
+
+/// Progress off a terminal: one line on stderr every [`PROGRESS_LINE_S`] seconds, with the step,
+/// the simulated time, `H`, the coverage and the estimated time left.
+struct ProgressLines {
+    name: String,
+    started: std::time::Instant,
+    last: std::time::Instant,
+}
+
+impl ProgressLines {
+    fn new(name: &str) -> Self {
+        let now = std::time::Instant::now();
+        Self {
+            name: name.to_owned(),
+            started: now,
+            last: now,
+        }
+    }
+
+    fn report(&mut self, p: &Progress) {
+        if self.last.elapsed().as_secs_f64() < PROGRESS_LINE_S || p.step >= p.total {
+            return;
+        }
+        self.last = std::time::Instant::now();
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let eta = elapsed / p.step.max(1) as f64 * (p.total - p.step) as f64;
+        let _ = writeln!(
+            std::io::stderr(),
+            "{}: step {}/{}, t = {:.2} s, H = {:.6}, coverage {:.2} %, ETA {:.0} s",
+            self.name,
+            p.step,
+            p.total,
+            p.t_s,
+            p.h,
+            100.0 * p.coverage,
+            eta
+        );
+    }
+}
+
+/// `replay.html` and `figures/` of the run in `dir` (after `gvcover run`, or by `gvcover replay`
+/// and `gvcover plot`).
+fn views(
+    dir: &std::path::Path,
+    replay: bool,
+    figures: bool,
+    output: Option<&std::path::Path>,
+    quiet: bool,
+) -> Result<(), Failure> {
+    if !replay && !figures {
+        return Ok(());
+    }
+    let page = output.map_or_else(|| dir.join("replay.html"), std::path::Path::to_path_buf);
+    let fig_dir = dir.join("figures");
+    let views = write_views(
+        dir,
+        replay.then_some(page.as_path()),
+        figures.then_some(fig_dir.as_path()),
+    )
+    .map_err(|e| {
+        let f = if e.is_input() {
+            Failure::input
+        } else {
+            Failure::internal
+        };
+        f(chain(&e))
+    })?;
+    if !quiet {
+        let mut err = std::io::stderr().lock();
+        if let Some(info) = &views.replay {
+            let _ = writeln!(
+                err,
+                "replay: {} ({} frames of {} steps, {:.1} MB)",
+                page.display(),
+                info.frames,
+                info.steps,
+                info.bytes as f64 / 1e6
+            );
+        }
+        if !views.figures.is_empty() {
+            let _ = writeln!(
+                err,
+                "figures: {} files in {}",
+                views.figures.len(),
+                fig_dir.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `gvcover serve`: the live explorer until Ctrl-C.
+fn explore(path: &std::path::Path, port: u16) -> Result<(), Failure> {
+    let scenario = Scenario::load(path).map_err(Failure::input)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = Arc::clone(&stop);
+        if let Err(e) = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst)) {
+            return Err(Failure::internal(format!(
+                "cannot install the Ctrl-C handler: {e}"
+            )));
+        }
+    }
+    let mut ready = |address: std::net::SocketAddr| {
+        let mut out = std::io::stdout().lock();
+        let _ = writeln!(out, "gvcover serve: http://{address}/ (Ctrl-C stops)");
+        let _ = out.flush();
+    };
+    serve(Explorer::new(scenario), port, &stop, &mut ready)
+        .map_err(|e| Failure::input(chain(&e)))?;
+    let _ = writeln!(std::io::stderr(), "gvcover serve: stopped");
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -307,13 +550,19 @@ fn main() -> ExitCode {
         }
     }
     let result = match &cli.command {
-        Command::Eval { scenario, json } => eval(scenario, *json),
+        Command::Eval {
+            scenario,
+            json,
+            geometry,
+        } => eval(scenario, *json, *geometry),
         Command::Run {
             scenario,
             out,
             force,
             quiet,
             yes,
+            no_replay,
+            no_figures,
         } => simulate(
             scenario,
             &RunOptions {
@@ -322,6 +571,38 @@ fn main() -> ExitCode {
             },
             *quiet,
             *yes,
+        )
+        .or_else(|f| match f.code {
+            // An interrupted run wrote its results up to the last step: show those too.
+            130 => views(out, !*no_replay, !*no_figures, None, *quiet).and(Err(f)),
+            _ => Err(f),
+        })
+        .and_then(|()| views(out, !*no_replay, !*no_figures, None, *quiet)),
+        Command::Replay { dir, output } => views(dir, true, false, output.as_deref(), false),
+        Command::Plot { dir } => views(dir, false, true, None, false),
+        Command::Serve { scenario, port } => explore(scenario, port.unwrap_or(0)),
+        Command::Sweep(args) => sweep_cmd::sweep(args),
+        Command::Export {
+            input,
+            format,
+            out,
+            hold_s,
+            trajectory,
+            min_separation_m,
+        } => export_command(
+            input,
+            &gvcover_runner::ExportOptions {
+                format: match format {
+                    ExportFormatArg::Geojson => gvcover_runner::ExportFormat::GeoJson,
+                    ExportFormatArg::QgcPlan => gvcover_runner::ExportFormat::QgcPlan,
+                    ExportFormatArg::Waypoints => gvcover_runner::ExportFormat::Waypoints,
+                    ExportFormatArg::Kml => gvcover_runner::ExportFormat::Kml,
+                },
+                out_dir: out.clone(),
+                hold_s: *hold_s,
+                trajectory_every: *trajectory,
+                min_separation_m: *min_separation_m,
+            },
         ),
         Command::Verify {
             scenario,

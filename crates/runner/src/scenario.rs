@@ -36,7 +36,7 @@ pub fn sensor_name(swarm: &Swarm) -> &'static str {
     }
 }
 
-/// The partition kind as written in scenario files: `quality`, `gv` or `voronoi`.
+/// The partition kind as written in scenario files: `quality`, `gv`, `voronoi` or `awgv`.
 pub fn partition_name(swarm: &Swarm) -> &'static str {
     match swarm {
         Swarm::Ptz { .. } => "quality",
@@ -48,6 +48,10 @@ pub fn partition_name(swarm: &Swarm) -> &'static str {
             partition: DiskPartitionKind::Voronoi,
             ..
         } => "voronoi",
+        Swarm::Disk {
+            partition: DiskPartitionKind::Awgv,
+            ..
+        } => "awgv",
     }
 }
 
@@ -76,6 +80,13 @@ pub struct Scenario {
     pub(crate) vehicle: Option<gvcover_vehicle::TrackerConfig>,
     /// Agent failures during a run (`[[events]]`), in file order.
     pub(crate) events: Vec<crate::FailureEvent>,
+    /// Whether the agents came from an `agents_csv` file (a run then writes its final agents as
+    /// `final-agents.csv` too).
+    pub(crate) agents_from_csv: bool,
+    /// The geographic frame of the local coordinates (`region.geojson` or `region.origin_lonlat`).
+    pub(crate) frame: Option<gvcover_mission::LocalFrame>,
+    /// The camera's optics, if the file has `[sensor.camera]`.
+    pub(crate) optics: Option<crate::CameraOptics>,
 }
 
 impl Scenario {
@@ -128,7 +139,7 @@ impl Scenario {
         let raw: RawScenario =
             serde::Deserialize::deserialize(toml::de::Deserializer::from(root.clone()))
                 .map_err(|e| invalid(vec![source.toml_problem(&e, Some(root.get_ref()), false)]))?;
-        crate::validate::validate(raw, &source).map_err(invalid)
+        crate::validate::validate(raw, &source, file).map_err(invalid)
     }
 
     /// The scenario's name.
@@ -171,6 +182,17 @@ impl Scenario {
     /// flies its planned set-points (`gvcover-vehicle`); without it, runs are kinematic.
     pub fn vehicle(&self) -> Option<&gvcover_vehicle::TrackerConfig> {
         self.vehicle.as_ref()
+    }
+
+    /// The WGS84 frame of the scenario's metres, if the region is geographic (`region.geojson`,
+    /// or `region.origin_lonlat` with a region in metres): east is `x`, north is `y`.
+    pub fn geo_frame(&self) -> Option<&gvcover_mission::LocalFrame> {
+        self.frame.as_ref()
+    }
+
+    /// The camera's optics (`[sensor.camera]`): each agent's zoom as a focal length.
+    pub fn optics(&self) -> Option<&crate::CameraOptics> {
+        self.optics.as_ref()
     }
 
     /// The control settings, if the file has a `[control]` table.

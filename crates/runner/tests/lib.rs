@@ -3,12 +3,18 @@
 
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
+mod awgv;
 mod cli;
 mod common;
 mod failure;
+mod fast;
 mod flight;
 mod hardening;
+mod missions;
 mod run;
+mod session;
+mod sweep;
 mod validation;
 mod verify;
+mod views;
 mod write;
