@@ -37,11 +37,19 @@ pub use report::{
 pub mod flight;
 pub mod work;
 pub use flight::FlightSummary;
+pub mod failure;
 pub mod output;
+pub use failure::{FailedAgent, FailureEvent};
 pub mod simulate;
 pub use simulate::{Progress, RunError, RunFiles, RunOptions, RunSummary, run, run_with_progress};
 pub mod session;
 pub use session::{RunStats, Simulation, StateError};
+
+// Checking the guarantee against sampled truth.
+pub mod sampling;
+pub use sampling::{Distribution, Rng};
+pub mod verify;
+pub use verify::{Verification, VerifyError, VerifyOptions, verify};
 
 // Seeing a run: reading a run directory back, the replay page, the figures, the live explorer.
 pub mod figures;

@@ -1,12 +1,14 @@
 //! The `gvcover` command: evaluate a scenario file (`gvcover eval`), simulate it (`gvcover run`,
 //! which also writes `replay.html` and `figures/`), redraw a run (`gvcover replay`, `gvcover
-//! plot`), explore it live in a browser (`gvcover serve`), run studies (`gvcover sweep`), or
-//! export a plan for ground stations (`gvcover export`).
+//! plot`), explore it live in a browser (`gvcover serve`), run studies (`gvcover sweep`),
+//! export a plan for ground stations (`gvcover export`), or check a scenario's guarantee against
+//! sampled true positions (`gvcover verify`).
 //!
 //! Exit codes: 0 on success, 2 for invalid input (a message naming the file, the field, its line
 //! and column and what is allowed; an output directory that already holds results), 1 for anything
 //! else (a bug, or an I/O failure on output), 130 for a run stopped by Ctrl-C (its outputs are
-//! complete up to the last step and marked interrupted).
+//! complete up to the last step and marked interrupted); `gvcover verify` exits with 1 when a
+//! sample violates the guarantee.
 
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
@@ -14,11 +16,11 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
 use gvcover_runner::problem::error_chain as chain;
 use gvcover_runner::{
-    Explorer, Geometry, Progress, Report, ReportError, RunError, RunOptions, Scenario, evaluate,
-    gradients_with, run_with_progress, serve, write_views,
+    Distribution, Explorer, Geometry, Progress, Report, ReportError, RunError, RunOptions,
+    Scenario, VerifyOptions, evaluate, gradients_with, run_with_progress, serve, write_views,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -73,6 +75,28 @@ enum Command {
         /// Do not draw DIR/figures/.
         #[arg(long)]
         no_figures: bool,
+    },
+    /// Check the guarantee by Monte Carlo: draw every agent's true position in its uncertainty
+    /// set, and check that each guaranteed footprint lies inside the true footprint and that the
+    /// true coverage is at least the guaranteed one. Exit 1 when a sample violates it.
+    Verify {
+        /// The scenario file (TOML, format version 1).
+        scenario: PathBuf,
+        /// Number of samples.
+        #[arg(long, value_name = "N", default_value_t = gvcover_runner::verify::DEFAULT_SAMPLES)]
+        samples: u64,
+        /// Seed of the draws: the same seed gives the same result.
+        #[arg(long, value_name = "S", default_value_t = 1)]
+        seed: u64,
+        /// How true positions are drawn in the uncertainty sets.
+        #[arg(long, value_enum, default_value_t = DistributionArg::Uniform)]
+        distribution: DistributionArg,
+        /// Print one JSON object instead of the summary.
+        #[arg(long)]
+        json: bool,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Make the replay page of a run directory: one self-contained HTML file (no network).
     Replay {
@@ -152,6 +176,15 @@ fn export_command(
         Err(e) if e.is_input() => Err(Failure::input(chain(&e))),
         Err(e) => Err(Failure::internal(chain(&e))),
     }
+}
+
+/// `--distribution`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum DistributionArg {
+    /// Uniform in the disk and in the altitude interval.
+    Uniform,
+    /// A normal distribution (standard deviation r/2 on each axis) truncated to the set.
+    Gaussian,
 }
 
 /// How a command failed: the message to print and the exit code.
@@ -303,6 +336,76 @@ fn simulate(
             code: 130,
             message: "interrupted: the results are complete up to the last step".into(),
         });
+    }
+    Ok(())
+}
+
+/// A progress bar on stderr counting `len` `unit`s, hidden with `--quiet` or when stderr is not a
+/// terminal.
+fn progress_bar(len: u64, unit: &str, name: &str, quiet: bool) -> ProgressBar {
+    let target = if quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(len), target);
+    bar.set_style(
+        ProgressStyle::with_template(&format!(
+            "{{prefix}} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{elapsed}} (eta {{eta}})"
+        ))
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_prefix(name.to_owned());
+    bar
+}
+
+/// Writes `text` to standard output; a closed pipe (`gvcover eval … | head`) is not a failure of
+/// ours.
+fn print(text: &str) -> Result<(), Failure> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::internal(format!(
+            "cannot write to standard output: {e}"
+        ))),
+    }
+}
+
+fn check(
+    path: &std::path::Path,
+    options: &VerifyOptions,
+    json: bool,
+    quiet: bool,
+) -> Result<(), Failure> {
+    if options.samples == 0 {
+        return Err(Failure::input("--samples must be at least 1"));
+    }
+    let scenario = Scenario::load(path).map_err(Failure::input)?;
+    let bar = progress_bar(options.samples, "samples", scenario.name(), quiet);
+    let result = gvcover_runner::verify(&scenario, options, &|done| bar.set_position(done));
+    bar.finish_and_clear();
+    let verification =
+        result.map_err(|e| Failure::internal(format!("{}: {}", path.display(), chain(&e))))?;
+    let text = if json {
+        let mut s = verification
+            .to_json()
+            .map_err(|e| Failure::internal(chain(&e)))?;
+        s.push('\n');
+        s
+    } else {
+        verification.to_string()
+    };
+    print(&text)?;
+    if verification.violations > 0 {
+        return Err(Failure::internal(format!(
+            "{}: {} of {} samples violate the guarantee (the worst is sample {}): a bug in the model or the geometry",
+            path.display(),
+            verification.violations,
+            verification.samples,
+            verification.worst.sample
+        )));
     }
     Ok(())
 }
@@ -500,6 +603,26 @@ fn main() -> ExitCode {
                 trajectory_every: *trajectory,
                 min_separation_m: *min_separation_m,
             },
+        ),
+        Command::Verify {
+            scenario,
+            samples,
+            seed,
+            distribution,
+            json,
+            quiet,
+        } => check(
+            scenario,
+            &VerifyOptions {
+                samples: *samples,
+                seed: *seed,
+                distribution: match distribution {
+                    DistributionArg::Uniform => Distribution::Uniform,
+                    DistributionArg::Gaussian => Distribution::Gaussian,
+                },
+            },
+            *json,
+            *quiet,
         ),
     };
     match result {

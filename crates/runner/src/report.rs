@@ -210,6 +210,9 @@ pub struct Report<'a> {
     evaluation: &'a Evaluation,
     gradients: Option<Vec<GradientEntry>>,
     geometry: Geometry,
+    /// With failures ([`Report::with_failures`]): the scenario's index of each agent reported.
+    alive: Option<Vec<usize>>,
+    failed: Vec<crate::FailedAgent>,
 }
 
 /// Returns `value` if it is finite, with a negative zero (an empty sum, a zero gradient times a
@@ -361,7 +364,25 @@ impl<'a> Report<'a> {
             evaluation,
             gradients: None,
             geometry: Geometry::default(),
+            alive: None,
+            failed: Vec::new(),
         })
+    }
+
+    /// The report of a run's survivors: entry `k` is the scenario's agent `alive[k]` (so are the
+    /// tie indices), and `failed` lists the others.
+    pub fn with_failures(mut self, alive: &[usize], failed: &[crate::FailedAgent]) -> Self {
+        self.alive = Some(alive.to_vec());
+        self.failed = failed.to_vec();
+        self
+    }
+
+    /// The scenario's index of the report's agent `k` (itself without failures).
+    fn original(&self, k: usize) -> usize {
+        self.alive
+            .as_ref()
+            .and_then(|alive| alive.get(k).copied())
+            .unwrap_or(k)
     }
 
     /// The report with each agent's gradient (one entry per agent, in order).
@@ -418,7 +439,7 @@ impl<'a> Report<'a> {
                 None
             };
             Ok(AgentEntry {
-                index: i,
+                index: self.original(i),
                 quality: a.quality,
                 footprint,
                 guaranteed_footprint,
@@ -504,12 +525,13 @@ impl Serialize for Report<'_> {
             .ties
             .iter()
             .map(|t| TieEntry {
-                agents: t.agents.clone(),
+                agents: t.agents.iter().map(|&i| self.original(i)).collect(),
                 quality: t.quality,
                 measure: t.measure,
             })
             .collect();
-        let mut s = serializer.serialize_struct("Report", 11)?;
+        let fields = if self.failed.is_empty() { 11 } else { 12 };
+        let mut s = serializer.serialize_struct("Report", fields)?;
         s.serialize_field("scenario", self.scenario.name())?;
         s.serialize_field("sensor", crate::scenario::sensor_name(swarm))?;
         s.serialize_field("partition", crate::scenario::partition_name(swarm))?;
@@ -521,6 +543,9 @@ impl Serialize for Report<'_> {
         s.serialize_field("neutral_measure", &e.neutral_measure)?;
         s.serialize_field("ties", &ties)?;
         s.serialize_field("agents", &Agents(self))?;
+        if !self.failed.is_empty() {
+            s.serialize_field("failed", &self.failed)?;
+        }
         s.end()
     }
 }

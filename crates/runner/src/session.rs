@@ -19,6 +19,7 @@ use gvcover_geometry::{Coord, Tolerance};
 use gvcover_partition::Evaluation;
 use thiserror::Error;
 
+use crate::failure::Survivors;
 use crate::flight::Fleet;
 use crate::simulate::{H_ROUNDING_REL, MAX_HALVINGS, RunError, RunSummary, agent_states};
 use crate::{MAX_LENGTH_M, Report, Scenario, Swarm, gradients_with};
@@ -352,6 +353,8 @@ pub struct Simulation {
     /// evaluation.
     flown: Option<(Swarm, Evaluation)>,
     h_previous: f64,
+    /// The scenario's `[[events]]`: the stepper holds the survivors only (failure.rs).
+    survivors: Survivors,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -412,12 +415,45 @@ impl Simulation {
             fleet,
             flown: None,
             h_previous,
+            survivors: Survivors::new(scenario.swarm(), scenario.events()),
         })
+    }
+
+    /// Applies the scenario's failures (`[[events]]`) due at the current step: the agents named
+    /// leave the stepper's swarm, which goes on with the survivors from where they are (the
+    /// clock keeps running). [`step`](Self::step) and
+    /// [`step_with_velocities`](Self::step_with_velocities) call it first; call it after the last
+    /// step for a failure due then. Returns whether agents failed.
+    pub fn apply_failures(&mut self) -> Result<bool, RunError> {
+        let (step, t_s) = (self.stepper.steps(), self.stepper.time_s());
+        let Some(swarm) = self.survivors.fail_at(step, t_s, self.stepper.swarm()) else {
+            return Ok(false);
+        };
+        self.stepper
+            .set_swarm(swarm)
+            .map_err(|source| RunError::Control { t_s, source })?;
+        if self.fleet.is_none() {
+            self.h_previous = self.stepper.evaluation().h;
+        }
+        Ok(true)
+    }
+
+    /// The failures so far, in time order (`[[events]]`).
+    pub fn failed(&self) -> &[crate::FailedAgent] {
+        self.survivors.failed()
+    }
+
+    /// Every agent of the scenario where it is, in the scenario's order: the survivors from
+    /// [`actual_swarm`](Self::actual_swarm), the failed agents where they stopped.
+    /// `trajectory.csv` and `summary.json` show it.
+    pub fn all_agents(&self) -> std::borrow::Cow<'_, Swarm> {
+        self.survivors.merged(self.actual_swarm())
     }
 
     /// One step of the scenario's law, exactly as `gvcover run` steps. On error the state is
     /// unchanged.
     pub fn step(&mut self) -> Result<StepReport, RunError> {
+        self.apply_failures()?;
         let t_s = self.stepper.time_s();
         let report = self
             .stepper
@@ -426,12 +462,13 @@ impl Simulation {
         self.after_step(report)
     }
 
-    /// One step of `dt` with the caller's `velocities` ([`state`] layout, per second) instead of
-    /// the law's: every agent moves by `dt · v`, without gains or halvings, then the limits of
+    /// One step of `dt` with the caller's `velocities` ([`state`] layout, per second, for the
+    /// agents alive after [`apply_failures`](Self::apply_failures)) instead of the law's: every agent moves by `dt · v`, without gains or halvings, then the limits of
     /// the scenario apply as after every step (altitude, tilt and zoom are clamped). Velocities
     /// that are not finite, or would take a ground position beyond [`MAX_LENGTH_M`], are refused
     /// with the state unchanged.
     pub fn step_with_velocities(&mut self, velocities: &[f64]) -> Result<StepReport, RunError> {
+        self.apply_failures()?;
         let v = checked_velocities(self.stepper.swarm(), velocities, self.dt_s())
             .map_err(RunError::State)?;
         let t_s = self.stepper.time_s();
@@ -568,9 +605,12 @@ impl Simulation {
         &self.scenario
     }
 
-    /// The scenario with the agents where they are ([`actual_swarm`](Self::actual_swarm)).
+    /// The scenario with the agents where they are ([`actual_swarm`](Self::actual_swarm)): the
+    /// survivors only, without `[[events]]`.
     pub fn current_scenario(&self) -> Scenario {
-        self.scenario.with_swarm(self.actual_swarm().clone())
+        self.scenario
+            .with_swarm(self.actual_swarm().clone())
+            .without_events()
     }
 
     /// The report of the current state with its gradients: `final.json` of a run, the object
@@ -581,6 +621,7 @@ impl Simulation {
         let gradient = gradients_with(scenario, self.evaluation()).map_err(RunError::Final)?;
         Report::new(scenario, self.evaluation())
             .and_then(|r| r.with_gradients(gradient))
+            .map(|r| r.with_failures(self.survivors.alive(), self.survivors.failed()))
             .map_err(RunError::Report)
     }
 
@@ -602,8 +643,9 @@ impl Simulation {
             halvings: stats.halvings,
             interrupted,
             wall_time_s: 0.0,
-            agents: agent_states(self.actual_swarm()),
+            agents: agent_states(&self.all_agents()),
             vehicle: self.fleet.as_ref().map(|f| f.summary().clone()),
+            failed: self.survivors.failed().to_vec(),
         }
     }
 }

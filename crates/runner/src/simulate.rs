@@ -28,6 +28,7 @@ use gvcover_control::{ControlError, Swarm};
 use serde::Serialize;
 use thiserror::Error;
 
+use crate::failure::FailedAgent;
 use crate::flight::FlightSummary;
 use crate::output::{OutputFile, write_file};
 use crate::session::{RunStats, Simulation, StateError, state};
@@ -170,6 +171,9 @@ pub struct RunSummary {
     /// What the vehicles did, for flown runs (`[vehicle]` in the scenario).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vehicle: Option<FlightSummary>,
+    /// The agents that failed (`[[events]]`), in time order; absent without failures.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub failed: Vec<FailedAgent>,
 }
 
 /// The final states in the scenario file's terms.
@@ -400,7 +404,7 @@ pub fn run_with_progress(
     files.record(
         0.0,
         (e.h, e.coverage, e.quality_ratio),
-        &state(sim.actual_swarm()),
+        &state(&sim.all_agents()),
         sim.flight_rows().as_deref(),
     )?;
     let total = stats.steps_planned;
@@ -415,7 +419,7 @@ pub fn run_with_progress(
         files.record(
             report.t_s,
             (report.h, report.coverage, report.quality_ratio),
-            &state(sim.actual_swarm()),
+            &state(&sim.all_agents()),
             sim.flight_rows().as_deref(),
         )?;
         progress(&Progress {
@@ -427,6 +431,10 @@ pub fn run_with_progress(
         });
     }
 
+    // A failure due at the last step (`[[events]]`) still takes effect.
+    if !interrupted {
+        sim.apply_failures()?;
+    }
     let mut summary = sim.summary(&stats, interrupted);
     let final_scenario = sim.current_scenario();
     let report = sim.report(&final_scenario)?;

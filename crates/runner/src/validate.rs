@@ -98,6 +98,15 @@ pub(crate) fn validate(
         None => Some(None),
         Some(t) => c.vehicle(t, kind, control.as_ref()).map(Some),
     };
+    // `[[events]]`: agent failures during a run (failure.rs).
+    let events = crate::failure::check(
+        raw.events.as_ref(),
+        raw.agents.as_ref().map(|a| a.get_ref().len()),
+        control.as_ref(),
+        raw.vehicle.is_some(),
+        source,
+        &mut c.problems,
+    );
     if let (Some(_), Some(Sensor::Ptz(camera, _)), Some(Agents::Ptz(agents)), Some(list)) =
         (&control, &sensor, &agents, &raw.agents)
     {
@@ -124,7 +133,7 @@ pub(crate) fn validate(
         sensor,
         partition,
         agents,
-        problems.is_empty(),
+        problems.is_empty() && events.is_some(),
     ) {
         (
             Some(name),
@@ -153,6 +162,7 @@ pub(crate) fn validate(
                 degree_limits,
                 control,
                 vehicle,
+                events: events.unwrap_or_default(),
                 agents_from_csv: csv.is_some(),
                 frame,
                 optics: optics.flatten(),

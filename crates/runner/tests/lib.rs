@@ -6,6 +6,7 @@
 mod awgv;
 mod cli;
 mod common;
+mod failure;
 mod fast;
 mod flight;
 mod hardening;
@@ -14,5 +15,6 @@ mod run;
 mod session;
 mod sweep;
 mod validation;
+mod verify;
 mod views;
 mod write;

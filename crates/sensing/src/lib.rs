@@ -54,6 +54,9 @@
 //! **Exact erosion**: [`InnerParallelEllipse`] (the inner parallel set of an ellipse),
 //! [`nearest_on_ellipse`].
 //!
+//! **Containment**: [`margin_in_ellipse`], how deep a set of points lies in an ellipse (the exact
+//! check of `gvcover verify`).
+//!
 //! **Errors**: [`SensingError`].
 
 pub use gvcover_geometry;
@@ -79,6 +82,10 @@ pub use nearest::{NearestPoint, nearest_on_ellipse};
 pub mod parallel;
 #[doc(inline)]
 pub use parallel::InnerParallelEllipse;
+
+pub mod containment;
+#[doc(inline)]
+pub use containment::{Margin, margin_in_ellipse};
 
 pub mod disk;
 #[doc(inline)]
