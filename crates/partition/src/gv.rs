@@ -53,7 +53,8 @@ pub enum DiskPartitionKind {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct GvCells {
     /// Each cell before the intersection with `Ω`: convex (GV, Voronoi; AWGV cells are
-    /// star-shaped about their agent), within a box around `Ω`, edges tagged `CurveId(j)` where
+    /// star-shaped about their agent), within a box around `Ω` (grown to hold the agent for an
+    /// AWGV agent outside it that an outer branch can cut), edges tagged `CurveId(j)` where
     /// they lie on the boundary against agent `j`. Empty when the agent's uncertainty disk
     /// overlaps another's (AWGV: when a neighbour's constraint leaves it nothing).
     pub convex: Vec<CurvedPolygon>,
@@ -142,7 +143,7 @@ pub fn convex_cells(
     let index = Index::new(agents, finite);
     // The largest `r_j + s_j` (the pruning bound of the module docs; `r_max` for GV).
     let w_max = weights.iter().map(|w| w.r + w.s).fold(0.0, f64::max);
-    let frame = window(region);
+    let (frame, pad) = window(region);
     // One cell per agent, independent of the others: in parallel on rayon's pool (the caller's
     // thread count), collected in index order, so the result does not depend on the threads.
     // Each worker keeps its clipping buffers from cell to cell ([`CellScratch`]).
@@ -151,7 +152,9 @@ pub fn convex_cells(
         .enumerate()
         .map_init(CellScratch::default, |scratch, (i, a)| {
             if finite(a) {
-                cell_of(i, agents, &weights, w_max, &index, &frame, tol, scratch)
+                let own = frame_holding(&frame, a.q, weights[i], pad);
+                let frame = own.as_ref().unwrap_or(&frame);
+                cell_of(i, agents, &weights, w_max, &index, frame, tol, scratch)
             } else {
                 CurvedPolygon::empty()
             }
@@ -208,11 +211,12 @@ struct CellScratch {
     outside: OutsideScratch,
 }
 
-/// A box around `Ω`, slightly larger so that no cell edge coincides with `∂Ω` by construction.
-fn window(region: &Region) -> CurvedPolygon {
+/// A box around `Ω`, slightly larger so that no cell edge coincides with `∂Ω` by construction,
+/// and that margin (the pad).
+fn window(region: &Region) -> (CurvedPolygon, f64) {
     let (min, max) = region.bounds();
     let pad = 0.01 * region.extent();
-    CurvedPolygon::rectangle(
+    let frame = CurvedPolygon::rectangle(
         Coord {
             x: min.x - pad,
             y: min.y - pad,
@@ -221,7 +225,42 @@ fn window(region: &Region) -> CurvedPolygon {
             x: max.x + pad,
             y: max.y + pad,
         },
-    )
+    );
+    (frame, pad)
+}
+
+/// The box an agent's cell is built in when `frame` will not do: the frame grown to hold `q_i`
+/// (with the frame's `pad`), for an agent outside the frame that a neighbour's outer branch can
+/// cut (`s_i > 0`, [`crate::awgv`]).
+///
+/// The outer clip ([`clip_outside_in_place`]) is exact only on a polygon star-shaped about `q_i`:
+/// the AWGV constraints hold on an interval `[0, T]` of every ray from `q_i`, so the cell's
+/// crossings with an outer branch are consecutive in angle about `q_i`. A box that does not hold
+/// `q_i` breaks that: an outer branch can cut it into two pieces, and the walk pairs the crossings
+/// wrongly (it lost or emptied such cells). Convex clips need no such point, so GV, Voronoi and
+/// the smallest AWGV sensors (`s_i = 0`, never cut by an outer branch, since that takes
+/// `s_i − s_j > r_i + r_j`) keep the shared frame, bit for bit.
+fn frame_holding(
+    frame: &CurvedPolygon,
+    qi: Coord<f64>,
+    wi: PairWeight,
+    pad: f64,
+) -> Option<CurvedPolygon> {
+    let (min, max) = frame.bounds()?;
+    let inside = (min.x..=max.x).contains(&qi.x) && (min.y..=max.y).contains(&qi.y);
+    if wi.s <= 0.0 || inside {
+        return None;
+    }
+    Some(CurvedPolygon::rectangle(
+        Coord {
+            x: min.x.min(qi.x - pad),
+            y: min.y.min(qi.y - pad),
+        },
+        Coord {
+            x: max.x.max(qi.x + pad),
+            y: max.y.max(qi.y + pad),
+        },
+    ))
 }
 
 /// The neighbour whose distance sets the first window of a cell ([`cell_of`]).

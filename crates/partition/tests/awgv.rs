@@ -174,6 +174,81 @@ fn swarm(max_r: f64) -> impl Strategy<Value = (Region, Vec<DiskAgent>)> {
         })
 }
 
+/// Agent 0 lies above `Ω`, outside the box the cells are built in, and a small neighbour's outer
+/// branch (negative offset) splits that box in two: the walk of the outer clip assumes a polygon
+/// star-shaped about the agent, so the cell lost the part on one side of the branch (found by
+/// the proptest below; a point inside `Ω` with margin 0.044 was missed).
+#[test]
+fn agent_outside_the_frame_keeps_its_cell_on_both_sides_of_an_outer_branch() {
+    let region = Region::new(
+        vec![
+            c(7.984725007158792, 7.140256259208219),
+            c(1.6167756743687307, 6.787866104686337),
+            c(3.25, 5.0),
+            c(5.0, 3.25),
+        ],
+        vec![],
+    )
+    .unwrap();
+    let agents = [
+        agent(
+            6.796233359821932,
+            9.352472637282638,
+            1.2668192504811004,
+            0.0,
+        ),
+        agent(
+            3.6998029540510835,
+            3.341376516523538,
+            1.7796090451194742,
+            0.20683686499371715,
+        ),
+        agent(
+            7.7493624574123405,
+            6.447417800760824,
+            0.4437615448973647,
+            0.2418517202167654,
+        ),
+        agent(
+            6.848548734615901,
+            8.56116609852798,
+            0.3769761688627103,
+            0.12125352301378779,
+        ),
+    ];
+    let tol = Tolerance::for_extent(region.extent());
+    let cells = gv_cells(&region, &agents, DiskPartitionKind::Awgv, &tol).unwrap();
+    let missed = c(5.412624388444938, 6.802559626735069);
+    assert!(margin(&agents, 0, missed) > 0.04);
+    assert!(contains(&cells.cells[0], missed));
+    // Every point of a 200 × 200 grid over Ω's box is in exactly the cells whose constraints it
+    // meets, away from the boundaries (the proptest's flattening allowance).
+    let (min, max) = region.bounds();
+    let mut checked = 0;
+    for k in 0..200 * 200 {
+        let (u, v) = ((k % 200) as f64 + 0.5, (k / 200) as f64 + 0.5);
+        let p = c(
+            min.x + (max.x - min.x) * u / 200.0,
+            min.y + (max.y - min.y) * v / 200.0,
+        );
+        if !region.contains(p) {
+            continue;
+        }
+        for i in 0..agents.len() {
+            let m = margin(&agents, i, p);
+            if m.abs() > 2.0 * tol.chord_m + 1e-12 {
+                assert_eq!(
+                    contains(&cells.cells[i], p),
+                    m > 0.0,
+                    "agent {i} at {p:?}, margin {m}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 10_000, "{checked}");
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(40))]
 
