@@ -141,3 +141,8 @@ pub mod prelude {
         clip_convex,
     };
 }
+
+/// The crate README's example, run as a doc test (so the README shown on crates.io compiles).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExample;

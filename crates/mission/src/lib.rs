@@ -25,3 +25,8 @@ pub mod map;
 pub use map::{MapFeature, Shape, coverage_geojson, coverage_kml};
 pub mod checks;
 pub use checks::{CheckError, check};
+
+/// The crate README's example, run as a doc test (so the README shown on crates.io compiles).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExample;

@@ -125,3 +125,8 @@ pub mod prelude {
     };
     pub use gvcover_sensing::prelude::*;
 }
+
+/// The crate README's example, run as a doc test (so the README shown on crates.io compiles).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExample;

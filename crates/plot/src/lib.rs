@@ -40,3 +40,8 @@ pub use animation::animation;
 mod clip;
 mod fill;
 mod output;
+
+/// The crate README's example, run as a doc test (so the README shown on crates.io compiles).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExample;

@@ -69,3 +69,8 @@ pub mod camera;
 pub use camera::CameraOptics;
 pub mod export;
 pub use export::{ExportError, ExportFormat, ExportOptions, export};
+
+/// The crate README's example, run as a doc test (so the README shown on crates.io compiles).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExample;

@@ -104,3 +104,8 @@ pub mod prelude {
     };
     pub use gvcover_geometry::prelude::*;
 }
+
+/// The crate README's example, run as a doc test (so the README shown on crates.io compiles).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExample;

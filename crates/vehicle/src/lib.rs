@@ -39,3 +39,8 @@ pub use integrator::{project_to_so3, rk4_step};
 
 pub mod tracker;
 pub use tracker::{TrackStep, Tracker, TrackerConfig};
+
+/// The crate README's example, run as a doc test (so the README shown on crates.io compiles).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExample;
