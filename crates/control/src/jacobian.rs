@@ -37,6 +37,23 @@ pub const STATE_DIM: usize = 6;
 
 /// The footprint ellipse of one pose at one altitude, with the derivatives of its centre offset and
 /// semi-axes with respect to `(z, h, δ)`.
+///
+/// ```
+/// use gvcover_control::FootprintJacobian;
+/// use gvcover_control::prelude::*;
+/// // Looking straight down with δ = 20° from 2 m: a disk of radius 2 tan 20°, which grows by
+/// // tan 20° per metre of altitude and moves with the camera.
+/// let pose = PtzPose::from_degrees([0.0, 0.0, 2.0], 0.0, 0.0, 20.0);
+/// let j = FootprintJacobian::new(&pose, 2.0, FootprintModel::Paper);
+/// let t20 = 20f64.to_radians().tan();
+/// assert!((j.a_m - 2.0 * t20).abs() < 1e-15 && (j.b_m - 2.0 * t20).abs() < 1e-15);
+/// assert_eq!(j.offset_m, 0.0);
+/// assert!((j.d_a[0] - t20).abs() < 1e-15);
+/// // ∂γ/∂x and ∂γ/∂y of every boundary point; ∂γ/∂z at t = 0 is radial, tan 20°.
+/// let v = j.point_velocity(0.0, 0.0);
+/// assert_eq!((v[0], v[1]), (Coord { x: 1.0, y: 0.0 }, Coord { x: 0.0, y: 1.0 }));
+/// assert!((v[2].x - t20).abs() < 1e-15 && v[2].y.abs() < 1e-15);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FootprintJacobian {
     cos: f64,
@@ -158,6 +175,22 @@ impl FootprintJacobian {
 /// footprint ellipse's outward normal times its speed, `R(θ) [B cos t, A sin t]`
 /// (`D = R(θ) (B, 0)`, `E = R(θ) (0, A)`), this is the boundary term of the PTZ gradient along an
 /// arc of constant weight and density.
+///
+/// ```
+/// use gvcover_control::{FootprintJacobian, NormalVelocityIntegral};
+/// use gvcover_control::prelude::*;
+/// use std::f64::consts::TAU;
+/// // Around the whole nadir footprint (radius ρ = z tan δ) the boundary term is the derivative of
+/// // its area πρ²: 2π z tan²δ for the altitude, zero for the position.
+/// let pose = PtzPose::from_degrees([0.0, 0.0, 2.0], 0.0, 0.0, 20.0);
+/// let j = FootprintJacobian::new(&pose, 2.0, FootprintModel::Paper);
+/// let (a, b) = (j.a_m, j.b_m);
+/// let n = NormalVelocityIntegral::new(&j, 0.0, Coord { x: b, y: 0.0 }, Coord { x: 0.0, y: a });
+/// let (end, start) = (n.at(TAU), n.at(0.0));
+/// let t20 = 20f64.to_radians().tan();
+/// assert!(((end[2] - start[2]) - TAU * 2.0 * t20 * t20).abs() < 1e-12);
+/// assert!((end[0] - start[0]).abs() < 1e-12 && (end[1] - start[1]).abs() < 1e-12);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NormalVelocityIntegral {
     /// Per component, the coefficients of `cos t`, `sin t`, `cos² t`, `sin t cos t`, `sin² t`.

@@ -20,6 +20,23 @@
 use gvcover_geometry::{Coord, Region, Tolerance, segments_intersect};
 
 /// The allowed set of [`keep_in_region`](self) for one region (module docs).
+///
+/// ```
+/// use gvcover_control::KeepIn;
+/// use gvcover_control::prelude::*;
+/// // A 10 m square with a no-fly square [4, 6]² in the middle.
+/// let region = Region::from_rings(
+///     &[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]],
+///     &[&[[4.0, 4.0], [6.0, 4.0], [6.0, 6.0], [4.0, 6.0]]],
+/// ).unwrap();
+/// let keep_in = KeepIn::new(&region, &Tolerance::for_region(&region));
+/// assert!(keep_in.allows(Coord { x: 3.0, y: 5.0 }, 0.5));
+/// assert!(!keep_in.allows(Coord { x: 3.6, y: 5.0 }, 0.5)); // the disk reaches into the hole
+/// assert!(!keep_in.allows(Coord { x: 5.0, y: 5.0 }, 0.0));
+/// // A step into the hole ends with the disk touching its side.
+/// let end = keep_in.constrain(Coord { x: 2.0, y: 5.0 }, Coord { x: 4.5, y: 5.2 }, 0.5);
+/// assert!((end.x - 3.5).abs() < 1e-6 && (end.y - 5.2).abs() < 1e-12, "{end:?}");
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct KeepIn {
     region: Region,

@@ -6,6 +6,9 @@ use gvcover_partition::Evaluation;
 use crate::{ControlError, PtzGradient, Swarm, centroid_direction, disk_gradient, ptz_gradient};
 
 /// Raw directions of motion, one per agent in input order, before the gains are applied.
+///
+/// What a [`ControlLaw`] returns, and what [`Stepper::step_with`](crate::Stepper::step_with)
+/// takes in place of the law's (an example there).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Velocities {
     /// For PTZ cameras: one direction per state component.
@@ -30,6 +33,39 @@ impl Velocities {
 }
 
 /// A control law: a pure function from the state to directions of motion.
+///
+/// The [`Stepper`](crate::Stepper) calls it after every step and moves each agent by
+/// `dt · K ⊙ v`. A law of your own needs only [`name`](Self::name) and
+/// [`velocities`](Self::velocities):
+///
+/// ```
+/// use gvcover_control::prelude::*;
+///
+/// /// Every agent heads east at 1 m/s (before the gains).
+/// struct East;
+///
+/// impl ControlLaw for East {
+///     fn name(&self) -> &'static str {
+///         "east"
+///     }
+///     fn velocities(&self, _: &Region, _: &Density, swarm: &Swarm, _: &Tolerance) -> Result<Velocities, ControlError> {
+///         Ok(Velocities::Disk(vec![Coord { x: 1.0, y: 0.0 }; swarm.len()]))
+///     }
+/// }
+///
+/// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+/// let tol = Tolerance::for_region(&region);
+/// let swarm = Swarm::disk(DiskPartitionKind::Gv, vec![DiskAgent::new([1.0, 1.0], 0.5, 0.0)]);
+/// let gains = Gains { xy: 0.5, ..Gains::default() };
+/// let config = StepperConfig { dt_s: 0.2, gains, ..StepperConfig::default() };
+/// let mut stepper = Stepper::new(region, Density::Uniform, swarm, Box::new(East), config, tol).unwrap();
+/// for _ in 0..10 {
+///     stepper.step().unwrap();
+/// }
+/// // Ten steps of 0.2 s × 0.5 × 1 m/s.
+/// assert!((stepper.swarm().disk_agents().unwrap()[0].q.x - 2.0).abs() < 1e-12);
+/// assert_eq!(stepper.law().name(), "east");
+/// ```
 pub trait ControlLaw: Send + Sync {
     /// The law's name, as scenario files spell it.
     fn name(&self) -> &'static str;
@@ -59,6 +95,19 @@ pub trait ControlLaw: Send + Sync {
 }
 
 /// Gradient ascent on `H` ([`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7)): [`ptz_gradient`] or [`disk_gradient`].
+///
+/// ```
+/// use gvcover_control::prelude::*;
+/// // A disk of radius 0.5 whose centre is 0.2 m inside the square's left side: H is the area of
+/// // the disk within Ω, and moving right by dx adds the chord 2 sqrt(0.5² − 0.2²) times dx.
+/// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+/// let tol = Tolerance::for_region(&region);
+/// let swarm = Swarm::disk(DiskPartitionKind::Gv, vec![DiskAgent::new([0.2, 2.0], 0.5, 0.0)]);
+/// let v = GradientLaw.velocities(&region, &Density::Uniform, &swarm, &tol).unwrap();
+/// let Velocities::Disk(v) = v else { panic!("a disk swarm gets ground directions") };
+/// assert!((v[0].x - 2.0 * 0.21f64.sqrt()).abs() < 1e-6, "{}", v[0].x);
+/// assert!(v[0].y.abs() < 1e-6);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct GradientLaw;
 
@@ -114,6 +163,20 @@ impl ControlLaw for GradientLaw {
 
 /// Disk sensors move toward the `φ`-weighted centroid of their cell within `Ω` (Section 5.1):
 /// [`centroid_direction`]. Not defined for PTZ cameras.
+///
+/// ```
+/// use gvcover_control::prelude::*;
+/// // Alone in the square, the agent's cell is all of it: the direction points at (2, 2).
+/// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+/// let tol = Tolerance::for_region(&region);
+/// let swarm = Swarm::disk(DiskPartitionKind::Gv, vec![DiskAgent::new([1.0, 0.5], 0.5, 0.0)]);
+/// let v = CentroidLaw.velocities(&region, &Density::Uniform, &swarm, &tol).unwrap();
+/// let Velocities::Disk(v) = v else { panic!("a disk swarm gets ground directions") };
+/// assert!((v[0].x - 1.0).abs() < 1e-12 && (v[0].y - 1.5).abs() < 1e-12);
+/// // PTZ cameras have no cells of their own to move into.
+/// let ptz = Swarm::ptz(PtzCamera::new(PtzLimits::paper()), vec![]);
+/// assert!(CentroidLaw.velocities(&region, &Density::Uniform, &ptz, &tol).is_err());
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct CentroidLaw;
 
@@ -165,6 +228,12 @@ impl ControlLaw for CentroidLaw {
 }
 
 /// The law named `name` (`"gradient"` or `"centroid"`), `None` for any other name.
+///
+/// ```
+/// use gvcover_control::law_by_name;
+/// assert_eq!(law_by_name("centroid").unwrap().name(), "centroid");
+/// assert!(law_by_name("lloyd").is_none());
+/// ```
 pub fn law_by_name(name: &str) -> Option<Box<dyn ControlLaw>> {
     match name {
         "gradient" => Some(Box::new(GradientLaw)),

@@ -25,6 +25,21 @@ use gvcover_geometry::Coord;
 use crate::{ControlError, Gains};
 
 /// Per-step caps on the motion, in SI units and radians per second (module docs).
+///
+/// ```
+/// use gvcover_control::MotionLimits;
+/// use gvcover_control::prelude::Coord;
+/// let limits = MotionLimits { horizontal_speed_m_s: 2.0, climb_m_s: 1.0, descent_m_s: 0.5, ..MotionLimits::UNLIMITED };
+/// assert!(limits.check().is_ok());
+/// // 5 m asked in 0.5 s at most 2 m/s: 1 m, in the same direction.
+/// let d = limits.horizontal(Coord { x: 3.0, y: 4.0 }, 0.5);
+/// assert!((d.x - 0.6).abs() < 1e-15 && (d.y - 0.8).abs() < 1e-15);
+/// assert_eq!(limits.vertical(5.0, 0.5), 0.5);
+/// assert_eq!(limits.vertical(-5.0, 0.5), -0.25);
+/// assert_eq!(limits.pan(3.0, 0.5), 3.0); // unlimited
+/// // A zero (or NaN) limit is refused; "no limit" is infinity.
+/// assert!(MotionLimits { climb_m_s: 0.0, ..limits }.check().is_err());
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MotionLimits {
     /// The largest horizontal speed, m/s.

@@ -164,6 +164,26 @@ impl Stepper {
 
     /// The same stepper with the displacement of every later step capped by `limits` (module
     /// docs). Errors for a limit that is not positive.
+    ///
+    /// ```
+    /// use gvcover_control::MotionLimits;
+    /// use gvcover_control::prelude::*;
+    /// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+    /// let tol = Tolerance::for_region(&region);
+    /// let swarm = Swarm::disk(DiskPartitionKind::Gv, vec![DiskAgent::new([0.2, 2.0], 0.5, 0.0)]);
+    /// let gains = Gains { xy: 10.0, ..Gains::default() };
+    /// let config = StepperConfig { dt_s: 0.2, gains, ..StepperConfig::default() };
+    /// let limits = MotionLimits { horizontal_speed_m_s: 0.1, ..MotionLimits::UNLIMITED };
+    /// let mut stepper = Stepper::new(region, Density::Uniform, swarm, Box::new(GradientLaw), config, tol)
+    ///     .unwrap()
+    ///     .with_limits(limits)
+    ///     .unwrap();
+    /// stepper.step().unwrap();
+    /// // The gradient asks for 0.2 s × 10 × 0.92 m/s; the vehicle flies 0.1 m/s for 0.2 s.
+    /// let q = stepper.swarm().disk_agents().unwrap()[0].q;
+    /// assert!(((q.x - 0.2).hypot(q.y - 2.0) - 0.02).abs() < 1e-12, "{q:?}");
+    /// assert!(q.x > 0.2);
+    /// ```
     pub fn with_limits(mut self, limits: MotionLimits) -> Result<Self, ControlError> {
         limits.check()?;
         self.limits = limits;
@@ -172,6 +192,27 @@ impl Stepper {
 
     /// The same stepper with `keep_in_region`: after every later step each agent's uncertainty
     /// disk lies in the region and outside its holes, and so did its path ([`KeepIn`]).
+    ///
+    /// ```
+    /// use gvcover_control::prelude::*;
+    /// // A 10 m square with a no-fly square [4, 6]²: alone, the agent's centroid is (5, 5), in
+    /// // the hole, and a step of the centroid law with gain 0.6 would end at (4.2, 5.2).
+    /// let region = Region::from_rings(
+    ///     &[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]],
+    ///     &[&[[4.0, 4.0], [6.0, 4.0], [6.0, 6.0], [4.0, 6.0]]],
+    /// ).unwrap();
+    /// let tol = Tolerance::for_region(&region);
+    /// let swarm = Swarm::disk(DiskPartitionKind::Gv, vec![DiskAgent::new([3.0, 5.5], 1.0, 0.3)]);
+    /// let gains = Gains { xy: 0.6, ..Gains::default() };
+    /// let config = StepperConfig { dt_s: 1.0, gains, ..StepperConfig::default() };
+    /// let mut stepper = Stepper::new(region, Density::Uniform, swarm, Box::new(CentroidLaw), config, tol)
+    ///     .unwrap()
+    ///     .with_keep_in_region();
+    /// stepper.step().unwrap();
+    /// // Its uncertainty disk (0.3 m) stops at the hole's side x = 4.
+    /// let q = stepper.swarm().disk_agents().unwrap()[0].q;
+    /// assert!((q.x - 3.7).abs() < 1e-6 && (q.y - 5.2).abs() < 1e-9, "{q:?}");
+    /// ```
     pub fn with_keep_in_region(mut self) -> Self {
         self.keep_in = Some(KeepIn::new(&self.region, &self.tol));
         self
@@ -253,7 +294,22 @@ impl Stepper {
     /// One step with the caller's velocities in place of the law's: every agent moves by
     /// `dt · v` (no gains, no halving in monotone mode), then the state limits apply as in
     /// [`step`](Self::step) (module docs). Velocities of the other kind of sensor move nothing,
-    /// agents beyond the end of `velocities` do not move. On error the state is unchanged.
+    /// agents beyond the end of `velocities` do not move. The motion limits
+    /// ([`with_limits`](Self::with_limits)) and `keep_in_region` do not apply either: the
+    /// velocities are the caller's. On error the state is unchanged.
+    ///
+    /// ```
+    /// use gvcover_control::prelude::*;
+    /// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+    /// let tol = Tolerance::for_region(&region);
+    /// let swarm = Swarm::disk(DiskPartitionKind::Gv, vec![DiskAgent::new([1.0, 1.0], 0.5, 0.0)]);
+    /// let config = StepperConfig { dt_s: 0.5, ..StepperConfig::default() };
+    /// let mut stepper = Stepper::new(region, Density::Uniform, swarm, Box::new(GradientLaw), config, tol).unwrap();
+    /// let east = Velocities::Disk(vec![Coord { x: 1.0, y: 0.0 }]);
+    /// assert_eq!(east.len(), 1);
+    /// stepper.step_with(&east).unwrap();
+    /// assert_eq!(stepper.swarm().disk_agents().unwrap()[0].q, Coord { x: 1.5, y: 1.0 });
+    /// ```
     pub fn step_with(&mut self, velocities: &Velocities) -> Result<StepReport, ControlError> {
         let h_before = self.evaluation.h;
         let unit = Gains {

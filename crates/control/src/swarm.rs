@@ -81,6 +81,20 @@ impl Swarm {
 
 /// Gains `K_ξ` of `u_ξ = K_ξ · (direction)_ξ`; a zero gain freezes that degree of freedom (the
 /// default freezes everything).
+///
+/// ```
+/// use gvcover_control::prelude::*;
+/// let camera = PtzCamera::new(PtzLimits::paper());
+/// let agents = [PtzAgent::new(PtzPose::from_degrees([1.0, 1.0, 1.5], 0.0, 0.0, 20.0), Uncertainty::new(0.0, 0.0))];
+/// let direction = PtzGradient { x: 1.0, z: 1.0, pan: 1.0, ..PtzGradient::default() };
+/// // Only the position and the pan move; the altitude's gain is zero.
+/// let gains = Gains { xy: 0.5, pan: 0.1, ..Gains::default() };
+/// let next = advance_ptz(&camera, &agents, &[direction], &gains, 0.2);
+/// assert_eq!(next[0].pose.q.x, 1.1);
+/// assert_eq!(next[0].pose.z_m, 1.5);
+/// assert!((next[0].pose.pan_rad - 0.02).abs() < 1e-15);
+/// assert_eq!(gains.named()[3], ("tilt", 0.0));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Gains {
     /// `K_x = K_y`, for the ground position.
