@@ -388,7 +388,8 @@ fn no_file_cites_the_reading_notes_outside_the_repository() {
 fn no_crate_reads_files_outside_itself() {
     // A published crate's tests run from its package, where `../../scenarios` does not exist:
     // shipped files are reached through the crate (`crates/runner/tests/data/scenarios`).
-    let needle = ["\"", "../", "../"].concat();
+    // `"../..` catches `join("../..")` as well as `"../../scenarios`.
+    let needle = ["\"", "../", ".."].concat();
     let root = root();
     let mut found = Vec::new();
     for file in text_files(&root.join("crates")) {
@@ -478,4 +479,60 @@ fn the_scan_finds_and_rejects_broken_references() {
     assert_eq!(problems.len(), 1, "{problems:#?}");
     assert!(problems[0].contains("#nope"), "{}", problems[0]);
     std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// The Rust blocks of the README's "Using the crates" section, each a list of its trimmed,
+/// non-empty lines.
+fn readme_rust_blocks(readme: &str) -> Vec<Vec<String>> {
+    let section = readme
+        .split("\n## ")
+        .find(|s| s.starts_with("Using the crates"))
+        .unwrap_or("");
+    let mut blocks = Vec::new();
+    let mut current: Option<Vec<String>> = None;
+    for line in section.lines() {
+        let t = line.trim();
+        match &mut current {
+            None if t == "```rust" => current = Some(Vec::new()),
+            Some(_) if t == "```" => blocks.extend(current.take()),
+            Some(block) if !t.is_empty() => block.push(t.to_string()),
+            _ => {}
+        }
+    }
+    blocks
+}
+
+/// Whether `block` appears in `text` line for line (trimmed, blank lines ignored).
+fn appears_in(block: &[String], text: &str) -> bool {
+    let lines: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    block.is_empty()
+        || lines
+            .windows(block.len())
+            .any(|w| w.iter().zip(block).all(|(a, b)| *a == b.as_str()))
+}
+
+/// The README's code is tested code: every Rust block of "Using the crates" appears verbatim in
+/// `crates/control/tests/readme.rs`, which runs each one and checks its numbers.
+#[test]
+fn readme_snippets_are_the_tested_ones() {
+    let root = root();
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let tests = std::fs::read_to_string(root.join("crates/control/tests/readme.rs")).unwrap();
+    let blocks = readme_rust_blocks(&readme);
+    assert!(blocks.len() >= 2, "found {} Rust blocks", blocks.len());
+    for block in &blocks {
+        assert!(
+            appears_in(block, &tests),
+            "README snippet starting {:?} is not in crates/control/tests/readme.rs",
+            block.first()
+        );
+    }
+    // The check can fail: a changed line is not found.
+    let mut changed = blocks[0].clone();
+    changed[1].push_str(" // changed");
+    assert!(!appears_in(&changed, &tests));
 }

@@ -13,4 +13,5 @@ mod limits;
 mod props;
 mod ptz;
 mod random_states;
+mod readme;
 mod stepper;

@@ -7,12 +7,14 @@ use std::process::Command;
 use crate::common::{run_to, scratch};
 use gvcover_runner::{GainScale, Scenario};
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+/// The directory holding the shipped `scenarios/`: `tests/data`, whose `scenarios` links to the
+/// repository's (`cargo package` copies it, so the packaged crate's tests find them too).
+fn shipped_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data")
 }
 
 fn case1() -> String {
-    std::fs::read_to_string(workspace().join("scenarios/paper/5.2-case1-square.toml")).unwrap()
+    std::fs::read_to_string(shipped_root().join("scenarios/paper/5.2-case1-square.toml")).unwrap()
 }
 
 fn err(text: &str) -> String {
@@ -143,7 +145,7 @@ fn a_run_never_moves_faster_than_its_limits() {
 #[test]
 fn a_flown_run_that_leaves_its_uncertainty_warns_on_stderr() {
     let text = std::fs::read_to_string(
-        workspace().join("scenarios/paper/5.2-case1-square-flown.toml"),
+        shipped_root().join("scenarios/paper/5.2-case1-square-flown.toml"),
     )
     .unwrap()
     .replace("duration = 150.0", "duration = 6.0")
@@ -173,7 +175,7 @@ fn a_flown_run_that_leaves_its_uncertainty_warns_on_stderr() {
 // ---- Geographic input and export -------------------------------------------------------------
 
 fn field_dir() -> PathBuf {
-    workspace().join("scenarios/missions")
+    shipped_root().join("scenarios/missions")
 }
 
 /// The shipped field scenario and its GeoJSON, copied into a scratch directory with the GeoJSON
@@ -598,7 +600,7 @@ fn export_of_a_run_and_its_trajectory() {
     assert_eq!(o.status.code(), Some(2));
     // A scenario without a frame cannot be exported.
     let o = export(
-        &workspace().join("scenarios/paper/5.2-case1-square.toml"),
+        &shipped_root().join("scenarios/paper/5.2-case1-square.toml"),
         "geojson",
         &out,
         &[],

@@ -7,8 +7,10 @@ use gvcover_runner::{Distribution, Scenario, Swarm, Verification, VerifyOptions,
 use gvcover_sensing::{ErosionMode, FootprintModel, footprint_at, guaranteed_footprint};
 use serde_json::Value;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+/// The directory holding the shipped `scenarios/`: `tests/data`, whose `scenarios` links to the
+/// repository's (`cargo package` copies it, so the packaged crate's tests find them too).
+fn shipped_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data")
 }
 
 fn data(name: &str) -> PathBuf {
@@ -21,7 +23,7 @@ fn data(name: &str) -> PathBuf {
 fn shipped() -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in ["scenarios", "scenarios/paper"] {
-        for e in std::fs::read_dir(workspace().join(dir)).unwrap() {
+        for e in std::fs::read_dir(shipped_root().join(dir)).unwrap() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "toml") {
                 files.push(p);
@@ -171,7 +173,7 @@ fn paper_erosion_is_violated_on_eccentric_footprints_and_the_exact_one_is_not() 
 
 #[test]
 fn verify_is_deterministic_for_a_seed_whatever_the_threads() {
-    let s = Scenario::load(&workspace().join("scenarios/planning-square.toml")).unwrap();
+    let s = Scenario::load(&shipped_root().join("scenarios/planning-square.toml")).unwrap();
     let a = check(&s, 300, 11, Distribution::Gaussian);
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -201,7 +203,7 @@ fn gvcover(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn gvcover_verify_prints_the_documented_json_and_exit_codes() {
-    let square = workspace().join("scenarios/planning-square.toml");
+    let square = shipped_root().join("scenarios/planning-square.toml");
     let square = square.to_str().unwrap();
     let out = gvcover(&["verify", square, "--samples", "50", "--seed", "4", "--json"]);
     assert_eq!(

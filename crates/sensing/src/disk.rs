@@ -70,6 +70,17 @@ impl DiskAgent {
 }
 
 /// The flattened guaranteed sensing disk (edges tagged `CurveId(0)`), empty when `r^u ≥ r^s`.
+///
+/// ```
+/// use gvcover_sensing::{DiskAgent, disk_guaranteed_footprint};
+/// use gvcover_sensing::gvcover_geometry::Tolerance;
+/// let tol = Tolerance::for_extent(10.0);
+/// // Radius 1 less an uncertainty of 0.25: a disk of radius 0.75, flattened by inscribed chords.
+/// let disk = disk_guaranteed_footprint(&DiskAgent::new([2.0, 3.0], 1.0, 0.25), &tol).unwrap();
+/// let exact = std::f64::consts::PI * 0.75 * 0.75;
+/// assert!(disk.area() < exact && disk.area() > exact * (1.0 - 1e-4));
+/// assert!(disk_guaranteed_footprint(&DiskAgent::new([2.0, 3.0], 1.0, 1.0), &tol).unwrap().is_empty());
+/// ```
 pub fn disk_guaranteed_footprint(
     agent: &DiskAgent,
     tol: &Tolerance,

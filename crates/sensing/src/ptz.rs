@@ -295,6 +295,16 @@ pub fn footprint(pose: &PtzPose, model: FootprintModel) -> Result<Ellipse, Sensi
 
 /// The footprint of `pose` with its altitude replaced by `z_m` (the footprints over the vertical
 /// uncertainty interval).
+///
+/// ```
+/// use gvcover_sensing::{FootprintModel, PtzPose, footprint_at};
+/// // Looking straight down with δ = 20°, the footprint is a disk of radius z tan 20°.
+/// let pose = PtzPose::from_degrees([0.0, 0.0, 2.0], 0.0, 0.0, 20.0);
+/// let low = footprint_at(&pose, 1.5, FootprintModel::Exact).unwrap();
+/// assert!((low.a - 1.5 * 20f64.to_radians().tan()).abs() < 1e-15);
+/// assert!((low.b - low.a).abs() < 1e-15);
+/// assert!(footprint_at(&pose, 0.0, FootprintModel::Exact).is_err());
+/// ```
 pub fn footprint_at(
     pose: &PtzPose,
     z_m: f64,
@@ -327,6 +337,14 @@ pub fn footprint_at(
 }
 
 /// Checks that the footprint of `pose` is defined: finite state, `0 < δ < 90°`, `|h| + δ < 90°`.
+/// (A camera's own range is [`PtzLimits::check`].)
+///
+/// ```
+/// use gvcover_sensing::{PtzPose, check_pose};
+/// assert!(check_pose(&PtzPose::from_degrees([0.0, 0.0, 2.0], 0.0, 50.0, 35.0)).is_ok());
+/// // Tilted 60° with a 35° half field of view, the far edge looks above the horizon.
+/// assert!(check_pose(&PtzPose::from_degrees([0.0, 0.0, 2.0], 0.0, 60.0, 35.0)).is_err());
+/// ```
 pub fn check_pose(pose: &PtzPose) -> Result<(), SensingError> {
     for (field, value) in [
         ("x", pose.q.x),
