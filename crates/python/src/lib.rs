@@ -20,6 +20,7 @@ mod evaluation;
 mod pool;
 mod scenario;
 mod simulation;
+mod sweep;
 
 /// The extension module: its classes, `set_threads`, and `ScenarioError`.
 #[pymodule]
@@ -28,6 +29,9 @@ fn _gvcover(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<evaluation::PyEvaluation>()?;
     m.add_class::<simulation::PySimulation>()?;
     m.add_class::<simulation::PyRunResults>()?;
+    m.add_class::<sweep::PySweepPlan>()?;
+    m.add_class::<sweep::PyRecorder>()?;
+    m.add_function(wrap_pyfunction!(sweep::_run_task, m)?)?;
     m.add_function(wrap_pyfunction!(pool::set_threads, m)?)?;
     m.add_function(wrap_pyfunction!(pool::get_threads, m)?)?;
     // Rebuilders for pickle.
@@ -35,6 +39,7 @@ fn _gvcover(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(evaluation::_evaluation_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::_results_from_state, m)?)?;
     m.add("ScenarioError", m.py().get_type::<errors::ScenarioError>())?;
+    m.add("SweepError", m.py().get_type::<sweep::SweepError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -48,3 +48,4 @@ def test_python_md_examples_run():
     assert "Polygon MultiPolygon" in out
     assert "region.outer" in out
     assert "['final.json', 'final.toml', 'summary.json', 'timeseries.csv', 'trajectory.csv']" in out
+    assert "[(0.2, 1), (0.4, 2)]" in out

@@ -523,3 +523,44 @@ fn shards_merge_into_the_unsharded_table_and_other_sweeps_are_refused() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A resumed sweep reads its rows back from `results.jsonl`: every float must come back bit for
+/// bit (serde_json's default parser is one ulp off on some, 0.009346207101510587 among them, which
+/// made a resumed table differ from an uninterrupted one).
+#[test]
+fn rows_read_back_are_the_numbers_written_bit_for_bit() {
+    let dir = scratch("sweep-float-roundtrip");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("results.jsonl");
+    let mut x = 0x2545_f491_4f6c_dd1d_u64;
+    let mut values = vec![
+        0.009_346_207_101_510_587,
+        0.317_526_507_335_613_9,
+        1e-300,
+        5e-324,
+    ];
+    for _ in 0..2000 {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let v = f64::from_bits(x);
+        if v.is_finite() {
+            values.push(v);
+        }
+    }
+    let mut text = String::new();
+    for (i, v) in values.iter().enumerate() {
+        let mut row = serde_json::json!({
+            "run_id": format!("{i:016x}"), "params": {}, "seed": null, "wall_time_s": 0.0,
+        });
+        row["coverage"] = serde_json::json!(v);
+        text.push_str(&row.to_string());
+        text.push('\n');
+    }
+    std::fs::write(&path, text).unwrap();
+    let rows = gvcover_runner::sweep::results::read_rows(&path).unwrap();
+    assert_eq!(rows.len(), values.len());
+    for (row, v) in rows.iter().zip(&values) {
+        assert_eq!(row.coverage.map(f64::to_bits), Some(v.to_bits()), "{v:e}");
+    }
+}

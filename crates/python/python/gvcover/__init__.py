@@ -11,6 +11,9 @@ with numpy arrays in and out, over the Rust core of the ``gvcover`` command::
     res = sim.run()                   # the steps of `gvcover run`
     res.timeseries["coverage"][-1]
 
+Studies of many runs: ``gvcover.sweep("study.toml", client=None, out=None)`` (locally or on
+Dask).
+
 The whole API is documented in docs/python.md of the gvcover repository.
 """
 
@@ -18,12 +21,14 @@ from __future__ import annotations
 
 from typing import Any
 
+from ._sweep import sweep
 from ._gvcover import (
     Evaluation,
     RunResults,
     Scenario,
     ScenarioError,
     Simulation,
+    SweepError,
     __version__,
     get_threads,
     set_threads,
@@ -36,9 +41,11 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Simulation",
+    "SweepError",
     "__version__",
     "get_threads",
     "set_threads",
+    "sweep",
 ]
 
 

@@ -26,6 +26,10 @@ class ScenarioError(ValueError):
 
     problems: list[Problem]
 
+class SweepError(ValueError):
+    """An invalid sweep (file, base scenario, generated runs or output directory): the message is
+    the text `gvcover sweep` prints."""
+
 class StepInfo(TypedDict):
     """What one step did."""
 
@@ -182,3 +186,11 @@ class RunResults:
 
 def set_threads(n: int | None) -> None: ...
 def get_threads() -> int: ...
+def sweep(
+    path_or_dict: str | PathLike[str] | dict[str, Any],
+    client: Any = None,
+    out: str | PathLike[str] | None = None,
+    *,
+    jobs: int | None = None,
+    progress: bool | None = None,
+) -> list[dict[str, Any]]: ...

@@ -252,6 +252,135 @@ fn run_spec(sweep: &Sweep, run: &RunSpec, out: &Path, keep: bool) -> Row {
     )
 }
 
+/// The output directory of one sweep (or shard) being made: `sweep.json` checked or written,
+/// the rows already in `results.jsonl`, and the appender of new ones. [`execute`] records through
+/// it, and so does any caller that schedules the runs itself (the Python package on Dask), so that
+/// both resume, refuse and write the same way.
+pub struct Recorder {
+    dir: PathBuf,
+    fields: Vec<String>,
+    /// Every run id of this shard, in sweep order.
+    order: Vec<String>,
+    recorded: std::collections::HashMap<String, Row>,
+    appender: Appender,
+}
+
+impl std::fmt::Debug for Recorder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recorder")
+            .field("dir", &self.dir)
+            .field("runs", &self.order.len())
+            .field("recorded", &self.recorded.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Recorder {
+    /// Opens `dir` (created if missing) for `shard` of `sweep`: a directory of another sweep or
+    /// shard is refused, one of the same sweep and shard is resumed (a half-written last line is
+    /// repaired).
+    pub fn open(sweep: &Sweep, shard: Shard, dir: &Path) -> Result<Self, SweepError> {
+        std::fs::create_dir_all(dir).map_err(io_err(dir, "cannot create the output directory"))?;
+        let meta = Meta {
+            format: "gvcover-sweep".into(),
+            version: 1,
+            name: sweep.file.name.clone(),
+            sweep_id: sweep.sweep_id.clone(),
+            shard: shard.to_string(),
+            fields: sweep.fields(),
+            run_ids: sweep.runs.iter().map(|r| r.run_id.clone()).collect(),
+        };
+        match read_meta(dir)? {
+            Some(old) if old.sweep_id != meta.sweep_id => {
+                return Err(SweepError::OtherSweep {
+                    dir: dir.to_path_buf(),
+                    why: format!(
+                        "holds the results of another sweep ({:?}, id {}; this one is {}); choose another directory",
+                        old.name, old.sweep_id, meta.sweep_id
+                    ),
+                });
+            }
+            Some(old) if old.shard != meta.shard => {
+                return Err(SweepError::OtherSweep {
+                    dir: dir.to_path_buf(),
+                    why: format!(
+                        "holds shard {} of this sweep, not {}; give each shard its own directory",
+                        old.shard, meta.shard
+                    ),
+                });
+            }
+            Some(_) => {}
+            None if dir.join(RESULTS).exists() => {
+                return Err(SweepError::OtherSweep {
+                    dir: dir.to_path_buf(),
+                    why: format!(
+                        "has a {RESULTS} but no {META}: it was not written by gvcover sweep"
+                    ),
+                });
+            }
+            None => write_meta(dir, &meta)?,
+        }
+        let order: Vec<String> = sweep
+            .runs
+            .iter()
+            .filter(|r| shard.holds(r.index))
+            .map(|r| r.run_id.clone())
+            .collect();
+        let results = dir.join(RESULTS);
+        let mine: std::collections::HashSet<&String> = order.iter().collect();
+        let recorded = read_rows(&results)?
+            .into_iter()
+            .filter(|r| mine.contains(&r.run_id))
+            .map(|r| (r.run_id.clone(), r))
+            .collect();
+        let appender = Appender::open(&results)?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            fields: meta.fields,
+            order,
+            recorded,
+            appender,
+        })
+    }
+
+    /// Whether the run `run_id` is recorded already.
+    pub fn has(&self, run_id: &str) -> bool {
+        self.recorded.contains_key(run_id)
+    }
+
+    /// How many runs of this shard are recorded.
+    pub fn recorded(&self) -> usize {
+        self.recorded.len()
+    }
+
+    /// Appends `row` to `results.jsonl`, flushed and synced, before the caller reports it. A run
+    /// recorded already keeps its first row.
+    pub fn record(&mut self, row: Row) -> Result<(), SweepError> {
+        if self.has(&row.run_id) {
+            return Ok(());
+        }
+        self.appender.append(&row)?;
+        self.recorded.insert(row.run_id.clone(), row);
+        Ok(())
+    }
+
+    /// Rewrites `results.jsonl` and `results.csv` in sweep order (atomically), removes the runs'
+    /// scratch directory, and returns the rows in sweep order with the ids of runs not recorded.
+    pub fn finish(mut self) -> Result<(Vec<Row>, Vec<String>), SweepError> {
+        let _ = std::fs::remove_dir_all(self.dir.join(".work"));
+        let mut rows = Vec::with_capacity(self.order.len());
+        let mut missing = Vec::new();
+        for id in &self.order {
+            match self.recorded.remove(id) {
+                Some(r) => rows.push(r),
+                None => missing.push(id.clone()),
+            }
+        }
+        write_tables(&self.dir, &self.fields, &rows)?;
+        Ok((rows, missing))
+    }
+}
+
 /// Runs the sweep's share `options.shard` into `options.out_dir`, resuming what is there (module
 /// docs). `progress` is called after each run is recorded.
 pub fn execute(
@@ -260,62 +389,14 @@ pub fn execute(
     progress: &mut dyn FnMut(&Progress<'_>),
 ) -> Result<Outcome, SweepError> {
     let dir = &options.out_dir;
-    std::fs::create_dir_all(dir).map_err(io_err(dir, "cannot create the output directory"))?;
-    let meta = Meta {
-        format: "gvcover-sweep".into(),
-        version: 1,
-        name: sweep.file.name.clone(),
-        sweep_id: sweep.sweep_id.clone(),
-        shard: options.shard.to_string(),
-        fields: sweep.fields(),
-        run_ids: sweep.runs.iter().map(|r| r.run_id.clone()).collect(),
-    };
-    match read_meta(dir)? {
-        Some(old) if old.sweep_id != meta.sweep_id => {
-            return Err(SweepError::OtherSweep {
-                dir: dir.clone(),
-                why: format!(
-                    "holds the results of another sweep ({:?}, id {}; this one is {}); choose another directory",
-                    old.name, old.sweep_id, meta.sweep_id
-                ),
-            });
-        }
-        Some(old) if old.shard != meta.shard => {
-            return Err(SweepError::OtherSweep {
-                dir: dir.clone(),
-                why: format!(
-                    "holds shard {} of this sweep, not {}; give each shard its own directory",
-                    old.shard, meta.shard
-                ),
-            });
-        }
-        Some(_) => {}
-        None if dir.join(RESULTS).exists() => {
-            return Err(SweepError::OtherSweep {
-                dir: dir.clone(),
-                why: format!("has a {RESULTS} but no {META}: it was not written by gvcover sweep"),
-            });
-        }
-        None => write_meta(dir, &meta)?,
-    }
-
-    let mine: Vec<&RunSpec> = sweep
+    let mut recorder = Recorder::open(sweep, options.shard, dir)?;
+    let mine = recorder.order.len();
+    let todo: Vec<&RunSpec> = sweep
         .runs
         .iter()
-        .filter(|r| options.shard.holds(r.index))
+        .filter(|r| options.shard.holds(r.index) && !recorder.has(&r.run_id))
         .collect();
-    let results = dir.join(RESULTS);
-    let mut recorded: std::collections::HashMap<String, Row> = read_rows(&results)?
-        .into_iter()
-        .map(|r| (r.run_id.clone(), r))
-        .collect();
-    let todo: Vec<&RunSpec> = mine
-        .iter()
-        .copied()
-        .filter(|r| !recorded.contains_key(&r.run_id))
-        .collect();
-    let resumed = mine.len() - todo.len();
-    let mut appender = Appender::open(&results)?;
+    let resumed = mine - todo.len();
 
     let jobs = options.jobs.max(1).min(todo.len().max(1));
     let next = AtomicUsize::new(0);
@@ -353,41 +434,34 @@ pub fn execute(
             if failure.is_some() {
                 continue;
             }
-            if let Err(e) = appender.append(&row) {
+            let shown = row.clone();
+            if let Err(e) = recorder.record(row) {
                 abort.store(true, Ordering::SeqCst);
                 failure = Some(e);
                 continue;
             }
             done_now += 1;
-            failed += usize::from(row.error.is_some());
+            failed += usize::from(shown.error.is_some());
             let remaining = todo.len() - done_now;
             #[allow(clippy::cast_precision_loss)]
             let eta_s = started.elapsed().as_secs_f64() / done_now as f64 * remaining as f64;
             progress(&Progress {
                 done: resumed + done_now,
-                total: mine.len(),
+                total: mine,
                 failed,
                 eta_s,
-                row: &row,
+                row: &shown,
             });
-            recorded.insert(row.run_id.clone(), row);
         }
     });
     if let Some(e) = failure {
         return Err(e);
     }
-    if !options.keep_runs {
-        let _ = std::fs::remove_dir_all(dir.join(".work"));
-    }
-    let rows: Vec<Row> = mine
-        .iter()
-        .filter_map(|r| recorded.remove(&r.run_id))
-        .collect();
-    write_tables(dir, &meta.fields, &rows)?;
+    let (rows, missing) = recorder.finish()?;
     Ok(Outcome {
         rows,
         resumed,
-        missing: Vec::new(),
+        missing,
     })
 }
 

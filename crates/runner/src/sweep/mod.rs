@@ -22,4 +22,4 @@ pub use plan::{RunSpec, Shard, Sweep, run_id};
 pub mod results;
 pub use results::{Row, csv_table};
 pub mod execute;
-pub use execute::{ExecuteOptions, Outcome, execute, merge, run_one};
+pub use execute::{ExecuteOptions, Outcome, Recorder, execute, merge, run_one};
