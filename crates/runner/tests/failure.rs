@@ -7,11 +7,11 @@ use gvcover_geometry::Tolerance;
 use gvcover_runner::{Scenario, Swarm, evaluate};
 use serde_json::Value;
 
-use crate::common::{run_to, scratch};
+use crate::common::{run_to, scenarios, scratch};
 
 /// The shipped failure case shortened to `duration` s, its event moved to `at_s`.
 fn failure_square(duration: f64, at_s: f64) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/failure-square.toml");
+    let path = scenarios().join("failure-square.toml");
     let text = std::fs::read_to_string(path)
         .unwrap()
         .replace("duration = 150.0", &format!("duration = {duration}"))
@@ -144,7 +144,7 @@ fn a_failure_takes_effect_at_the_first_step_at_or_after_its_time() {
     let s = failure_square(2.0, 0.6);
     assert_eq!(s.events()[0].step, 3);
     // Without events a run is unchanged: no `failed` key.
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/planning-square.toml");
+    let path = scenarios().join("planning-square.toml");
     let plain = Scenario::load(&path).unwrap();
     assert!(plain.events().is_empty());
 }

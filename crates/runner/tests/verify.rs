@@ -7,9 +7,8 @@ use gvcover_runner::{Distribution, Scenario, Swarm, Verification, VerifyOptions,
 use gvcover_sensing::{ErosionMode, FootprintModel, footprint_at, guaranteed_footprint};
 use serde_json::Value;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use crate::common::scenarios;
+
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -20,8 +19,8 @@ fn data(name: &str) -> PathBuf {
 /// Every shipped scenario: `scenarios/` and `scenarios/paper/`.
 fn shipped() -> Vec<PathBuf> {
     let mut files = Vec::new();
-    for dir in ["scenarios", "scenarios/paper"] {
-        for e in std::fs::read_dir(workspace().join(dir)).unwrap() {
+    for dir in [scenarios(), scenarios().join("paper")] {
+        for e in std::fs::read_dir(dir).unwrap() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "toml") {
                 files.push(p);
@@ -171,7 +170,7 @@ fn paper_erosion_is_violated_on_eccentric_footprints_and_the_exact_one_is_not() 
 
 #[test]
 fn verify_is_deterministic_for_a_seed_whatever_the_threads() {
-    let s = Scenario::load(&workspace().join("scenarios/planning-square.toml")).unwrap();
+    let s = Scenario::load(&scenarios().join("planning-square.toml")).unwrap();
     let a = check(&s, 300, 11, Distribution::Gaussian);
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -201,7 +200,7 @@ fn gvcover(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn gvcover_verify_prints_the_documented_json_and_exit_codes() {
-    let square = workspace().join("scenarios/planning-square.toml");
+    let square = scenarios().join("planning-square.toml");
     let square = square.to_str().unwrap();
     let out = gvcover(&["verify", square, "--samples", "50", "--seed", "4", "--json"]);
     assert_eq!(
