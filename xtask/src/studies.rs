@@ -16,7 +16,7 @@ use gvcover_runner::sweep::{ExecuteOptions, Row, Shard, Sweep, execute};
 use serde::{Deserialize, Serialize};
 
 /// The ensemble sweep files and the scenario each perturbs.
-pub(crate) const ENSEMBLES: [(&str, &str); 3] = [
+pub(crate) const ENSEMBLES: [(&str, &str); 7] = [
     (
         "scenarios/studies/5.2-case1-ensemble.toml",
         "5.2-case1-square",
@@ -28,6 +28,22 @@ pub(crate) const ENSEMBLES: [(&str, &str); 3] = [
     (
         "scenarios/studies/5.2-case3-ensemble.toml",
         "5.2-case3-concave",
+    ),
+    (
+        "scenarios/studies/5.2-case4-uniform-zmax2.3-ensemble.toml",
+        "5.2-case4-uniform-zmax2.3",
+    ),
+    (
+        "scenarios/studies/5.2-case4-uniform-zmax5-ensemble.toml",
+        "5.2-case4-uniform-zmax5",
+    ),
+    (
+        "scenarios/studies/5.2-case4-gaussian-2.6-2-ensemble.toml",
+        "5.2-case4-gaussian-2.6-2",
+    ),
+    (
+        "scenarios/studies/5.2-case4-gaussian-2-4.2-ensemble.toml",
+        "5.2-case4-gaussian-2-4.2",
     ),
 ];
 
