@@ -65,6 +65,9 @@
 //!   [`advance_limited`]) and [`region_gains`]; no-fly zones: [`KeepIn`]
 //!   ([`Stepper::with_keep_in_region`]).
 //!
+//! - Noisy localisation: [`Localisation`] ([`Stepper::with_localisation`]); limited
+//!   communication: [`LocalLaw`], [`local_views`], [`safe_range_m`].
+//!
 //! **Errors**: [`ControlError`].
 
 pub use gvcover_partition as partition;
@@ -101,6 +104,12 @@ pub use limits::{MotionLimits, region_gains};
 pub mod keep_in;
 #[doc(inline)]
 pub use keep_in::KeepIn;
+pub mod localisation;
+#[doc(inline)]
+pub use localisation::Localisation;
+pub mod local;
+#[doc(inline)]
+pub use local::{LocalLaw, LocalViews, local_views, safe_range_m};
 pub mod stepper;
 #[allow(deprecated)]
 #[doc(inline)]

@@ -38,7 +38,8 @@ use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
 use crate::{
-    ControlError, ControlLaw, Gains, KeepIn, MotionLimits, PtzGradient, Swarm, Velocities,
+    ControlError, ControlLaw, Gains, KeepIn, Localisation, MotionLimits, PtzGradient, Swarm,
+    Velocities,
 };
 
 /// How far below the horizon the stepper keeps `|h| + δ`, radians.
@@ -99,6 +100,9 @@ pub struct Stepper {
     steps: u64,
     evaluation: Evaluation,
     velocities: Velocities,
+    /// Noisy localisation ([`crate::localisation`]): the source of the estimates and the current
+    /// estimate, which `evaluation` and `velocities` are of.
+    localisation: Option<(Box<dyn Localisation>, Swarm)>,
 }
 
 impl std::fmt::Debug for Stepper {
@@ -159,7 +163,54 @@ impl Stepper {
             steps: 0,
             evaluation,
             velocities,
+            localisation: None,
         })
+    }
+
+    /// The same stepper with noisy localisation ([`crate::localisation`]): from now on the state
+    /// is the truth, and the law, the monotone test and [`evaluation`](Self::evaluation) see
+    /// `localisation`'s estimate of it, drawn anew at every step. Errors as [`Stepper::new`] for
+    /// an estimate whose footprint is not defined.
+    pub fn with_localisation(
+        mut self,
+        localisation: Box<dyn Localisation>,
+    ) -> Result<Self, ControlError> {
+        let (estimate, evaluation) = self.planned(&self.swarm, self.steps, Some(&*localisation))?;
+        self.velocities = self.law.velocities_evaluated(
+            &self.region,
+            &self.density,
+            estimate.as_ref().unwrap_or(&self.swarm),
+            &evaluation,
+            &self.tol,
+        )?;
+        self.evaluation = evaluation;
+        self.localisation = estimate.map(|e| (localisation, e));
+        Ok(self)
+    }
+
+    /// What the planner sees of `truth` at step `step`, and its evaluation: the estimate of
+    /// `localisation` (`Some`), or the truth itself (`None`).
+    fn planned(
+        &self,
+        truth: &Swarm,
+        step: u64,
+        localisation: Option<&dyn Localisation>,
+    ) -> Result<(Option<Swarm>, Evaluation), ControlError> {
+        let estimate = localisation.map(|l| l.estimate(step, truth));
+        let seen = estimate.as_ref().unwrap_or(truth);
+        let e = evaluate_swarm(&self.region, &self.density, seen, &self.tol)?;
+        Ok((estimate, e))
+    }
+
+    /// The source of the estimates, if any.
+    fn localisation(&self) -> Option<&dyn Localisation> {
+        self.localisation.as_ref().map(|(l, _)| &**l)
+    }
+
+    /// The swarm the planner sees: the estimate of the state with noisy localisation
+    /// ([`with_localisation`](Self::with_localisation)), otherwise the state itself.
+    pub fn estimate(&self) -> &Swarm {
+        self.localisation.as_ref().map_or(&self.swarm, |(_, e)| e)
     }
 
     /// The same stepper with the displacement of every later step capped by `limits` (module
@@ -203,21 +254,25 @@ impl Stepper {
             if let Some(k) = &self.keep_in {
                 keep_in(k, &self.swarm, &mut candidate);
             }
-            let e = evaluate_swarm(&self.region, &self.density, &candidate, &self.tol)?;
+            let (seen, e) = self.planned(&candidate, self.steps + 1, self.localisation())?;
             if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {
                 dt *= 0.5;
                 halvings += 1;
                 continue;
             }
-            break (candidate, e);
+            break ((candidate, seen), e);
         };
+        let (swarm, seen) = swarm;
         let velocities = self.law.velocities_evaluated(
             &self.region,
             &self.density,
-            &swarm,
+            seen.as_ref().unwrap_or(&swarm),
             &evaluation,
             &self.tol,
         )?;
+        if let (Some((_, estimate)), Some(seen)) = (&mut self.localisation, seen) {
+            *estimate = seen;
+        }
         self.swarm = swarm;
         self.evaluation = evaluation;
         self.velocities = velocities;
@@ -236,14 +291,22 @@ impl Stepper {
     /// there. The caller keeps the state within the limits (the runner validates it). On error
     /// the stepper is unchanged.
     pub fn set_swarm(&mut self, swarm: Swarm) -> Result<(), ControlError> {
-        let evaluation = evaluate_swarm(&self.region, &self.density, &swarm, &self.tol)?;
+        self.set_swarm_at(swarm, self.steps)
+    }
+
+    /// [`set_swarm`](Self::set_swarm) for the state of step `step` (the estimate's draw).
+    fn set_swarm_at(&mut self, swarm: Swarm, step: u64) -> Result<(), ControlError> {
+        let (seen, evaluation) = self.planned(&swarm, step, self.localisation())?;
         let velocities = self.law.velocities_evaluated(
             &self.region,
             &self.density,
-            &swarm,
+            seen.as_ref().unwrap_or(&swarm),
             &evaluation,
             &self.tol,
         )?;
+        if let (Some((_, estimate)), Some(seen)) = (&mut self.localisation, seen) {
+            *estimate = seen;
+        }
         self.swarm = swarm;
         self.evaluation = evaluation;
         self.velocities = velocities;
@@ -264,7 +327,7 @@ impl Stepper {
             zoom: 1.0,
         };
         let candidate = advance(&self.swarm, velocities, &unit, self.config.dt_s);
-        self.set_swarm(candidate)?;
+        self.set_swarm_at(candidate, self.steps + 1)?;
         self.steps += 1;
         Ok(StepReport {
             t_s: self.time_s(),
@@ -291,7 +354,8 @@ impl Stepper {
         self.steps
     }
 
-    /// The evaluation of the current state.
+    /// The evaluation of the current state (with noisy localisation, of its
+    /// [`estimate`](Self::estimate)).
     pub fn evaluation(&self) -> &Evaluation {
         &self.evaluation
     }

@@ -48,7 +48,13 @@ struct Rows {
     quality_ratio: Vec<f64>,
     trajectory: Vec<f64>,
     flight: Option<Vec<f64>>,
+    /// The extra columns of `timeseries.csv` (`Simulation::series_columns`: `true_coverage`
+    /// with `[noise]`, `H_local` with `[communication]`) and their values.
+    extras: Vec<(String, Vec<f64>)>,
 }
+
+/// Every extra column `timeseries.csv` can have, in its order.
+const EXTRA_COLUMNS: [&str; 2] = ["true_coverage", "H_local"];
 
 impl Rows {
     fn record(&mut self, sim: &Simulation, t_s: f64) {
@@ -58,6 +64,16 @@ impl Rows {
         self.coverage.push(e.coverage);
         self.quality_ratio.push(e.quality_ratio);
         self.trajectory.extend(state(sim.actual_swarm()));
+        if self.extras.is_empty() {
+            self.extras = sim
+                .series_columns()
+                .into_iter()
+                .map(|c| (c.to_owned(), Vec::new()))
+                .collect();
+        }
+        for ((_, column), &v) in self.extras.iter_mut().zip(sim.series_extras()) {
+            column.push(v);
+        }
         if let Some(rows) = sim.flight_rows() {
             self.flight
                 .get_or_insert_with(Vec::new)
@@ -223,10 +239,11 @@ impl PySimulation {
 
     /// The evaluation of the current state (for flown runs, at the vehicles' actual positions).
     fn evaluate(&self) -> PyEvaluation {
-        PyEvaluation::of(
-            Arc::new(self.sim.current_scenario()),
-            self.sim.evaluation().clone(),
-        )
+        let evaluation = match self.sim.final_evaluation() {
+            Ok(e) => e.into_owned(),
+            Err(_) => self.sim.evaluation().clone(),
+        };
+        PyEvaluation::of(Arc::new(self.sim.current_scenario()), evaluation)
     }
 
     /// Steps with the scenario's law for `duration` seconds (a whole multiple of dt; None: until
@@ -276,6 +293,11 @@ impl PySimulation {
         let summary = summary_json(&summary).map_err(|e| internal(&e))?;
         let current = Arc::new(this.sim.current_scenario());
         let final_toml = current.to_toml();
+        let final_evaluation = this
+            .sim
+            .final_evaluation()
+            .map_err(|e| run_error(&e, "scenario"))?
+            .into_owned();
         let n = this.n();
         Ok(PyRunResults {
             rows,
@@ -283,10 +305,7 @@ impl PySimulation {
             dim: this.components().len(),
             summary_json: summary,
             final_toml,
-            final_evaluation: Py::new(
-                py,
-                PyEvaluation::of(current, this.sim.evaluation().clone()),
-            )?,
+            final_evaluation: Py::new(py, PyEvaluation::of(current, final_evaluation))?,
         })
     }
 
@@ -363,6 +382,19 @@ pub(crate) fn _results_from_state(
             )));
         }
     }
+    let mut extras = Vec::new();
+    for name in EXTRA_COLUMNS {
+        if state.get_item(name)?.is_some() {
+            let v = series(name)?;
+            if v.len() != rows {
+                return Err(PyValueError::new_err(format!(
+                    "state: {name} has {} rows, t {rows}",
+                    v.len()
+                )));
+            }
+            extras.push((name.to_owned(), v));
+        }
+    }
     let components: Vec<&str> = vec!["value"; dim];
     let trajectory = float_rows(
         py,
@@ -389,6 +421,7 @@ pub(crate) fn _results_from_state(
             quality_ratio,
             trajectory,
             flight,
+            extras,
         },
         n,
         dim,
@@ -401,7 +434,8 @@ pub(crate) fn _results_from_state(
 #[pymethods]
 impl PyRunResults {
     /// A dict of float64 arrays, one entry per row of `timeseries.csv` (the start and every
-    /// step): "t" [s], "H", "coverage", "quality_ratio".
+    /// step): "t" [s], "H", "coverage", "quality_ratio", and "true_coverage" with `[noise]`,
+    /// "H_local" with `[communication]`.
     #[getter]
     fn timeseries<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -412,6 +446,9 @@ impl PyRunResults {
             ("coverage", &self.rows.coverage),
             ("quality_ratio", &self.rows.quality_ratio),
         ] {
+            d.set_item(key, array(py, values.clone(), &[rows])?)?;
+        }
+        for (key, values) in &self.rows.extras {
             d.set_item(key, array(py, values.clone(), &[rows])?)?;
         }
         Ok(d)
@@ -471,7 +508,9 @@ impl PyRunResults {
         let (rows, n, dim) = (&self.rows, self.n, self.dim);
         let (summary, final_toml) = (&self.summary_json, &self.final_toml);
         py.detach(|| {
-            let mut files = RunFiles::create(&options, scenario.swarm(), flown)?;
+            let columns: Vec<&str> = rows.extras.iter().map(|(c, _)| c.as_str()).collect();
+            let mut files =
+                RunFiles::create_with_columns(&options, scenario.swarm(), flown, &columns)?;
             for (k, &t) in rows.t.iter().enumerate() {
                 let state = &rows.trajectory[k * n * dim..(k + 1) * n * dim];
                 let flight: Option<Vec<[f64; 6]>> = rows.flight.as_ref().map(|f| {
@@ -480,9 +519,11 @@ impl PyRunResults {
                         .map(|c| [c[0], c[1], c[2], c[3], c[4], c[5]])
                         .collect()
                 });
-                files.record(
+                let extra: Vec<f64> = rows.extras.iter().map(|(_, v)| v[k]).collect();
+                files.record_with(
                     t,
                     (rows.h[k], rows.coverage[k], rows.quality_ratio[k]),
+                    &extra,
                     state,
                     flight.as_deref(),
                 )?;

@@ -33,6 +33,10 @@ pub(crate) struct RawScenario {
     pub(crate) control: Option<Spanned<RawControl>>,
     pub(crate) vehicle: Option<Spanned<RawVehicle>>,
     pub(crate) events: Option<Spanned<Vec<Spanned<RawEvent>>>>,
+    /// `[noise]`: noisy localisation in runs (noise.rs).
+    pub(crate) noise: Option<Spanned<crate::noise::RawNoise>>,
+    /// `[communication]`: a limited communication range in runs (communication.rs).
+    pub(crate) communication: Option<Spanned<crate::communication::RawCommunication>>,
 }
 
 /// `[region]`: rings of `[x, y]` vertices in metres.

@@ -51,6 +51,12 @@ pub use sampling::{Distribution, Rng};
 pub mod verify;
 pub use verify::{Verification, VerifyError, VerifyOptions, verify};
 
+// Noisy localisation and limited communication in runs (issue 17, parts 2 and 4).
+pub mod communication;
+pub mod noise;
+pub use communication::CommunicationSpec;
+pub use noise::{NoiseSpec, SampledLocalisation, TrueCoverageError, true_coverage};
+
 // Seeing a run: reading a run directory back, the replay page, the figures, the live explorer.
 pub mod figures;
 pub mod replay;

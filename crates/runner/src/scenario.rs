@@ -80,6 +80,10 @@ pub struct Scenario {
     pub(crate) vehicle: Option<gvcover_vehicle::TrackerConfig>,
     /// Agent failures during a run (`[[events]]`), in file order.
     pub(crate) events: Vec<crate::FailureEvent>,
+    /// Noisy localisation in runs (`[noise]`).
+    pub(crate) noise: Option<crate::NoiseSpec>,
+    /// A limited communication range in runs (`[communication]`).
+    pub(crate) communication: Option<crate::CommunicationSpec>,
     /// Whether the agents came from an `agents_csv` file (a run then writes its final agents as
     /// `final-agents.csv` too).
     pub(crate) agents_from_csv: bool,
@@ -203,6 +207,16 @@ impl Scenario {
     /// Agent failures during a run (`[[events]]`), in file order; empty without failures.
     pub fn events(&self) -> &[crate::FailureEvent] {
         &self.events
+    }
+
+    /// Noisy localisation in runs (`[noise]`), if the file has the table.
+    pub fn noise(&self) -> Option<&crate::NoiseSpec> {
+        self.noise.as_ref()
+    }
+
+    /// The communication range of runs (`[communication]`), if the file has the table.
+    pub fn communication(&self) -> Option<&crate::CommunicationSpec> {
+        self.communication.as_ref()
     }
 
     /// The same scenario without its `[[events]]` (a run's survivors, whose indices the events

@@ -14,7 +14,10 @@
 //! sensors; a swarm's state is the rows of its agents one after the other ([`state`]). Velocities
 //! have the same layout, per second.
 
-use gvcover_control::{PtzGradient, StepReport, Stepper, StepperConfig, Velocities, law_by_name};
+use gvcover_control::{
+    ControlLaw, LocalLaw, PtzGradient, StepReport, Stepper, StepperConfig, Velocities, law_by_name,
+    local_views,
+};
 use gvcover_geometry::{Coord, Tolerance};
 use gvcover_partition::Evaluation;
 use thiserror::Error;
@@ -355,6 +358,10 @@ pub struct Simulation {
     h_previous: f64,
     /// The scenario's `[[events]]`: the stepper holds the survivors only (failure.rs).
     survivors: Survivors,
+    /// `[communication]`: the law each agent runs on its neighbourhood, for `H_local`.
+    local: Option<(Box<dyn ControlLaw>, f64)>,
+    /// The extra columns of `timeseries.csv` at the current state ([`Self::series_columns`]).
+    extras: Vec<f64>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -375,7 +382,16 @@ impl Simulation {
         let region = scenario.region().clone();
         let tol = Tolerance::for_extent(region.extent());
         let law_name = spec.law().name();
-        let law = law_by_name(law_name).ok_or(RunError::NoControl)?;
+        let mut law = law_by_name(law_name).ok_or(RunError::NoControl)?;
+        // `[communication]`: each agent runs the law on its own neighbourhood (communication.rs).
+        let local = match scenario.communication() {
+            Some(c) => {
+                let inner = law_by_name(law_name).ok_or(RunError::NoControl)?;
+                law = Box::new(LocalLaw::new(law, c.range_m));
+                Some((inner, c.range_m))
+            }
+            None => None,
+        };
         // Scale-free gains made absolute, motion limits and keep_in_region (issue 16).
         let gains = spec
             .stepper_gains(&region, scenario.density())
@@ -402,13 +418,18 @@ impl Simulation {
                 s
             }
         })
+        // `[noise]`: the planner sees estimates of the true state (noise.rs).
+        .and_then(|s| match scenario.noise() {
+            Some(n) => s.with_localisation(Box::new(crate::SampledLocalisation::new(*n))),
+            None => Ok(s),
+        })
         .map_err(|source| RunError::Control { t_s: 0.0, source })?;
         let fleet = match scenario.vehicle() {
             Some(config) => Some(Fleet::new(config, stepper.swarm()).map_err(RunError::Vehicle)?),
             None => None,
         };
         let h_previous = stepper.evaluation().h;
-        Ok(Self {
+        let mut sim = Self {
             scenario: scenario.clone(),
             law: law_name,
             stepper,
@@ -416,6 +437,98 @@ impl Simulation {
             flown: None,
             h_previous,
             survivors: Survivors::new(scenario.swarm(), scenario.events()),
+            local,
+            extras: Vec::new(),
+        };
+        sim.refresh_extras()?;
+        Ok(sim)
+    }
+
+    /// The names of the columns `timeseries.csv` adds after `quality_ratio` for this scenario:
+    /// `true_coverage` with `[noise]`, `H_local` with `[communication]`, in that order.
+    pub fn series_columns(&self) -> Vec<&'static str> {
+        let mut names = Vec::new();
+        if self.scenario.noise().is_some() {
+            names.push("true_coverage");
+        }
+        if self.local.is_some() {
+            names.push("H_local");
+        }
+        names
+    }
+
+    /// The values of [`series_columns`](Self::series_columns) at the current state.
+    pub fn series_extras(&self) -> &[f64] {
+        &self.extras
+    }
+
+    /// The true coverage at the current state with `[noise]` ([`crate::true_coverage`] of the
+    /// true swarm), `None` without.
+    pub fn true_coverage(&self) -> Option<f64> {
+        self.scenario.noise().map(|_| self.extras[0])
+    }
+
+    /// `H_local` at the current state with `[communication]`
+    /// ([`gvcover_control::LocalViews::h_local`] of the swarm the planner sees), `None` without.
+    pub fn h_local(&self) -> Option<f64> {
+        self.local
+            .as_ref()
+            .and_then(|_| self.extras.last().copied())
+    }
+
+    /// Recomputes [`series_extras`](Self::series_extras) for the current state.
+    fn refresh_extras(&mut self) -> Result<(), RunError> {
+        let t_s = self.stepper.time_s();
+        let (region, density, tol) = (
+            self.stepper.region(),
+            self.stepper.density(),
+            self.stepper.tolerance(),
+        );
+        self.extras.clear();
+        if self.scenario.noise().is_some() {
+            let measure = self.stepper.evaluation().region_measure;
+            let c = crate::true_coverage(region, density, self.stepper.swarm(), measure, tol)
+                .map_err(|source| RunError::TrueCoverage { t_s, source })?;
+            self.extras.push(c);
+        }
+        if let Some((law, range_m)) = &self.local {
+            let views = local_views(
+                law.as_ref(),
+                region,
+                density,
+                self.stepper.estimate(),
+                *range_m,
+                tol,
+            )
+            .map_err(|source| RunError::Control { t_s, source })?;
+            self.extras.push(views.h_local);
+        }
+        Ok(())
+    }
+
+    /// The swarm the planner sees: the estimate of [`swarm`](Self::swarm) with `[noise]`,
+    /// otherwise the swarm itself.
+    pub fn estimate(&self) -> &Swarm {
+        self.stepper.estimate()
+    }
+
+    /// The evaluation `final.json` and `gvcover eval` of the current scenario give: with
+    /// `[noise]`, that of the true state (the planner's, [`evaluation`](Self::evaluation), is of
+    /// its estimate); otherwise [`evaluation`](Self::evaluation).
+    pub fn final_evaluation(&self) -> Result<std::borrow::Cow<'_, Evaluation>, RunError> {
+        if self.scenario.noise().is_none() {
+            return Ok(std::borrow::Cow::Borrowed(self.evaluation()));
+        }
+        gvcover_control::evaluate_swarm(
+            self.stepper.region(),
+            self.stepper.density(),
+            self.stepper.swarm(),
+            self.stepper.tolerance(),
+        )
+        .map(std::borrow::Cow::Owned)
+        .map_err(|source| RunError::Control {
+            t_s: self.stepper.time_s(),
+            source,
         })
     }
 
@@ -435,6 +548,7 @@ impl Simulation {
         if self.fleet.is_none() {
             self.h_previous = self.stepper.evaluation().h;
         }
+        self.refresh_extras()?;
         Ok(true)
     }
 
@@ -504,6 +618,7 @@ impl Simulation {
             self.flown = Some((actual, e));
         }
         self.h_previous = report.h;
+        self.refresh_extras()?;
         Ok(report)
     }
 
@@ -519,7 +634,7 @@ impl Simulation {
         if self.fleet.is_none() {
             self.h_previous = self.stepper.evaluation().h;
         }
-        Ok(())
+        self.refresh_extras()
     }
 
     /// The (planned) state, [`state`] layout.
@@ -618,8 +733,18 @@ impl Simulation {
     /// [`current_scenario`](Self::current_scenario) (the report borrows it). The gradient reuses
     /// the current evaluation's cells.
     pub fn report<'a>(&'a self, scenario: &'a Scenario) -> Result<Report<'a>, RunError> {
-        let gradient = gradients_with(scenario, self.evaluation()).map_err(RunError::Final)?;
-        Report::new(scenario, self.evaluation())
+        self.report_of(scenario, self.evaluation())
+    }
+
+    /// [`report`](Self::report) with `evaluation` ([`final_evaluation`](Self::final_evaluation),
+    /// which differs from [`evaluation`](Self::evaluation) with `[noise]`).
+    pub fn report_of<'a>(
+        &'a self,
+        scenario: &'a Scenario,
+        evaluation: &'a Evaluation,
+    ) -> Result<Report<'a>, RunError> {
+        let gradient = gradients_with(scenario, evaluation).map_err(RunError::Final)?;
+        Report::new(scenario, evaluation)
             .and_then(|r| r.with_gradients(gradient))
             .map(|r| r.with_failures(self.survivors.alive(), self.survivors.failed()))
             .map_err(RunError::Report)
@@ -646,6 +771,9 @@ impl Simulation {
             agents: agent_states(&self.all_agents()),
             vehicle: self.fleet.as_ref().map(|f| f.summary().clone()),
             failed: self.survivors.failed().to_vec(),
+            guaranteed_coverage: self.true_coverage().map(|_| e.coverage),
+            true_coverage: self.true_coverage(),
+            h_local: self.h_local(),
         }
     }
 }

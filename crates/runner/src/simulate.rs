@@ -98,6 +98,16 @@ pub enum RunError {
     /// component named.
     #[error(transparent)]
     State(#[from] StateError),
+    /// The true coverage of a noisy run could not be measured (`[noise]`): a bug. Remedy: report
+    /// it with the scenario file.
+    #[error("measuring the true coverage failed at t = {t_s} s")]
+    TrueCoverage {
+        /// Simulated time, seconds.
+        t_s: f64,
+        /// What failed.
+        #[source]
+        source: crate::TrueCoverageError,
+    },
 }
 
 /// Where and how a run writes.
@@ -174,6 +184,18 @@ pub struct RunSummary {
     /// The agents that failed (`[[events]]`), in time order; absent without failures.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub failed: Vec<FailedAgent>,
+    /// With `[noise]`: the final coverage by the guaranteed footprints at the estimated
+    /// positions (`coverage`); absent without noise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub guaranteed_coverage: Option<f64>,
+    /// With `[noise]`: the final coverage by the true footprints at the true positions
+    /// (noise.rs); absent without noise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub true_coverage: Option<f64>,
+    /// With `[communication]`: the final sum of the agents' local objectives
+    /// (communication.rs); absent without.
+    #[serde(rename = "H_local", skip_serializing_if = "Option::is_none")]
+    pub h_local: Option<f64>,
 }
 
 /// The final states in the scenario file's terms.
@@ -249,6 +271,8 @@ pub struct RunFiles {
     ptz: bool,
     series: OutputFile,
     trajectory: OutputFile,
+    /// Columns of `timeseries.csv` after `quality_ratio` ([`Simulation::series_columns`]).
+    extra_columns: usize,
 }
 
 fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> RunError {
@@ -261,6 +285,17 @@ impl RunFiles {
     /// with `force` replaced) for a run of `swarm`'s kind of sensor, with the vehicle columns
     /// when `flown`.
     pub fn create(options: &RunOptions, swarm: &Swarm, flown: bool) -> Result<Self, RunError> {
+        Self::create_with_columns(options, swarm, flown, &[])
+    }
+
+    /// [`RunFiles::create`] with the columns `extra` after `quality_ratio` in `timeseries.csv`
+    /// ([`Simulation::series_columns`]); [`record_with`](Self::record_with) gives their values.
+    pub fn create_with_columns(
+        options: &RunOptions,
+        swarm: &Swarm,
+        flown: bool,
+        extra: &[&str],
+    ) -> Result<Self, RunError> {
         let dir = &options.out_dir;
         if dir.exists() && holds_results(dir) {
             if !options.force {
@@ -276,7 +311,12 @@ impl RunFiles {
         std::fs::create_dir_all(dir).map_err(io_error(dir))?;
         let mut series = OutputFile::create(dir, "timeseries.csv").map_err(io_error(dir))?;
         let mut trajectory = OutputFile::create(dir, "trajectory.csv").map_err(io_error(dir))?;
-        writeln!(series, "t,H,coverage,quality_ratio").map_err(io_error(series.path()))?;
+        let mut series_header = String::from("t,H,coverage,quality_ratio");
+        for name in extra {
+            series_header.push(',');
+            series_header.push_str(name);
+        }
+        writeln!(series, "{series_header}").map_err(io_error(series.path()))?;
         let header = if flown {
             "t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg,ref_x,ref_y,ref_z,err_x,err_y,err_z"
         } else {
@@ -288,6 +328,7 @@ impl RunFiles {
             ptz: matches!(swarm, Swarm::Ptz { .. }),
             series,
             trajectory,
+            extra_columns: extra.len(),
         })
     }
 
@@ -297,12 +338,31 @@ impl RunFiles {
     pub fn record(
         &mut self,
         t_s: f64,
-        (h, coverage, quality_ratio): (f64, f64, f64),
+        values: (f64, f64, f64),
         state: &[f64],
         flight: Option<&[[f64; 6]]>,
     ) -> Result<(), RunError> {
-        writeln!(self.series, "{t_s},{h},{coverage},{quality_ratio}")
-            .map_err(io_error(self.series.path()))?;
+        self.record_with(t_s, values, &[], state, flight)
+    }
+
+    /// [`record`](Self::record) with the values of the extra columns
+    /// ([`create_with_columns`](Self::create_with_columns)); missing values are left empty.
+    pub fn record_with(
+        &mut self,
+        t_s: f64,
+        (h, coverage, quality_ratio): (f64, f64, f64),
+        extra: &[f64],
+        state: &[f64],
+        flight: Option<&[[f64; 6]]>,
+    ) -> Result<(), RunError> {
+        let mut row = format!("{t_s},{h},{coverage},{quality_ratio}");
+        for k in 0..self.extra_columns {
+            row.push(',');
+            if let Some(v) = extra.get(k) {
+                row.push_str(&v.to_string());
+            }
+        }
+        writeln!(self.series, "{row}").map_err(io_error(self.series.path()))?;
         trajectory_rows(&mut self.trajectory, t_s, self.ptz, state, flight)
             .map_err(io_error(self.trajectory.path()))
     }
@@ -397,13 +457,19 @@ pub fn run_with_progress(
 ) -> Result<RunSummary, RunError> {
     let started = Instant::now();
     scenario.control().ok_or(RunError::NoControl)?;
-    let mut files = RunFiles::create(options, scenario.swarm(), scenario.vehicle().is_some())?;
     let mut sim = Simulation::new(scenario)?;
+    let mut files = RunFiles::create_with_columns(
+        options,
+        scenario.swarm(),
+        scenario.vehicle().is_some(),
+        &sim.series_columns(),
+    )?;
     let e = sim.evaluation();
     let mut stats = RunStats::new(sim.steps_planned(), e.h);
-    files.record(
+    files.record_with(
         0.0,
         (e.h, e.coverage, e.quality_ratio),
+        sim.series_extras(),
         &state(&sim.all_agents()),
         sim.flight_rows().as_deref(),
     )?;
@@ -416,9 +482,10 @@ pub fn run_with_progress(
         }
         let report = sim.step()?;
         stats.add(&report);
-        files.record(
+        files.record_with(
             report.t_s,
             (report.h, report.coverage, report.quality_ratio),
+            sim.series_extras(),
             &state(&sim.all_agents()),
             sim.flight_rows().as_deref(),
         )?;
@@ -437,7 +504,8 @@ pub fn run_with_progress(
     }
     let mut summary = sim.summary(&stats, interrupted);
     let final_scenario = sim.current_scenario();
-    let report = sim.report(&final_scenario)?;
+    let final_evaluation = sim.final_evaluation()?;
+    let report = sim.report_of(&final_scenario, &final_evaluation)?;
     files.finish_streamed(&report, &final_scenario, || {
         summary.wall_time_s = started.elapsed().as_secs_f64();
         summary_json(&summary)

@@ -107,6 +107,20 @@ pub(crate) fn validate(
         source,
         &mut c.problems,
     );
+    // `[noise]` and `[communication]` (noise.rs, communication.rs).
+    let noise = crate::noise::check(
+        raw.noise.as_ref(),
+        control.as_ref(),
+        raw.vehicle.is_some(),
+        source,
+        &mut c.problems,
+    );
+    let communication = crate::communication::check(
+        raw.communication.as_ref(),
+        control.as_ref(),
+        source,
+        &mut c.problems,
+    );
     if let (Some(_), Some(Sensor::Ptz(camera, _)), Some(Agents::Ptz(agents)), Some(list)) =
         (&control, &sensor, &agents, &raw.agents)
     {
@@ -133,7 +147,7 @@ pub(crate) fn validate(
         sensor,
         partition,
         agents,
-        problems.is_empty() && events.is_some(),
+        problems.is_empty() && events.is_some() && noise.is_some() && communication.is_some(),
     ) {
         (
             Some(name),
@@ -163,6 +177,8 @@ pub(crate) fn validate(
                 control,
                 vehicle,
                 events: events.unwrap_or_default(),
+                noise: noise.flatten(),
+                communication: communication.flatten(),
                 agents_from_csv: csv.is_some(),
                 frame,
                 optics: optics.flatten(),

@@ -23,8 +23,8 @@
 use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use gvcover_geometry::{Coord, CurveId, CurvedPolygon, Density, Tolerance};
-use gvcover_partition::{PartitionError, PtzAgent, disk_union_measure, quality_partition};
+use gvcover_geometry::{Coord, Density, Tolerance};
+use gvcover_partition::{PartitionError, PtzAgent, disk_union_measure};
 use gvcover_sensing::{
     PtzCamera, SensingError, footprint_at, guaranteed_footprint, margin_in_ellipse, quality,
 };
@@ -329,7 +329,7 @@ impl Context<'_> {
                 guaranteed,
                 qualities: nominal_qualities,
             } => {
-                let mut footprints = Vec::with_capacity(agents.len());
+                let mut ellipses = Vec::with_capacity(agents.len());
                 let mut qualities = Vec::with_capacity(agents.len());
                 for (agent, (a, gs)) in agents.iter().zip(guaranteed).enumerate() {
                     let u = a.uncertainty;
@@ -357,17 +357,22 @@ impl Context<'_> {
                     if let Some(m) = margin_in_ellipse(&ellipse, gs) {
                         note(m.margin_m, agent);
                     }
-                    footprints.push(CurvedPolygon::from_region(&ellipse, CurveId(0), &self.tol));
+                    ellipses.push(ellipse);
                     qualities.push(nominal_qualities[agent]);
                 }
                 // The union of the true footprints over Ω, as `eval` measures the guaranteed
-                // ones: the quality partition's cells and ties, summed in that order.
-                let p = quality_partition(region, self.density, &footprints, &qualities, &self.tol)
-                    .map_err(|source| VerifyError::Partition {
-                        sample: index,
-                        source,
-                    })?;
-                p.cell_measures.iter().sum::<f64>() + p.ties.iter().map(|t| t.measure).sum::<f64>()
+                // ones (noisy runs measure their true coverage with the same function).
+                crate::noise::ellipses_covered(
+                    region,
+                    self.density,
+                    &ellipses,
+                    &qualities,
+                    &self.tol,
+                )
+                .map_err(|source| VerifyError::Partition {
+                    sample: index,
+                    source,
+                })?
             }
             Prepared::Disk { agents } => {
                 let mut disks = Vec::with_capacity(agents.len());

@@ -306,6 +306,27 @@ impl Scenario {
                 ]),
             );
         }
+        if let Some(n) = &self.noise {
+            root.insert(
+                "noise".into(),
+                table([(
+                    "localisation",
+                    table([
+                        ("kind", Value::String(n.distribution.name().into())),
+                        (
+                            "seed",
+                            Value::Integer(i64::try_from(n.seed).unwrap_or(i64::MAX)),
+                        ),
+                    ]),
+                )]),
+            );
+        }
+        if let Some(c) = &self.communication {
+            root.insert(
+                "communication".into(),
+                table([("range_m", float(c.range_m))]),
+            );
+        }
         root.insert("agents".into(), Value::Array(agents));
         root
     }
