@@ -9,9 +9,13 @@
 //!   `docs/figures/performance-loglog.png`; `--table` also prints a markdown table of the medians.
 //! - `failure-figure`: run the PTZ manuscript's failure case (`scenarios/failure-square.toml`)
 //!   and draw `docs/figures/failure-square-partition.png` and `failure-square-series.png`.
+//! - `noise-figures`: draw `docs/figures/noise-coverage.png` (true against guaranteed coverage
+//!   over `scenarios/noise-square.toml`) and the communication-range study
+//!   (`communication-range.csv`, `communication-range.png`).
 
 mod failure;
 mod figures;
+mod noise;
 mod paper;
 mod perf;
 mod reproduce;
@@ -23,7 +27,8 @@ use anyhow::{Result, bail};
 
 const USAGE: &str = "usage: cargo xtask reproduce [--check] [--no-figures]
        cargo xtask perf-plot [--criterion DIR] [--out FILE] [--table] [--no-plot]
-       cargo xtask failure-figure";
+       cargo xtask failure-figure
+       cargo xtask noise-figures";
 
 /// The workspace root: the parent of this crate's directory.
 fn root() -> PathBuf {
@@ -68,6 +73,7 @@ fn main() -> Result<()> {
             perf::perf_plot(&options)
         }
         Some("failure-figure") => failure::failure_figure(&root()),
+        Some("noise-figures") => noise::noise_figures(&root()),
         Some("-h" | "--help") => {
             eprintln!("{USAGE}");
             Ok(())

@@ -93,14 +93,22 @@ impl RunData {
         let scenario = Scenario::parse(&text, &toml_path).map_err(RunDirError::Scenario)?;
         let series_path = dir.join("timeseries.csv");
         let mut series = Vec::new();
-        for (k, row) in read(&series_path)?.lines().enumerate().skip(1) {
+        let series_text = read(&series_path)?;
+        // `t,H,coverage,quality_ratio`, then the columns of `[noise]` and `[communication]`
+        // (`Simulation::series_columns`), which the header names.
+        let width = series_text
+            .lines()
+            .next()
+            .map_or(4, |h| h.split(',').count().max(4));
+        for (k, row) in series_text.lines().enumerate().skip(1) {
             let cols: Vec<&str> = row.split(',').collect();
-            if cols.len() != 4 {
+            if cols.len() != width {
                 return Err(RunDirError::Csv {
                     path: series_path,
                     line: k + 1,
                     message: format!(
-                        "expected 4 columns (t,H,coverage,quality_ratio), found {}",
+                        "expected {width} columns (t,H,coverage,quality_ratio and the header's \
+                         others), found {}",
                         cols.len()
                     ),
                 });

@@ -6,11 +6,13 @@
 mod awgv;
 mod cli;
 mod common;
+mod communication;
 mod failure;
 mod fast;
 mod flight;
 mod hardening;
 mod missions;
+mod noise;
 mod run;
 mod session;
 mod sweep;
