@@ -29,6 +29,11 @@
 //! by the full `dt` (a halving shortens the displacement of that control period, as a smaller gain
 //! would), so a run of `n` steps always ends at `t = n · dt`.
 //!
+//! **Noisy localisation.** With [`Stepper::with_localisation`] the state is the truth and the
+//! law, the monotone test and [`Stepper::evaluation`] see the estimate
+//! ([`crate::localisation`]); the displacement computed at the estimate moves the truth, with the
+//! limits above acting on the truth.
+//!
 //! Everything is deterministic: the same inputs give the same states bit for bit.
 
 use std::f64::consts::FRAC_PI_2;

@@ -10,6 +10,7 @@ mod disk;
 mod gradient_check;
 mod keep_in;
 mod limits;
+mod local;
 mod props;
 mod ptz;
 mod random_states;
