@@ -7,6 +7,7 @@ use gvcover_runner::{Scenario, Simulation};
 use serde_json::Value;
 
 use crate::common::{run_to, scenarios, scratch};
+use crate::validation::assert_names;
 
 /// The shipped noisy run shortened to `duration` s, with `edit` applied to its text.
 fn noise_square(duration: f64, edit: impl Fn(String) -> String) -> Scenario {
@@ -142,21 +143,6 @@ fn every_estimate_is_in_its_uncertainty_set_and_the_true_coverage_is_at_least_th
         }
         // The noise is real: the truth and the estimate differ, and the guarantee is not tight.
         assert!(margin > 0.0, "{}: {margin}", scenario.name());
-    }
-}
-
-/// The message of an invalid scenario.
-fn error(text: &str) -> String {
-    match Scenario::parse(text, "s.toml".as_ref()) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e.to_string(),
-    }
-}
-
-fn assert_names(text: &str, words: &[&str]) {
-    let e = error(text);
-    for w in words {
-        assert!(e.contains(w), "no {w:?} in {e:?}");
     }
 }
 

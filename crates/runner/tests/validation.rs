@@ -34,7 +34,9 @@ fn error(text: &str) -> String {
     }
 }
 
-fn assert_names(text: &str, words: &[&str]) {
+/// Asserts that `text` is refused with a message holding every one of `words` (also used by
+/// the `[noise]` and `[communication]` tests).
+pub fn assert_names(text: &str, words: &[&str]) {
     let e = error(text);
     for w in words {
         assert!(e.contains(w), "no {w:?} in {e:?}");
