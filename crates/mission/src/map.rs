@@ -147,6 +147,11 @@ fn kml_ring(ring: &[[f64; 2]]) -> String {
 
 /// A KML 2.2 document of `features` for Google Earth: polygons clamped to the ground, positions
 /// at their altitude above the take-off point (`relativeToGround`).
+///
+/// Written by hand rather than with the georust `kml` crate's writer: `kml` 0.15 puts every hole
+/// of a polygon in one `innerBoundaryIs`, which the KML schema does not allow (one `LinearRing`
+/// each) and which Google Maps and OpenLayers read wrongly; a field with several no-fly zones has
+/// several holes. The tests read the document back with that crate's reader.
 pub fn coverage_kml(frame: &LocalFrame, name: &str, features: &[MapFeature]) -> String {
     let mut out = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n",

@@ -5,3 +5,4 @@
 
 mod area;
 mod frame;
+mod kml_reader;
