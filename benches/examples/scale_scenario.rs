@@ -40,7 +40,7 @@ fn main() {
     );
     let body = format!(
         "\n[region]\nouter = [{}]\n\n[sensor]\nkind = \"disk\"\n\n[uncertainty]\nhorizontal = 0.05\n\n\
-         [partition]\nkind = \"gv\"\n\n[control]\nlaw = \"gradient\"\ndt = 0.2\nduration = 20.0\n",
+         [partition]\nkind = \"gv\"\n\n[control]\nlaw = \"gradient\"\ndt = 0.2\nduration = 20.0\n\n[control.gains]\nxy = 0.25\n",
         outer.join(", ")
     );
     let csv_name = format!("scale-{n}-agents.csv");
