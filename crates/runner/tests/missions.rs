@@ -4,15 +4,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::common::{run_to, scratch};
+use crate::common::{run_to, scenarios, scratch};
 use gvcover_runner::{GainScale, Scenario};
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 fn case1() -> String {
-    std::fs::read_to_string(workspace().join("scenarios/paper/5.2-case1-square.toml")).unwrap()
+    std::fs::read_to_string(scenarios().join("paper/5.2-case1-square.toml")).unwrap()
 }
 
 fn err(text: &str) -> String {
@@ -143,7 +139,7 @@ fn a_run_never_moves_faster_than_its_limits() {
 #[test]
 fn a_flown_run_that_leaves_its_uncertainty_warns_on_stderr() {
     let text = std::fs::read_to_string(
-        workspace().join("scenarios/paper/5.2-case1-square-flown.toml"),
+        scenarios().join("paper/5.2-case1-square-flown.toml"),
     )
     .unwrap()
     .replace("duration = 150.0", "duration = 6.0")
@@ -173,7 +169,7 @@ fn a_flown_run_that_leaves_its_uncertainty_warns_on_stderr() {
 // ---- Geographic input and export -------------------------------------------------------------
 
 fn field_dir() -> PathBuf {
-    workspace().join("scenarios/missions")
+    scenarios().join("missions")
 }
 
 /// The shipped field scenario and its GeoJSON, copied into a scratch directory with the GeoJSON
@@ -598,7 +594,7 @@ fn export_of_a_run_and_its_trajectory() {
     assert_eq!(o.status.code(), Some(2));
     // A scenario without a frame cannot be exported.
     let o = export(
-        &workspace().join("scenarios/paper/5.2-case1-square.toml"),
+        &scenarios().join("paper/5.2-case1-square.toml"),
         "geojson",
         &out,
         &[],
