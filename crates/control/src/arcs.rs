@@ -40,7 +40,9 @@
 
 pub(crate) use gvcover_geometry::density::GAUSS5;
 use gvcover_geometry::region::{fast_hypot, lerp};
-use gvcover_geometry::{ConvexRegion, Coord, Ellipse, HyperbolicHalfPlane, Region, Tolerance};
+use gvcover_geometry::{
+    ConvexRegion, Coord, Density, Ellipse, GridLines, HyperbolicHalfPlane, Region, Tolerance,
+};
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, three points (exact for degree 5).
 pub(crate) const GAUSS3: [(f64, f64); 3] = [
@@ -94,6 +96,9 @@ pub(crate) enum Cutter {
     Hyperbola(HyperbolicHalfPlane),
     /// An edge of `Ω`.
     Segment(Coord<f64>, Coord<f64>),
+    /// The lines of a raster density, where `φ` jumps (its value is part of the weight:
+    /// [`Density::step_factor`](gvcover_geometry::Density::step_factor)).
+    Grid(GridLines),
 }
 
 /// An axis-aligned box `(min, max)`.
@@ -270,8 +275,18 @@ impl Cutter {
                     out.push(s);
                 }
             }
+            Cutter::Grid(g) => {
+                if g.may_meet(chord.min, chord.max) {
+                    g.crossings(a, b, out);
+                }
+            }
         }
     }
+}
+
+/// The density's jump lines as a cutter, for a raster density.
+pub(crate) fn density_cutter(density: &Density) -> Option<Cutter> {
+    density.grid_lines().map(Cutter::Grid)
 }
 
 /// The edges of every ring of `Ω` as segment cutters, those whose box meets `near` only.
@@ -398,6 +413,7 @@ impl Cutter {
                 hyperbola_may_meet(h, centre, r)
             }
             Cutter::Segment(u, v) => Aabb::of_segment(*u, *v, 0.0).overlaps(b),
+            Cutter::Grid(g) => g.may_meet(b.min, b.max),
         }
     }
 }

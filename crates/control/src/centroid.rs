@@ -6,8 +6,10 @@
 //! triangle fan of every ring with Radon's degree-5 rule, refined adaptively (four sub-triangles)
 //! until the refinement changes the moments by less than [`MOMENT_REL_ACCURACY`] of
 //! `peak · area`; signed fans make the result valid for non-convex cells and cells with holes.
+//! A mixture of Gaussians is integrated the same way; a raster exactly, by Green's theorem over
+//! the grid cells ([`gvcover_geometry::Raster::ring_moments`]).
 
-use gvcover_geometry::{Coord, Density, Gaussian, LineString, MultiPolygon, Region, Tolerance};
+use gvcover_geometry::{Coord, Density, LineString, MultiPolygon, Region, Tolerance};
 use gvcover_partition::{DiskPartitionKind, gv_cells};
 use gvcover_sensing::DiskAgent;
 
@@ -100,7 +102,11 @@ fn ring_moments(density: &Density, ring: &LineString<f64>) -> [f64; 3] {
             let area = 0.5 * a;
             [area, mx / 6.0 + o.x * area, my / 6.0 + o.y * area]
         }
-        Density::Gaussian(g) => {
+        // Exact, by Green's theorem cell by cell.
+        Density::Raster(r) => r.ring_moments(pts),
+        Density::Gaussian(_) | Density::Mixture(_) => {
+            let g = |p: Coord<f64>| density.value(p);
+            let peak = density.sup();
             let o = pts[0];
             let mut total = [0.0; 3];
             for w in pts.windows(2) {
@@ -110,8 +116,8 @@ fn ring_moments(density: &Density, ring: &LineString<f64>) -> [f64; 3] {
                     continue;
                 }
                 let area = 0.5 * cr.abs();
-                let eps = MOMENT_REL_ACCURACY * g.peak() * area.max(f64::MIN_POSITIVE);
-                let t = adaptive(g, o, p, q, eps, 0);
+                let eps = MOMENT_REL_ACCURACY * peak * area.max(f64::MIN_POSITIVE);
+                let t = adaptive(&g, o, p, q, eps, 0);
                 for (tk, v) in total.iter_mut().zip(t) {
                     *tk += cr.signum() * v;
                 }
@@ -127,14 +133,14 @@ const RADON_WA: f64 = 0.125_939_180_544_827_15;
 const RADON_WB: f64 = 0.132_394_152_788_506_2;
 
 /// Unsigned moments of one triangle by Radon's 7-point rule.
-fn radon(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> [f64; 3] {
+fn radon(g: &dyn Fn(Coord<f64>) -> f64, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> [f64; 3] {
     let area = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
     let at = |l0: f64, l1: f64, l2: f64, w: f64, out: &mut [f64; 3]| {
         let p = Coord {
             x: l0 * a.x + l1 * b.x + l2 * c.x,
             y: l0 * a.y + l1 * b.y + l2 * c.y,
         };
-        let v = w * g.value(p);
+        let v = w * g(p);
         out[0] += v;
         out[1] += v * p.x;
         out[2] += v * p.y;
@@ -161,7 +167,7 @@ fn radon(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> [f64; 3] 
 }
 
 fn adaptive(
-    g: &Gaussian,
+    g: &dyn Fn(Coord<f64>) -> f64,
     a: Coord<f64>,
     b: Coord<f64>,
     c: Coord<f64>,
@@ -202,7 +208,7 @@ fn adaptive(
 
 #[cfg(test)]
 mod tests {
-    use gvcover_geometry::Polygon;
+    use gvcover_geometry::{Gaussian, Polygon};
 
     use super::*;
 

@@ -40,7 +40,7 @@ use crate::ControlError;
 use crate::arcs::{
     Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, hyperbola_may_meet,
     integrate_closed, integrate_weighted_pieces, refine_knots_with_points, region_cutters,
-    side_change_root, subdivide_long, weighted_knots,
+    side_change_root, subdivide_long, weighted_knots, density_cutter,
 };
 
 /// Pieces of the guaranteed circle tested as one run against the other boundaries
@@ -212,7 +212,11 @@ fn agent_terms(
                 .iter()
                 .map(|(_, h)| Cutter::Hyperbola(*h.curve())),
         );
-        let weight_at = |p: Coord<f64>| f64::from(u8::from(in_cell(p, usize::MAX) && in_omega(p)));
+        cutters.extend(density_cutter(density));
+        // A raster's value is part of the weight, so that its jumps are located exactly.
+        let weight_at = |p: Coord<f64>| {
+            f64::from(u8::from(in_cell(p, usize::MAX) && in_omega(p))) * density.step_factor(p)
+        };
         let weight = |t: f64| weight_at(disk.point(t));
         // A run of `GROUP` pieces of the circle strays from its chord by at most `ρ Δt² / 8`;
         // runs that no boundary can meet keep one weight without refinement
@@ -266,7 +270,7 @@ fn agent_terms(
                 locate,
                 |t| {
                     let (p, d) = disk.point_and_tangent(t);
-                    let phi = density.value(p);
+                    let phi = density.smooth_factor(p);
                     [phi * d.y, -phi * d.x]
                 },
             );
@@ -352,11 +356,13 @@ fn agent_terms(
                 .filter(|(k, g)| *k != i && hyperbola_may_meet(g.curve(), centre, half_diagonal))
                 .map(|(_, g)| Cutter::Hyperbola(*g.curve())),
         );
+        cutters.extend(density_cutter(density));
         let refined =
             refine_knots_with_points(|t| h.point(t), |p| h.param(p), &knots, &cutters, pad);
         let qi = agents[i].q;
-        let weight_at =
-            |p: Coord<f64>| f64::from(u8::from(disk_in(p) && in_cell(p, i) && in_omega(p)));
+        let weight_at = |p: Coord<f64>| {
+            f64::from(u8::from(disk_in(p) && in_cell(p, i) && in_omega(p))) * density.step_factor(p)
+        };
         let weight = |t: f64| weight_at(h.point(t));
         let knots: Vec<f64> = refined.iter().map(|&(t, _)| t).collect();
         let knot_weights: Vec<f64> = refined.iter().map(|&(_, p)| weight_at(p)).collect();
@@ -394,7 +400,7 @@ fn agent_terms(
                 locate,
                 |t| {
                     let (p, f) = focal_integrand(&h, qa, qb, t);
-                    f.map(|f| density.value(p) * f)
+                    f.map(|f| density.smooth_factor(p) * f)
                 },
             )
         };

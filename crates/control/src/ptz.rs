@@ -59,7 +59,7 @@ use rayon::prelude::*;
 use crate::ControlError;
 use crate::arcs::{
     Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, integrate_closed, integrate_weighted_pieces,
-    region_cutters, side_change_root, weighted_knots,
+    region_cutters, side_change_root, weighted_knots, density_cutter,
 };
 use crate::jacobian::{FootprintJacobian, NormalVelocityIntegral, STATE_DIM};
 
@@ -604,6 +604,7 @@ fn boundary_term(
         }
         let (curve, other) = (&shapes[k], &shapes[1 - k]);
         let mut own_cutters = cutters.clone();
+        own_cutters.extend(density_cutter(density));
         if !outside[1 - k] {
             own_cutters.push(Cutter::Ellipse(other.outer, other.outer_box));
         }
@@ -612,7 +613,12 @@ fn boundary_term(
                 return 0.0;
             }
             let g = covered_by_better(p);
-            if g >= fi - tol.quality { 0.0 } else { fi - g }
+            // A raster's value is part of the weight, so that its jumps are located exactly.
+            if g >= fi - tol.quality {
+                0.0
+            } else {
+                (fi - g) * density.step_factor(p)
+            }
         };
         let weight = |t: f64| weight_at(curve.point(t));
         // The weight switches where the curve crosses the other extreme footprint or another
@@ -639,7 +645,7 @@ fn boundary_term(
             let v = curve
                 .jacobian
                 .point_velocity_at(b.sin, b.cos, curve.shrink_m);
-            let phi = density.value(b.p);
+            let phi = density.smooth_factor(b.p);
             let n = b.normal_speed;
             let mut out = [0.0; STATE_DIM];
             for (o, vk) in out.iter_mut().zip(v.iter()) {

@@ -193,7 +193,7 @@ fn monotone_mode_halves_steps_where_h_falls() {
     cfg.max_halvings = 0;
     capped = Stepper::new(
         capped.region().clone(),
-        *capped.density(),
+        capped.density().clone(),
         capped.swarm().clone(),
         law_by_name("gradient").unwrap(),
         cfg,

@@ -1,9 +1,13 @@
 //! Importance densities `φ(q)` and their integrals over polygons and along polylines.
 
-use geo::{Coord, MultiPolygon, Polygon, TriangulateEarcut};
+use std::sync::Arc;
+
+use geo::{Coord, LineString, MultiPolygon, Polygon, TriangulateEarcut};
 use thiserror::Error;
 
 use crate::boolean::multi_area;
+use crate::mixture::Mixture;
+use crate::raster::{GridLines, Raster};
 
 /// Why a density cannot be built.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -187,13 +191,19 @@ fn green_ring(pts: &[Coord<f64>]) -> f64 {
 }
 
 /// The importance density over the region.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+///
+/// Cheap to clone: the mixture's and the raster's data are shared.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum Density {
     /// `φ ≡ 1`: integrals are areas.
     #[default]
     Uniform,
     /// A normalised bivariate Gaussian.
     Gaussian(Gaussian),
+    /// A weighted sum of Gaussians ([`Mixture`]): smooth, like a Gaussian.
+    Mixture(Arc<Mixture>),
+    /// A piecewise-constant grid ([`Raster`]), `0` outside it.
+    Raster(Arc<Raster>),
 }
 
 /// Relative accuracy of the adaptive triangle quadrature
@@ -201,11 +211,62 @@ pub enum Density {
 pub const QUADRATURE_REL_ACCURACY: f64 = 1e-10;
 
 impl Density {
+    /// A mixture density.
+    pub fn mixture(m: Mixture) -> Self {
+        Density::Mixture(Arc::new(m))
+    }
+
+    /// A raster density.
+    pub fn raster(r: Raster) -> Self {
+        Density::Raster(Arc::new(r))
+    }
+
     /// `φ(p)`.
     pub fn value(&self, p: Coord<f64>) -> f64 {
         match self {
             Density::Uniform => 1.0,
             Density::Gaussian(g) => g.value(p),
+            Density::Mixture(m) => m.value(p),
+            Density::Raster(r) => r.value(p),
+        }
+    }
+
+    /// An upper bound of `φ` over the plane: `1`, a Gaussian's peak, the sum of a mixture's
+    /// weighted peaks, a raster's largest value.
+    pub fn sup(&self) -> f64 {
+        match self {
+            Density::Uniform => 1.0,
+            Density::Gaussian(g) => g.peak(),
+            Density::Mixture(m) => m.peak_bound(),
+            Density::Raster(r) => r.max(),
+        }
+    }
+
+    /// `φ = step_factor · smooth_factor`, the first piecewise constant (a raster's value; `1`
+    /// for the others), the second smooth (`1` for a raster). Boundary integrals
+    /// `∫ w φ F ds` along curves put the first into their piecewise-constant weight `w`, whose
+    /// switches are located exactly at the [`Density::grid_lines`], and the second into the
+    /// smooth integrand, which quadrature integrates.
+    pub fn step_factor(&self, p: Coord<f64>) -> f64 {
+        match self {
+            Density::Raster(r) => r.value(p),
+            _ => 1.0,
+        }
+    }
+
+    /// The smooth factor of `φ` ([`Density::step_factor`]).
+    pub fn smooth_factor(&self, p: Coord<f64>) -> f64 {
+        match self {
+            Density::Raster(_) => 1.0,
+            _ => self.value(p),
+        }
+    }
+
+    /// The lines along which `φ` jumps, for a raster.
+    pub fn grid_lines(&self) -> Option<GridLines> {
+        match self {
+            Density::Raster(r) => Some(*r.lines()),
+            _ => None,
         }
     }
 
@@ -233,6 +294,8 @@ impl Density {
         match self {
             Density::Uniform => multi_area(&MultiPolygon::new(vec![poly.clone()])),
             Density::Gaussian(g) => g.integrate_polygon(poly),
+            Density::Mixture(m) => m.integrate_polygon(poly),
+            Density::Raster(r) => r.integrate_polygon(poly),
         }
     }
 
@@ -241,24 +304,28 @@ impl Density {
     /// until the rule and its refinement agree to [`QUADRATURE_REL_ACCURACY`] of `peak · area`.
     ///
     /// Slower than [`Density::integrate_polygon`] and independent of it: the tests use it as the
-    /// reference for the line-integral form.
+    /// reference for the line-integral form. A raster, whose value jumps, is instead integrated
+    /// by clipping every ring with every cell its box meets and summing value times area.
     pub fn integrate_polygon_by_triangles(&self, poly: &Polygon<f64>) -> f64 {
-        match self {
-            Density::Uniform => multi_area(&MultiPolygon::new(vec![poly.clone()])),
-            Density::Gaussian(g) => {
-                let area = multi_area(&MultiPolygon::new(vec![poly.clone()]));
-                if area <= 0.0 {
-                    return 0.0;
-                }
-                let eps = QUADRATURE_REL_ACCURACY * g.peak() * area;
-                poly.earcut_triangles_iter()
-                    .map(|t| {
-                        let (a, b, c) = (t.v1(), t.v2(), t.v3());
-                        let ta = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
-                        adaptive_triangle(g, a, b, c, eps * ta / area, 0)
-                    })
-                    .fold(0.0, |a, b| a + b)
+        let area = multi_area(&MultiPolygon::new(vec![poly.clone()]));
+        let smooth = |value: &dyn Fn(Coord<f64>) -> f64, peak: f64| {
+            if area <= 0.0 {
+                return 0.0;
             }
+            let eps = QUADRATURE_REL_ACCURACY * peak * area;
+            poly.earcut_triangles_iter()
+                .map(|t| {
+                    let (a, b, c) = (t.v1(), t.v2(), t.v3());
+                    let ta = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
+                    adaptive_triangle(value, a, b, c, eps * ta / area, 0)
+                })
+                .fold(0.0, |a, b| a + b)
+        };
+        match self {
+            Density::Uniform => area,
+            Density::Gaussian(g) => smooth(&|p| g.value(p), g.peak()),
+            Density::Mixture(m) => smooth(&|p| m.value(p), m.peak_bound()),
+            Density::Raster(r) => raster_by_clipping(r, poly),
         }
     }
 
@@ -280,11 +347,98 @@ const RADON_B: f64 = 0.470_142_064_105_115_1; // (6 + √15)/21
 const RADON_WA: f64 = 0.125_939_180_544_827_15; // (155 − √15)/1200
 const RADON_WB: f64 = 0.132_394_152_788_506_2; // (155 + √15)/1200
 
+/// `∫_P φ` for a raster by clipping each ring of `P` with each cell that its box meets
+/// (Sutherland–Hodgman against the cell's four sides, which gives the exact area of a simple ring
+/// inside a convex window even when the ring is not convex), value times area summed, holes
+/// subtracted.
+fn raster_by_clipping(r: &Raster, poly: &Polygon<f64>) -> f64 {
+    let ring_mass = |ring: &LineString<f64>| {
+        let pts: Vec<Coord<f64>> = ring.0.clone();
+        let (min, max) = pts.iter().fold(
+            (
+                Coord { x: f64::INFINITY, y: f64::INFINITY },
+                Coord { x: f64::NEG_INFINITY, y: f64::NEG_INFINITY },
+            ),
+            |(lo, hi), p| {
+                (
+                    Coord { x: lo.x.min(p.x), y: lo.y.min(p.y) },
+                    Coord { x: hi.x.max(p.x), y: hi.y.max(p.y) },
+                )
+            },
+        );
+        let lines = r.lines();
+        let (o, d) = (lines.origin, lines.cell);
+        let index = |u: f64, o: f64, d: f64, n: usize| {
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let k = ((u - o) / d).floor().clamp(0.0, n as f64) as usize;
+            k
+        };
+        let (i0, i1) = (index(min.x, o.x, d.x, lines.columns), index(max.x, o.x, d.x, lines.columns));
+        let (j0, j1) = (index(min.y, o.y, d.y, lines.rows), index(max.y, o.y, d.y, lines.rows));
+        let mut total = 0.0;
+        for j in j0..=j1.min(lines.rows.saturating_sub(1)) {
+            for i in i0..=i1.min(lines.columns.saturating_sub(1)) {
+                let v = r.values()[j * lines.columns + i];
+                if v == 0.0 {
+                    continue;
+                }
+                let lo = Coord { x: o.x + d.x * i as f64, y: o.y + d.y * j as f64 };
+                let hi = Coord { x: o.x + d.x * (i + 1) as f64, y: o.y + d.y * (j + 1) as f64 };
+                total += v * clipped_area(&pts, lo, hi);
+            }
+        }
+        total
+    };
+    let outer = ring_mass(poly.exterior());
+    let holes: f64 = poly.interiors().iter().map(ring_mass).fold(0.0, |a, b| a + b);
+    (outer - holes).max(0.0)
+}
+
+/// The unsigned area of a ring clipped to the box `[lo, hi]` (Sutherland–Hodgman).
+fn clipped_area(ring: &[Coord<f64>], lo: Coord<f64>, hi: Coord<f64>) -> f64 {
+    let mut pts = ring.to_vec();
+    // (axis, bound, keep-below) for the four sides.
+    for (axis_x, bound, below) in [(true, lo.x, false), (true, hi.x, true), (false, lo.y, false), (false, hi.y, true)] {
+        let inside = |p: &Coord<f64>| {
+            let u = if axis_x { p.x } else { p.y };
+            if below { u <= bound } else { u >= bound }
+        };
+        let mut out = Vec::with_capacity(pts.len() + 4);
+        let n = pts.len();
+        for k in 0..n {
+            let (a, b) = (pts[k], pts[(k + 1) % n]);
+            let (ia, ib) = (inside(&a), inside(&b));
+            if ia {
+                out.push(a);
+            }
+            if ia != ib {
+                let (ua, ub) = if axis_x { (a.x, b.x) } else { (a.y, b.y) };
+                let s = (bound - ua) / (ub - ua);
+                let mut p = Coord { x: a.x + s * (b.x - a.x), y: a.y + s * (b.y - a.y) };
+                if axis_x { p.x = bound } else { p.y = bound }
+                out.push(p);
+            }
+        }
+        pts = out;
+        if pts.is_empty() {
+            return 0.0;
+        }
+    }
+    let n = pts.len();
+    let twice: f64 = (0..n)
+        .map(|k| {
+            let (a, b) = (pts[k], pts[(k + 1) % n]);
+            (a.x - lo.x) * (b.y - lo.y) - (b.x - lo.x) * (a.y - lo.y)
+        })
+        .fold(0.0, |a, b| a + b);
+    0.5 * twice.abs()
+}
+
 /// Radon's 7-point degree-5 rule on the triangle `a, b, c`.
-fn radon7(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> f64 {
+fn radon7(g: &dyn Fn(Coord<f64>) -> f64, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> f64 {
     let area = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs();
     let at = |l0: f64, l1: f64, l2: f64| {
-        g.value(Coord {
+        g(Coord {
             x: l0 * a.x + l1 * b.x + l2 * c.x,
             y: l0 * a.y + l1 * b.y + l2 * c.y,
         })
@@ -297,7 +451,7 @@ fn radon7(g: &Gaussian, a: Coord<f64>, b: Coord<f64>, c: Coord<f64>) -> f64 {
 }
 
 fn adaptive_triangle(
-    g: &Gaussian,
+    g: &dyn Fn(Coord<f64>) -> f64,
     a: Coord<f64>,
     b: Coord<f64>,
     c: Coord<f64>,

@@ -61,6 +61,8 @@
 //! **Densities and measures**
 //! - [`Density`]: `φ` (uniform or [`Gaussian`]), integrated over polygons
 //!   ([`Density::integrate`]) and along polylines ([`line_integral`]).
+//! - [`Mixture`]: a weighted sum of Gaussians; [`Raster`]: a piecewise-constant grid
+//!   ([`GridLines`]), both integrated exactly over polygons.
 //! - [`area`]: the area of a multipolygon, holes subtracted.
 //! - [`boolean`]: unions, intersections and differences of polygons (geo's `BooleanOps`).
 //!
@@ -131,6 +133,10 @@ pub fn area(mp: &MultiPolygon<f64>) -> f64 {
 pub mod density;
 #[doc(inline)]
 pub use density::{Density, DensityError, Gaussian, line_integral};
+pub mod mixture;
+pub use mixture::{Mixture, MixtureError};
+pub mod raster;
+pub use raster::{GridLines, Raster, RasterError};
 
 /// Everything a user of the geometry layer needs, in one import:
 /// `use gvcover_geometry::prelude::*;`.

@@ -94,7 +94,7 @@ proptest::proptest! {
         hole.push(hole[0]);
         let poly = Polygon::new(LineString::from(outer), vec![LineString::from(hole)]);
         let (green, tri) = (d.integrate_polygon(&poly), d.integrate_polygon_by_triangles(&poly));
-        let g = match d { Density::Gaussian(g) => g, Density::Uniform => unreachable!() };
+        let g = match d { Density::Gaussian(g) => g, _ => unreachable!() };
         let scale = g.peak() * 60.0;
         proptest::prop_assert!((green - tri).abs() <= 1e-9 * scale + 1e-6 * tri, "{green} vs {tri}");
         proptest::prop_assert!(green >= 0.0);

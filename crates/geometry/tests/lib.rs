@@ -6,3 +6,4 @@
 mod areas;
 mod clipping;
 mod density;
+mod maps;

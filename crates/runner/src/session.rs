@@ -388,7 +388,7 @@ impl Simulation {
         };
         let stepper = Stepper::new(
             region,
-            *scenario.density(),
+            scenario.density().clone(),
             scenario.swarm().clone(),
             law,
             config,

@@ -288,12 +288,10 @@ pub fn verify(
     })
 }
 
-/// `sup φ`: 1 for the uniform density, the peak of a Gaussian.
+/// `sup φ` (an upper bound): 1 for the uniform density, the peak of a Gaussian
+/// ([`Density::sup`]).
 fn density_sup(density: &Density) -> f64 {
-    match density {
-        Density::Uniform => 1.0,
-        Density::Gaussian(g) => g.peak(),
-    }
+    density.sup()
 }
 
 struct Context<'a> {

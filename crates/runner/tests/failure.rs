@@ -60,7 +60,7 @@ fn failed_agents_stop_and_the_survivors_run_as_if_alone() {
     let stepper = |swarm: Swarm| {
         Stepper::new(
             scenario.region().clone(),
-            *scenario.density(),
+            scenario.density().clone(),
             swarm,
             law_by_name("gradient").unwrap(),
             config,
