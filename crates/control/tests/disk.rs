@@ -23,10 +23,23 @@ pub(crate) fn check(
     tol: &Tolerance,
     rel: f64,
 ) {
+    check_step(region, density, agents, kind, tol, rel, STEP);
+}
+
+/// [`check`] with the finite-difference step given.
+fn check_step(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    rel: f64,
+    step: f64,
+) {
     let start = std::time::Instant::now();
     let g = disk_gradient(region, density, agents, kind, tol).unwrap();
     let fd: Vec<_> = (0..agents.len())
-        .map(|i| disk_fd(region, density, agents, kind, i, STEP, tol))
+        .map(|i| disk_fd(region, density, agents, kind, i, step, tol))
         .collect();
     let scale = fd
         .iter()
@@ -210,7 +223,7 @@ fn centroid_direction_matches_brute_force() {
     ];
     let tol = Tolerance::for_extent(region.extent());
     let gauss = Density::Gaussian(Gaussian::new(c(2.0, 2.0), [[1.0, 0.3], [0.3, 2.0]]).unwrap());
-    for density in [Density::Uniform, gauss] {
+    for density in [Density::Uniform, gauss, test_raster(5.0), test_mixture()] {
         for kind in [DiskPartitionKind::Gv, DiskPartitionKind::Voronoi] {
             let dir = centroid_direction(&region, &density, &agents, kind, &tol).unwrap();
             let r: Vec<f64> = agents
@@ -315,3 +328,63 @@ fn the_law_reuses_the_evaluations_cells_with_the_same_result() {
         }
     }
 }
+
+/// A 3 m × 3 m raster of 0.25 m cells whose values jump from cell to cell (some zero), shifted
+/// off the region's corner so that grid lines and region edges differ.
+pub(crate) fn test_raster(side: f64) -> Density {
+    let cell = 0.25;
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let n = (side / cell).ceil() as usize + 2;
+    let values = (0..n * n).map(|k| ((k * 7 + 3) % 5) as f64 * 0.5).collect();
+    Density::raster(
+        gvcover_geometry::Raster::new(c(-0.1, -0.15), [cell, cell], n, n, values).unwrap(),
+    )
+}
+
+/// A mixture of two Gaussians over the concave region.
+pub(crate) fn test_mixture() -> Density {
+    let g1 = Gaussian::new(c(2.6, 1.6), [[1.5, 0.2], [0.2, 1.0]]).unwrap();
+    let g2 = Gaussian::new(c(1.2, 2.6), [[0.3, 0.0], [0.0, 0.5]]).unwrap();
+    Density::mixture(gvcover_geometry::Mixture::new(vec![(0.7, g1), (0.4, g2)]).unwrap())
+}
+
+#[test]
+fn gv_and_voronoi_gradients_with_a_raster_density_match_finite_differences() {
+    // The disks and GV boundaries cross many grid lines where the value jumps: the gradient's
+    // boundary integrals must switch there exactly.
+    let region = concave();
+    let agents = vec![
+        disk(2.3, 1.2, 0.6, 0.1),
+        disk(3.0, 1.0, 0.5, 0.05),
+        disk(2.0, 1.9, 0.55, 0.12),
+    ];
+    // `H` is only piecewise smooth in the agents' positions (its second derivative jumps where
+    // a corner of a cell crosses a grid line), so the central difference's error is first order
+    // in the step at such states; with the default step (1 mm) and flattening it was 3e-4
+    // (scaled) for agent 1's y component, against 2e-6 at 0.1 mm with a flattening ten times
+    // finer, where the difference settles on the gradient.
+    let density = test_raster(5.0);
+    let tol = fine(&region).refined(0.1);
+    for kind in [DiskPartitionKind::Gv, DiskPartitionKind::Voronoi] {
+        check_step(&region, &density, &agents, kind, &tol, REL, 0.1 * STEP);
+    }
+}
+
+#[test]
+fn gv_gradient_with_a_mixture_density_matches_finite_differences() {
+    let region = concave();
+    let agents = vec![
+        disk(2.3, 1.2, 0.6, 0.1),
+        disk(3.0, 1.0, 0.5, 0.05),
+        disk(2.0, 1.9, 0.55, 0.12),
+    ];
+    check(
+        &region,
+        &test_mixture(),
+        &agents,
+        DiskPartitionKind::Gv,
+        &fine(&region),
+        REL,
+    );
+}
+

@@ -113,7 +113,7 @@ fn every_component_matches_a_central_difference_over_random_swarms() {
     for case in 0..8 {
         let region = &regions[case % 2];
         let density = if case % 3 == 0 {
-            gaussian
+            gaussian.clone()
         } else {
             Density::Uniform
         };

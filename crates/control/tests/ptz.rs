@@ -363,3 +363,47 @@ fn nearly_coincident_extreme_footprints_close_the_boundary() {
     let g = ptz_gradient(&region, &Density::Uniform, &paper_camera(), &[a], &tol).unwrap();
     assert!(g[0].x.abs() < 1e-8 && g[0].y.abs() < 1e-8, "{:?}", g[0]);
 }
+
+/// PTZ gradients with a raster density (values jumping between 0.25 m cells) and with a mixture
+/// of Gaussians, against central differences of `H`. With a raster, `H` is only piecewise smooth
+/// (its second derivative jumps where a footprint's corner-free boundary turns tangent to a grid
+/// line or a crossing of two boundaries meets one), so the difference is taken over 0.1 mm with
+/// a flattening a hundred times finer than the default, where it settles (see the disk test).
+#[test]
+fn gradients_with_a_raster_and_a_mixture_match_finite_differences() {
+    let region = square(6.0);
+    let agents = vec![
+        ptz(2.3, 2.0, 1.0, 20.0, 18.0, 22.0),
+        ptz(2.7, 1.8, 0.9, 160.0, -12.0, 20.0),
+    ];
+    let cam = camera(FootprintModel::Paper, ErosionMode::Paper);
+    let tol = Tolerance::for_extent(region.extent()).refined(1e-2);
+    let raster = crate::disk::test_raster(6.0);
+    let g = ptz_gradient(&region, &raster, &cam, &agents, &tol).unwrap();
+    for i in 0..agents.len() {
+        let gi = g[i].to_array();
+        let fd: Vec<f64> = (0..6)
+            .map(|k| ptz_fd(&region, &raster, &cam, &agents, i, k, 0.1 * STEP, &tol))
+            .collect();
+        let scale = fd.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        assert!(scale > 1e-3, "{fd:?}");
+        for k in 0..6 {
+            let err = (gi[k] - fd[k]).abs() / fd[k].abs().max(FLOOR * scale);
+            eprintln!(
+                "raster agent {i} {:>4}: gradient {:+.9e} fd {:+.9e} scaled error {err:.2e}",
+                NAMES[k], gi[k], fd[k]
+            );
+            assert!(err <= REL, "raster agent {i} {}: {} vs {}", NAMES[k], gi[k], fd[k]);
+        }
+    }
+    check_tol(
+        &region,
+        &crate::disk::test_mixture(),
+        &cam,
+        &agents,
+        &[0, 1],
+        Difference::Central,
+        &tol,
+        REL,
+    );
+}

@@ -53,6 +53,10 @@ pub(crate) struct RawRegion {
 pub(crate) enum DensityKind {
     Uniform,
     Gaussian,
+    /// A weighted sum of Gaussians (issue 16).
+    Mixture,
+    /// A piecewise-constant grid from a GeoTIFF, a CSV file or inline values (issue 16).
+    Raster,
 }
 
 /// `[density]`.
@@ -61,6 +65,31 @@ pub(crate) enum DensityKind {
 pub(crate) struct RawDensity {
     pub(crate) kind: Option<Spanned<DensityKind>>,
     pub(crate) mean: Option<NumList>,
+    pub(crate) covariance: Option<Spanned<Vec<NumList>>>,
+    /// `kind = "mixture"`: the Gaussians, `{ weight, mean or mean_lonlat, sigma or covariance }`.
+    pub(crate) components: Option<Spanned<Vec<Spanned<RawComponent>>>>,
+    /// `kind = "raster"`: a single-band GeoTIFF, relative to the scenario.
+    pub(crate) geotiff: Option<Spanned<String>>,
+    /// `kind = "raster"`: a CSV grid (rows from north to south), relative to the scenario.
+    pub(crate) csv: Option<Spanned<String>>,
+    /// `kind = "raster"`: the grid's values inline, rows from north to south.
+    pub(crate) values: Option<Spanned<Vec<NumList>>>,
+    /// `kind = "raster"` with `csv` or `values`: the cell size `[dx, dy]`, metres.
+    pub(crate) cell_m: Option<NumList>,
+    /// `kind = "raster"` with `csv` or `values`: the grid's south-west corner `[x, y]`, metres.
+    pub(crate) origin: Option<NumList>,
+    /// `kind = "raster"` with `csv` or `values`: the south-west corner `[lon, lat]`, degrees.
+    pub(crate) origin_lonlat: Option<NumList>,
+}
+
+/// One `[density] components` entry of a mixture.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawComponent {
+    pub(crate) weight: Option<Num>,
+    pub(crate) mean: Option<NumList>,
+    pub(crate) mean_lonlat: Option<NumList>,
+    pub(crate) sigma: Option<NumList>,
     pub(crate) covariance: Option<Spanned<Vec<NumList>>>,
 }
 

@@ -8,6 +8,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 mod geo;
+mod maps;
 
 use gvcover_geometry::{Coord, Density, Gaussian, Region, RegionError, RingName};
 use gvcover_partition::{DiskPartitionKind, PtzAgent};
@@ -70,7 +71,7 @@ pub(crate) fn validate(
     if let Some(list) = raw.agents.as_mut() {
         c.lonlat_agents(list.get_mut(), frame.as_ref());
     }
-    let density = c.density(raw.density.as_ref());
+    let density = c.density(raw.density.as_ref(), region.as_ref(), frame.as_ref());
     let optics = c.camera(raw.sensor.as_ref());
     let sensor = c.sensor(raw.sensor.as_ref(), optics.as_ref());
     let kind = sensor.as_ref().map(|s| s.kind());
@@ -506,7 +507,12 @@ impl Checker<'_> {
         vertices.into_iter().collect()
     }
 
-    fn density(&mut self, table: Option<&Spanned<RawDensity>>) -> Option<Density> {
+    fn density(
+        &mut self,
+        table: Option<&Spanned<RawDensity>>,
+        region: Option<&Region>,
+        frame: Option<&gvcover_mission::LocalFrame>,
+    ) -> Option<Density> {
         let Some(table) = table else {
             return Some(Density::Uniform);
         };
@@ -515,7 +521,13 @@ impl Checker<'_> {
             .kind
             .as_ref()
             .map_or(DensityKind::Uniform, |k| *k.get_ref());
+        // Importance maps (issue 16): validate/maps.rs.
+        if !self.map_fields_fit(kind, raw) {
+            return None;
+        }
         match kind {
+            DensityKind::Mixture => self.mixture(table, frame),
+            DensityKind::Raster => self.raster(table, region, frame),
             DensityKind::Uniform => {
                 let why = "applies only to kind = \"gaussian\"";
                 self.forbid("density.mean", raw.mean.as_ref(), why);
@@ -572,11 +584,16 @@ impl Checker<'_> {
     }
 
     fn covariance(&mut self, cov: &Spanned<Vec<NumList>>) -> Option<[[f64; 2]; 2]> {
+        self.covariance_at("density.covariance", cov)
+    }
+
+    /// A 2 × 2 matrix of finite numbers at `path`.
+    fn covariance_at(&mut self, path: &str, cov: &Spanned<Vec<NumList>>) -> Option<[[f64; 2]; 2]> {
         let rows = cov.get_ref();
         if rows.len() != 2 {
             let text: Vec<String> = rows.iter().map(|r| list_text(r.get_ref())).collect();
             self.report(
-                "density.covariance",
+                path,
                 Some(cov.span()),
                 Some(format!("[{}]", text.join(", "))),
                 format!(
@@ -587,14 +604,14 @@ impl Checker<'_> {
             return None;
         }
         let r0 = self.list(
-            "density.covariance[0]",
+            &format!("{path}[0]"),
             &rows[0],
             &[2],
             "2 values",
             |c, p, n| c.finite(p, n),
         );
         let r1 = self.list(
-            "density.covariance[1]",
+            &format!("{path}[1]"),
             &rows[1],
             &[2],
             "2 values",

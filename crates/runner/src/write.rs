@@ -121,6 +121,53 @@ impl Scenario {
                     ),
                 ),
             ]),
+            // Importance maps (issue 16): the mixture's components, the raster's values inline
+            // (rows from north to south), so that the file stands alone.
+            Density::Mixture(m) => table([
+                ("kind", Value::String("mixture".into())),
+                (
+                    "components",
+                    Value::Array(
+                        m.components()
+                            .iter()
+                            .map(|(w, g)| {
+                                table([
+                                    ("weight", float(*w)),
+                                    ("mean", point(g.mean)),
+                                    (
+                                        "covariance",
+                                        Value::Array(
+                                            g.covariance
+                                                .iter()
+                                                .map(|row| {
+                                                    Value::Array(
+                                                        row.iter().copied().map(float).collect(),
+                                                    )
+                                                })
+                                                .collect(),
+                                        ),
+                                    ),
+                                ])
+                            })
+                            .collect(),
+                    ),
+                ),
+            ]),
+            Density::Raster(r) => {
+                let l = r.lines();
+                let rows: Vec<Value> = r
+                    .values()
+                    .chunks(l.columns)
+                    .rev()
+                    .map(|row| Value::Array(row.iter().copied().map(float).collect()))
+                    .collect();
+                table([
+                    ("kind", Value::String("raster".into())),
+                    ("cell_m", Value::Array(vec![float(l.cell.x), float(l.cell.y)])),
+                    ("origin", point(l.origin)),
+                    ("values", Value::Array(rows)),
+                ])
+            }
         };
         root.insert("density".into(), density);
 
