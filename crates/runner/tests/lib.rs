@@ -10,6 +10,7 @@ mod failure;
 mod fast;
 mod flight;
 mod hardening;
+mod maps;
 mod missions;
 mod run;
 mod session;
