@@ -38,9 +38,9 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, ellipse_knots, hyperbola_may_meet,
-    integrate_closed, integrate_weighted_pieces, refine_knots_with_points, region_cutters,
-    side_change_root, subdivide_long, weighted_knots, density_cutter,
+    Aabb, Cutter, GAUSS3, GAUSS5, QUADRATURE_TURN_RAD, density_cutter, ellipse_knots,
+    hyperbola_may_meet, integrate_closed, integrate_weighted_pieces, refine_knots_with_points,
+    region_cutters, side_change_root, subdivide_long, weighted_knots,
 };
 
 /// Pieces of the guaranteed circle tested as one run against the other boundaries

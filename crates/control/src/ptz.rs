@@ -58,8 +58,8 @@ use rayon::prelude::*;
 
 use crate::ControlError;
 use crate::arcs::{
-    Aabb, Cutter, GAUSS3, GAUSS5, ellipse_knots, integrate_closed, integrate_weighted_pieces,
-    region_cutters, side_change_root, weighted_knots, density_cutter,
+    Aabb, Cutter, GAUSS3, GAUSS5, density_cutter, ellipse_knots, integrate_closed,
+    integrate_weighted_pieces, region_cutters, side_change_root, weighted_knots,
 };
 use crate::jacobian::{FootprintJacobian, NormalVelocityIntegral, STATE_DIM};
 

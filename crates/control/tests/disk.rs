@@ -387,4 +387,3 @@ fn gv_gradient_with_a_mixture_density_matches_finite_differences() {
         REL,
     );
 }
-

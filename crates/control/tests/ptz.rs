@@ -393,7 +393,13 @@ fn gradients_with_a_raster_and_a_mixture_match_finite_differences() {
                 "raster agent {i} {:>4}: gradient {:+.9e} fd {:+.9e} scaled error {err:.2e}",
                 NAMES[k], gi[k], fd[k]
             );
-            assert!(err <= REL, "raster agent {i} {}: {} vs {}", NAMES[k], gi[k], fd[k]);
+            assert!(
+                err <= REL,
+                "raster agent {i} {}: {} vs {}",
+                NAMES[k],
+                gi[k],
+                fd[k]
+            );
         }
     }
     check_tol(

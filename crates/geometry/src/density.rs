@@ -356,13 +356,25 @@ fn raster_by_clipping(r: &Raster, poly: &Polygon<f64>) -> f64 {
         let pts: Vec<Coord<f64>> = ring.0.clone();
         let (min, max) = pts.iter().fold(
             (
-                Coord { x: f64::INFINITY, y: f64::INFINITY },
-                Coord { x: f64::NEG_INFINITY, y: f64::NEG_INFINITY },
+                Coord {
+                    x: f64::INFINITY,
+                    y: f64::INFINITY,
+                },
+                Coord {
+                    x: f64::NEG_INFINITY,
+                    y: f64::NEG_INFINITY,
+                },
             ),
             |(lo, hi), p| {
                 (
-                    Coord { x: lo.x.min(p.x), y: lo.y.min(p.y) },
-                    Coord { x: hi.x.max(p.x), y: hi.y.max(p.y) },
+                    Coord {
+                        x: lo.x.min(p.x),
+                        y: lo.y.min(p.y),
+                    },
+                    Coord {
+                        x: hi.x.max(p.x),
+                        y: hi.y.max(p.y),
+                    },
                 )
             },
         );
@@ -373,8 +385,14 @@ fn raster_by_clipping(r: &Raster, poly: &Polygon<f64>) -> f64 {
             let k = ((u - o) / d).floor().clamp(0.0, n as f64) as usize;
             k
         };
-        let (i0, i1) = (index(min.x, o.x, d.x, lines.columns), index(max.x, o.x, d.x, lines.columns));
-        let (j0, j1) = (index(min.y, o.y, d.y, lines.rows), index(max.y, o.y, d.y, lines.rows));
+        let (i0, i1) = (
+            index(min.x, o.x, d.x, lines.columns),
+            index(max.x, o.x, d.x, lines.columns),
+        );
+        let (j0, j1) = (
+            index(min.y, o.y, d.y, lines.rows),
+            index(max.y, o.y, d.y, lines.rows),
+        );
         let mut total = 0.0;
         for j in j0..=j1.min(lines.rows.saturating_sub(1)) {
             for i in i0..=i1.min(lines.columns.saturating_sub(1)) {
@@ -382,15 +400,25 @@ fn raster_by_clipping(r: &Raster, poly: &Polygon<f64>) -> f64 {
                 if v == 0.0 {
                     continue;
                 }
-                let lo = Coord { x: o.x + d.x * i as f64, y: o.y + d.y * j as f64 };
-                let hi = Coord { x: o.x + d.x * (i + 1) as f64, y: o.y + d.y * (j + 1) as f64 };
+                let lo = Coord {
+                    x: o.x + d.x * i as f64,
+                    y: o.y + d.y * j as f64,
+                };
+                let hi = Coord {
+                    x: o.x + d.x * (i + 1) as f64,
+                    y: o.y + d.y * (j + 1) as f64,
+                };
                 total += v * clipped_area(&pts, lo, hi);
             }
         }
         total
     };
     let outer = ring_mass(poly.exterior());
-    let holes: f64 = poly.interiors().iter().map(ring_mass).fold(0.0, |a, b| a + b);
+    let holes: f64 = poly
+        .interiors()
+        .iter()
+        .map(ring_mass)
+        .fold(0.0, |a, b| a + b);
     (outer - holes).max(0.0)
 }
 
@@ -398,7 +426,12 @@ fn raster_by_clipping(r: &Raster, poly: &Polygon<f64>) -> f64 {
 fn clipped_area(ring: &[Coord<f64>], lo: Coord<f64>, hi: Coord<f64>) -> f64 {
     let mut pts = ring.to_vec();
     // (axis, bound, keep-below) for the four sides.
-    for (axis_x, bound, below) in [(true, lo.x, false), (true, hi.x, true), (false, lo.y, false), (false, hi.y, true)] {
+    for (axis_x, bound, below) in [
+        (true, lo.x, false),
+        (true, hi.x, true),
+        (false, lo.y, false),
+        (false, hi.y, true),
+    ] {
         let inside = |p: &Coord<f64>| {
             let u = if axis_x { p.x } else { p.y };
             if below { u <= bound } else { u >= bound }
@@ -414,8 +447,15 @@ fn clipped_area(ring: &[Coord<f64>], lo: Coord<f64>, hi: Coord<f64>) -> f64 {
             if ia != ib {
                 let (ua, ub) = if axis_x { (a.x, b.x) } else { (a.y, b.y) };
                 let s = (bound - ua) / (ub - ua);
-                let mut p = Coord { x: a.x + s * (b.x - a.x), y: a.y + s * (b.y - a.y) };
-                if axis_x { p.x = bound } else { p.y = bound }
+                let mut p = Coord {
+                    x: a.x + s * (b.x - a.x),
+                    y: a.y + s * (b.y - a.y),
+                };
+                if axis_x {
+                    p.x = bound
+                } else {
+                    p.y = bound
+                }
                 out.push(p);
             }
         }

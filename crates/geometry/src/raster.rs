@@ -17,7 +17,9 @@ use thiserror::Error;
 pub enum RasterError {
     /// The grid has no cells, or its value count is not `columns × rows`. Remedy: give one value
     /// per cell.
-    #[error("the grid must have at least one cell and exactly columns × rows = {expected} values, got {got}")]
+    #[error(
+        "the grid must have at least one cell and exactly columns × rows = {expected} values, got {got}"
+    )]
     Shape {
         /// `columns × rows`.
         expected: usize,
@@ -26,7 +28,9 @@ pub enum RasterError {
     },
     /// The cell size or the origin is not finite, or a cell size is not positive. Remedy: give
     /// positive cell sizes in metres and a finite origin.
-    #[error("the cell size must be positive and finite and the origin finite, got cell {cell:?}, origin {origin:?}")]
+    #[error(
+        "the cell size must be positive and finite and the origin finite, got cell {cell:?}, origin {origin:?}"
+    )]
     Georeference {
         /// The cell size.
         cell: [f64; 2],
@@ -34,7 +38,9 @@ pub enum RasterError {
         origin: [f64; 2],
     },
     /// A value is negative, NaN or infinite. Remedy: importance values are finite and `≥ 0`.
-    #[error("the value at column {column}, row {row} (row 0 is the southern one) is {value}: values must be finite and at least 0")]
+    #[error(
+        "the value at column {column}, row {row} (row 0 is the southern one) is {value}: values must be finite and at least 0"
+    )]
     Value {
         /// Its column, from the west.
         column: usize,
@@ -95,7 +101,9 @@ impl GridLines {
         if max.x < self.origin.x || min.x > hi.x || max.y < self.origin.y || min.y > hi.y {
             return false;
         }
-        let line_in = |lo: f64, up: f64, o: f64, d: f64| (((lo - o) / d).floor() != ((up - o) / d).floor()) || ((lo - o) / d).fract() == 0.0;
+        let line_in = |lo: f64, up: f64, o: f64, d: f64| {
+            (((lo - o) / d).floor() != ((up - o) / d).floor()) || ((lo - o) / d).fract() == 0.0
+        };
         line_in(min.x, max.x, self.origin.x, self.cell.x)
             || line_in(min.y, max.y, self.origin.y, self.cell.y)
     }
@@ -289,13 +297,29 @@ impl Raster {
         for k in 0..n {
             let (a, b) = (ring[k], ring[(k + 1) % n]);
             let dy = b.y - a.y;
-            if dy == 0.0 || !(a.x.is_finite() && a.y.is_finite() && b.x.is_finite() && b.y.is_finite()) {
+            if dy == 0.0
+                || !(a.x.is_finite() && a.y.is_finite() && b.x.is_finite() && b.y.is_finite())
+            {
                 continue;
             }
             cuts.clear();
             cuts.push(0.0);
-            axis_crossings(a.x, b.x, self.lines.origin.x, self.lines.cell.x, self.lines.columns, &mut cuts);
-            axis_crossings(a.y, b.y, self.lines.origin.y, self.lines.cell.y, self.lines.rows, &mut cuts);
+            axis_crossings(
+                a.x,
+                b.x,
+                self.lines.origin.x,
+                self.lines.cell.x,
+                self.lines.columns,
+                &mut cuts,
+            );
+            axis_crossings(
+                a.y,
+                b.y,
+                self.lines.origin.y,
+                self.lines.cell.y,
+                self.lines.rows,
+                &mut cuts,
+            );
             cuts.push(1.0);
             cuts.sort_by(f64::total_cmp);
             let at = |s: f64| Coord {

@@ -49,9 +49,15 @@ fn mixture_integral_is_the_weighted_sum_and_matches_triangle_quadrature() {
     let reference = d.integrate_polygon_by_triangles(&p);
     assert!((got - reference).abs() < 1e-9, "{got} vs {reference}");
     // Far out, the plane holds the total weight.
-    let big = poly(&[(-40.0, -40.0), (40.0, -40.0), (40.0, 40.0), (-40.0, 40.0)], &[]);
+    let big = poly(
+        &[(-40.0, -40.0), (40.0, -40.0), (40.0, 40.0), (-40.0, 40.0)],
+        &[],
+    );
     assert!((d.integrate_polygon(&big) - 2.5).abs() < 1e-12);
-    assert!((d.value(c(1.0, 1.5)) - (2.0 * g1.value(c(1.0, 1.5)) + 0.5 * g2.value(c(1.0, 1.5)))).abs() < 1e-15);
+    assert!(
+        (d.value(c(1.0, 1.5)) - (2.0 * g1.value(c(1.0, 1.5)) + 0.5 * g2.value(c(1.0, 1.5)))).abs()
+            < 1e-15
+    );
 }
 
 #[test]
@@ -139,7 +145,10 @@ fn raster_rejects_bad_input() {
     let o = c(0.0, 0.0);
     assert!(matches!(
         Raster::new(o, [1.0, 1.0], 2, 2, vec![1.0; 3]),
-        Err(RasterError::Shape { expected: 4, got: 3 })
+        Err(RasterError::Shape {
+            expected: 4,
+            got: 3
+        })
     ));
     assert!(matches!(
         Raster::new(o, [0.0, 1.0], 1, 1, vec![1.0]),

@@ -194,6 +194,7 @@ fn raw_agent(values: [Option<Num>; COLUMNS.len()]) -> RawAgent {
     RawAgent {
         position,
         position_lonlat: None,
+        altitude_m: None,
         pan_deg,
         tilt_deg,
         half_fov_deg,

@@ -33,6 +33,12 @@ pub(crate) struct RawScenario {
     pub(crate) control: Option<Spanned<RawControl>>,
     pub(crate) vehicle: Option<Spanned<RawVehicle>>,
     pub(crate) events: Option<Spanned<Vec<Spanned<RawEvent>>>>,
+    /// Take-off (issue 16): every agent starts on a grid around this point, `[x, y]` metres.
+    pub(crate) launch: Option<NumList>,
+    /// Take-off (issue 16): the launch point as `[lon, lat]`, degrees.
+    pub(crate) launch_lonlat: Option<NumList>,
+    /// Take-off (issue 16): the gap between neighbours' uncertainty disks on the launch grid.
+    pub(crate) launch_margin_m: Option<Num>,
 }
 
 /// `[region]`: rings of `[x, y]` vertices in metres.
@@ -162,6 +168,8 @@ pub(crate) struct RawPartition {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawAgent {
     pub(crate) position: Option<NumList>,
+    /// With a launch point (issue 16): the agent's altitude there, metres (PTZ sensors).
+    pub(crate) altitude_m: Option<Num>,
     pub(crate) pan_deg: Option<Num>,
     pub(crate) tilt_deg: Option<Num>,
     pub(crate) half_fov_deg: Option<Num>,

@@ -8,6 +8,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 mod geo;
+mod launch;
 mod maps;
 
 use gvcover_geometry::{Coord, Density, Gaussian, Region, RegionError, RingName};
@@ -82,6 +83,20 @@ pub(crate) fn validate(
         Uncertainty::default(),
     );
     let partition = c.partition(raw.partition.as_ref(), kind);
+    // Take-off (issue 16): agents placed around a launch point (validate/launch.rs).
+    c.launch(
+        &launch::LaunchFields {
+            launch: raw.launch.as_ref(),
+            launch_lonlat: raw.launch_lonlat.as_ref(),
+            margin: raw.launch_margin_m.as_ref(),
+            agents_csv: raw.agents_csv.is_some(),
+        },
+        raw.agents.as_mut(),
+        region.as_ref(),
+        frame.as_ref(),
+        sensor.as_ref(),
+        uncertainty,
+    );
     let csv = raw
         .agents_csv
         .as_ref()

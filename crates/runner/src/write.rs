@@ -163,7 +163,10 @@ impl Scenario {
                     .collect();
                 table([
                     ("kind", Value::String("raster".into())),
-                    ("cell_m", Value::Array(vec![float(l.cell.x), float(l.cell.y)])),
+                    (
+                        "cell_m",
+                        Value::Array(vec![float(l.cell.x), float(l.cell.y)]),
+                    ),
                     ("origin", point(l.origin)),
                     ("values", Value::Array(rows)),
                 ])

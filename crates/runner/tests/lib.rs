@@ -10,6 +10,7 @@ mod failure;
 mod fast;
 mod flight;
 mod hardening;
+mod launch;
 mod maps;
 mod missions;
 mod run;

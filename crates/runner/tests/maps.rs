@@ -26,7 +26,10 @@ fn with_density(density: &str) -> String {
 }
 
 fn err(text: &str, file: &Path) -> String {
-    Scenario::parse(text, file).map(|_| ()).unwrap_err().to_string()
+    Scenario::parse(text, file)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string()
 }
 
 fn gvcover(args: &[&str]) -> std::process::Output {
@@ -58,26 +61,50 @@ fn a_mixture_is_read_integrated_and_written_back() {
 fn mixture_errors_name_the_component_and_field() {
     let file: &Path = "m.toml".as_ref();
     let e = err(
-        &with_density("[density]\nkind = \"mixture\"\ncomponents = [{ weight = -1.0, mean = [1.0, 1.0], sigma = [1.0, 1.0] }]"),
+        &with_density(
+            "[density]\nkind = \"mixture\"\ncomponents = [{ weight = -1.0, mean = [1.0, 1.0], sigma = [1.0, 1.0] }]",
+        ),
         file,
     );
-    assert!(e.contains("density.components[0].weight") && e.contains("negative"), "{e}");
+    assert!(
+        e.contains("density.components[0].weight") && e.contains("negative"),
+        "{e}"
+    );
     let e = err(
-        &with_density("[density]\nkind = \"mixture\"\ncomponents = [{ weight = 1.0, mean = [1.0, 1.0] }]"),
+        &with_density(
+            "[density]\nkind = \"mixture\"\ncomponents = [{ weight = 1.0, mean = [1.0, 1.0] }]",
+        ),
         file,
     );
-    assert!(e.contains("density.components[0].sigma") && e.contains("required"), "{e}");
+    assert!(
+        e.contains("density.components[0].sigma") && e.contains("required"),
+        "{e}"
+    );
     let e = err(
-        &with_density("[density]\nkind = \"mixture\"\ncomponents = [{ weight = 1.0, mean_lonlat = [8.5, 47.3], sigma = [1.0, 1.0] }]"),
+        &with_density(
+            "[density]\nkind = \"mixture\"\ncomponents = [{ weight = 1.0, mean_lonlat = [8.5, 47.3], sigma = [1.0, 1.0] }]",
+        ),
         file,
     );
-    assert!(e.contains("mean_lonlat") && e.contains("geographic region"), "{e}");
-    let e = err(&with_density("[density]\nkind = \"mixture\"\nmean = [1.0, 1.0]\ncomponents = [{ weight = 1.0, mean = [1.0, 1.0], sigma = [1.0, 1.0] }]"), file);
+    assert!(
+        e.contains("mean_lonlat") && e.contains("geographic region"),
+        "{e}"
+    );
+    let e = err(
+        &with_density(
+            "[density]\nkind = \"mixture\"\nmean = [1.0, 1.0]\ncomponents = [{ weight = 1.0, mean = [1.0, 1.0], sigma = [1.0, 1.0] }]",
+        ),
+        file,
+    );
     assert!(e.contains("density.mean") && e.contains("gaussian"), "{e}");
 }
 
 /// A 4 × 3 grid over [−1, 7] × [−1, 8] (2 m × 3 m cells), the northern row first.
-const NORTH_FIRST: [[f64; 4]; 3] = [[1.0, 2.0, 3.0, 4.0], [0.0, 5.0, 0.5, 1.0], [2.0, 2.0, 0.0, 7.0]];
+const NORTH_FIRST: [[f64; 4]; 3] = [
+    [1.0, 2.0, 3.0, 4.0],
+    [0.0, 5.0, 0.5, 1.0],
+    [2.0, 2.0, 0.0, 7.0],
+];
 
 fn south_first() -> Vec<f64> {
     NORTH_FIRST.iter().rev().flatten().copied().collect()
@@ -134,16 +161,26 @@ fn a_csv_raster_and_its_errors_name_the_file() {
     assert_eq!(out.status.code(), Some(2));
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(
-        e.contains("map.csv") && e.contains("row 2 from the north") && e.contains("column 3") && e.contains("-0.5"),
+        e.contains("map.csv")
+            && e.contains("row 2 from the north")
+            && e.contains("column 3")
+            && e.contains("-0.5"),
         "{e}"
     );
     // Not a number.
     std::fs::write(dir.join("map.csv"), "1,2,3,4\n0,5,x,1\n2,2,0,7\n").unwrap();
-    let e = Scenario::load(&write_scenario(&dir, table)).unwrap_err().to_string();
-    assert!(e.contains("map.csv") && e.contains("line 2, column 3"), "{e}");
+    let e = Scenario::load(&write_scenario(&dir, table))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("map.csv") && e.contains("line 2, column 3"),
+        "{e}"
+    );
     // NaN is refused like a negative value.
     std::fs::write(dir.join("map.csv"), "1,2,3,4\n0,5,NaN,1\n2,2,0,7\n").unwrap();
-    let e = Scenario::load(&write_scenario(&dir, table)).unwrap_err().to_string();
+    let e = Scenario::load(&write_scenario(&dir, table))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("map.csv") && e.contains("NaN"), "{e}");
     // A raster that stops short of the 6 m square.
     std::fs::write(dir.join("map.csv"), csv.join("\n")).unwrap();
@@ -151,7 +188,10 @@ fn a_csv_raster_and_its_errors_name_the_file() {
     let out = gvcover(&["eval", write_scenario(&dir, &short).to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let e = String::from_utf8_lossy(&out.stderr);
-    assert!(e.contains("map.csv") && e.contains("does not cover the region"), "{e}");
+    assert!(
+        e.contains("map.csv") && e.contains("does not cover the region"),
+        "{e}"
+    );
     // A missing file.
     let e = Scenario::load(&write_scenario(&dir, &table.replace("map.csv", "none.csv")))
         .unwrap_err()
@@ -162,7 +202,13 @@ fn a_csv_raster_and_its_errors_name_the_file() {
 
 /// Writes a single-band 32-bit float GeoTIFF, `north_first` row-major, with the pixel scale
 /// and the tie point of pixel (0, 0) (its north-west corner) when `georeference` is given.
-fn write_geotiff(path: &Path, cols: u32, rows: u32, north_first: &[f32], georeference: Option<([f64; 2], [f64; 2])>) {
+fn write_geotiff(
+    path: &Path,
+    cols: u32,
+    rows: u32,
+    north_first: &[f32],
+    georeference: Option<([f64; 2], [f64; 2])>,
+) {
     let file = std::fs::File::create(path).unwrap();
     let mut enc = TiffEncoder::new(file).unwrap();
     let mut img = enc.new_image::<colortype::Gray32Float>(cols, rows).unwrap();
@@ -186,7 +232,13 @@ fn a_geotiff_in_metres_is_read_from_its_georeference() {
     std::fs::create_dir_all(&dir).unwrap();
     let values: Vec<f32> = NORTH_FIRST.iter().flatten().map(|&v| v as f32).collect();
     // North-west corner (−1, 8): the grid spans [−1, 7] × [−1, 8].
-    write_geotiff(&dir.join("map.tif"), 4, 3, &values, Some(([2.0, 3.0], [-1.0, 8.0])));
+    write_geotiff(
+        &dir.join("map.tif"),
+        4,
+        3,
+        &values,
+        Some(([2.0, 3.0], [-1.0, 8.0])),
+    );
     let table = "[density]\nkind = \"raster\"\ngeotiff = \"map.tif\"";
     let s = Scenario::load(&write_scenario(&dir, table)).unwrap();
     let Density::Raster(r) = s.density() else {
@@ -201,24 +253,39 @@ fn a_geotiff_in_metres_is_read_from_its_georeference() {
     let out = gvcover(&["eval", write_scenario(&dir, table).to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let e = String::from_utf8_lossy(&out.stderr);
-    assert!(e.contains("map.tif") && e.contains("no georeference"), "{e}");
+    assert!(
+        e.contains("map.tif") && e.contains("no georeference"),
+        "{e}"
+    );
     // Three bands.
     let file = std::fs::File::create(dir.join("map.tif")).unwrap();
     TiffEncoder::new(file)
         .unwrap()
         .write_image::<colortype::RGB8>(2, 2, &[0u8; 12])
         .unwrap();
-    let e = Scenario::load(&write_scenario(&dir, table)).unwrap_err().to_string();
+    let e = Scenario::load(&write_scenario(&dir, table))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("map.tif") && e.contains("single band"), "{e}");
     // A negative value.
     let mut bad = values.clone();
     bad[5] = -2.0;
-    write_geotiff(&dir.join("map.tif"), 4, 3, &bad, Some(([2.0, 3.0], [-1.0, 8.0])));
-    let e = Scenario::load(&write_scenario(&dir, table)).unwrap_err().to_string();
+    write_geotiff(
+        &dir.join("map.tif"),
+        4,
+        3,
+        &bad,
+        Some(([2.0, 3.0], [-1.0, 8.0])),
+    );
+    let e = Scenario::load(&write_scenario(&dir, table))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("map.tif") && e.contains("-2"), "{e}");
     // Not a TIFF at all.
     std::fs::write(dir.join("map.tif"), "hello").unwrap();
-    let e = Scenario::load(&write_scenario(&dir, table)).unwrap_err().to_string();
+    let e = Scenario::load(&write_scenario(&dir, table))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("map.tif") && e.contains("TIFF"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -240,7 +307,13 @@ fn a_geotiff_in_degrees_covers_the_geographic_field() {
         .map(|k| if k % cols >= cols / 2 { 2.0 } else { 1.0 })
         .collect();
     let scale = [0.008 / f64::from(cols), 0.004 / f64::from(rows)];
-    write_geotiff(&dir.join("map.tif"), cols, rows, &values, Some((scale, [lon - 0.004, lat + 0.002])));
+    write_geotiff(
+        &dir.join("map.tif"),
+        cols,
+        rows,
+        &values,
+        Some((scale, [lon - 0.004, lat + 0.002])),
+    );
     let text = text.replace(
         "[density]\nkind = \"uniform\"",
         "[density]\nkind = \"raster\"\ngeotiff = \"map.tif\"",
@@ -259,10 +332,19 @@ fn a_geotiff_in_degrees_covers_the_geographic_field() {
     assert_eq!(s.density().value(Coord { x: 10.0, y: 0.0 }), 2.0);
     assert_eq!(s.density().value(Coord { x: -10.0, y: 0.0 }), 1.0);
     // Shifted 0.006° east, it no longer covers the field's west end.
-    write_geotiff(&dir.join("map.tif"), cols, rows, &values, Some((scale, [lon + 0.002, lat + 0.002])));
+    write_geotiff(
+        &dir.join("map.tif"),
+        cols,
+        rows,
+        &values,
+        Some((scale, [lon + 0.002, lat + 0.002])),
+    );
     let out = gvcover(&["eval", dir.join("field.toml").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let e = String::from_utf8_lossy(&out.stderr);
-    assert!(e.contains("map.tif") && e.contains("does not cover the region"), "{e}");
+    assert!(
+        e.contains("map.tif") && e.contains("does not cover the region"),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

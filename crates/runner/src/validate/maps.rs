@@ -50,7 +50,11 @@ impl Checker<'_> {
             self.forbid("density.values", raw.values.as_ref(), RASTER_FIELDS);
             self.forbid("density.cell_m", raw.cell_m.as_ref(), RASTER_FIELDS);
             self.forbid("density.origin", raw.origin.as_ref(), RASTER_FIELDS);
-            self.forbid("density.origin_lonlat", raw.origin_lonlat.as_ref(), RASTER_FIELDS);
+            self.forbid(
+                "density.origin_lonlat",
+                raw.origin_lonlat.as_ref(),
+                RASTER_FIELDS,
+            );
         }
         self.problems.len() == before
     }
@@ -227,7 +231,11 @@ impl Checker<'_> {
             let (grid, named, at) = if let Some(file) = &raw.csv {
                 let path = self.dir.join(file.get_ref());
                 let shown = path.display().to_string();
-                (self.csv_grid(&path, &shown, file.span())?, format!("{shown}: "), file.span())
+                (
+                    self.csv_grid(&path, &shown, file.span())?,
+                    format!("{shown}: "),
+                    file.span(),
+                )
             } else {
                 let values = raw.values.as_ref()?;
                 (self.inline_grid(values)?, String::new(), values.span())
@@ -239,15 +247,23 @@ impl Checker<'_> {
                 "[dx, dy], the cell size in metres",
             );
             let cell = cell.and_then(|c| {
-                self.list("density.cell_m", c, &[2], "2 values [dx, dy] in metres", |k, p, n| {
-                    k.length(p, n)
-                })
+                self.list(
+                    "density.cell_m",
+                    c,
+                    &[2],
+                    "2 values [dx, dy] in metres",
+                    |k, p, n| k.length(p, n),
+                )
             });
             let origin = match (&raw.origin, &raw.origin_lonlat) {
                 (Some(o), None) => self
-                    .list("density.origin", o, &[2], "2 values [x, y] in metres", |k, p, n| {
-                        k.length(p, n)
-                    })
+                    .list(
+                        "density.origin",
+                        o,
+                        &[2],
+                        "2 values [x, y] in metres",
+                        |k, p, n| k.length(p, n),
+                    )
                     .map(|v| Coord { x: v[0], y: v[1] }),
                 (None, Some(o)) => {
                     let v = self.lonlat("density.origin_lonlat", o, false)?;
@@ -311,7 +327,9 @@ impl Checker<'_> {
             );
             return None;
         }
-        if !(Density::Raster(std::sync::Arc::new(r.clone())).integrate_polygon(region.polygon()) > 0.0) {
+        if !(Density::Raster(std::sync::Arc::new(r.clone())).integrate_polygon(region.polygon())
+            > 0.0)
+        {
             self.report(
                 "density",
                 Some(at),
@@ -329,7 +347,12 @@ impl Checker<'_> {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
             Err(e) => {
-                self.report("density.csv", Some(at), value, format!("cannot read {shown}: {e}"));
+                self.report(
+                    "density.csv",
+                    Some(at),
+                    value,
+                    format!("cannot read {shown}: {e}"),
+                );
                 return None;
             }
         };
@@ -348,7 +371,12 @@ impl Checker<'_> {
                             "density.csv",
                             Some(at),
                             value,
-                            format!("{shown}: line {}, column {}: {:?} is not a number", n + 1, k + 1, field.trim()),
+                            format!(
+                                "{shown}: line {}, column {}: {:?} is not a number",
+                                n + 1,
+                                k + 1,
+                                field.trim()
+                            ),
                         );
                         return None;
                     }
@@ -369,7 +397,12 @@ impl Checker<'_> {
         }
         let columns = rows.first().map_or(0, Vec::len);
         if columns == 0 {
-            self.report("density.csv", Some(at), value, format!("{shown}: no values"));
+            self.report(
+                "density.csv",
+                Some(at),
+                value,
+                format!("{shown}: no values"),
+            );
             return None;
         }
         Some(Grid {
@@ -384,7 +417,12 @@ impl Checker<'_> {
         let rows = values.get_ref();
         let columns = rows.first().map_or(0, |r| r.get_ref().len());
         if columns == 0 {
-            self.report("density.values", Some(values.span()), None, "must hold at least one row of values");
+            self.report(
+                "density.values",
+                Some(values.span()),
+                None,
+                "must hold at least one row of values",
+            );
             return None;
         }
         let mut all = Vec::with_capacity(columns * rows.len());
@@ -456,13 +494,17 @@ fn read_geotiff(path: &Path, frame: Option<&LocalFrame>) -> Result<Raster, Strin
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read it: {e}"))?;
     let mut dec = Decoder::new(std::io::BufReader::new(file))
         .map_err(|e| format!("not a readable TIFF: {e}"))?;
-    let color = dec.colortype().map_err(|e| format!("not a readable TIFF: {e}"))?;
+    let color = dec
+        .colortype()
+        .map_err(|e| format!("not a readable TIFF: {e}"))?;
     if !matches!(color, tiff::ColorType::Gray(_)) {
         return Err(format!(
             "the image has colour type {color:?}: an importance map must be a single band (grey, one sample per pixel)"
         ));
     }
-    let (w, h) = dec.dimensions().map_err(|e| format!("not a readable TIFF: {e}"))?;
+    let (w, h) = dec
+        .dimensions()
+        .map_err(|e| format!("not a readable TIFF: {e}"))?;
     let scale = dec
         .find_tag(Tag::ModelPixelScaleTag)
         .map_err(|e| e.to_string())?
@@ -485,32 +527,42 @@ fn read_geotiff(path: &Path, frame: Option<&LocalFrame>) -> Result<Raster, Strin
             tie.len()
         ));
     }
-    let data = dec.read_image().map_err(|e| format!("cannot decode the image: {e}"))?;
-    let values: Vec<f64> = match data {
-        DecodingResult::U8(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::U16(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::U32(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::I8(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::I16(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::I32(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::F32(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::F64(v) => v,
-        _ => return Err("unsupported sample format: use 8-, 16- or 32-bit integers or 32- or 64-bit floats".into()),
-    };
+    let data = dec
+        .read_image()
+        .map_err(|e| format!("cannot decode the image: {e}"))?;
+    let values: Vec<f64> =
+        match data {
+            DecodingResult::U8(v) => v.into_iter().map(f64::from).collect(),
+            DecodingResult::U16(v) => v.into_iter().map(f64::from).collect(),
+            DecodingResult::U32(v) => v.into_iter().map(f64::from).collect(),
+            DecodingResult::I8(v) => v.into_iter().map(f64::from).collect(),
+            DecodingResult::I16(v) => v.into_iter().map(f64::from).collect(),
+            DecodingResult::I32(v) => v.into_iter().map(f64::from).collect(),
+            DecodingResult::F32(v) => v.into_iter().map(f64::from).collect(),
+            DecodingResult::F64(v) => v,
+            _ => return Err(
+                "unsupported sample format: use 8-, 16- or 32-bit integers or 32- or 64-bit floats"
+                    .into(),
+            ),
+        };
     let (columns, rows) = (w as usize, h as usize);
     // Pixel (I, J) of the tie point is at model (X, Y); J grows southwards.
     let (sx, sy) = (scale[0], scale[1]);
     let (west, north) = (tie[3] - tie[0] * sx, tie[4] + tie[1] * sy);
     let (east, south) = (west + sx * columns as f64, north - sy * rows as f64);
     if !(sx > 0.0 && sy > 0.0 && [west, north, east, south].iter().all(|v| v.is_finite())) {
-        return Err(format!("a georeference with pixel scale [{sx}, {sy}]: the scale must be positive"));
+        return Err(format!(
+            "a georeference with pixel scale [{sx}, {sy}]: the scale must be positive"
+        ));
     }
     let (origin, cell) = match frame {
         None => (Coord { x: west, y: south }, [sx, sy]),
         Some(f) => {
             for (lon, lat) in [(west, south), (east, north)] {
                 gvcover_mission::frame::check_lonlat(lon, lat).map_err(|e| {
-                    format!("the region is geographic, so the georeference must be WGS84 degrees: {e}")
+                    format!(
+                        "the region is geographic, so the georeference must be WGS84 degrees: {e}"
+                    )
                 })?;
             }
             let (mid_lon, mid_lat) = (0.5 * (west + east), 0.5 * (south + north));
