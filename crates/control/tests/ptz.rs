@@ -380,8 +380,8 @@ fn gradients_with_a_raster_and_a_mixture_match_finite_differences() {
     let tol = Tolerance::for_extent(region.extent()).refined(1e-2);
     let raster = crate::disk::test_raster(6.0);
     let g = ptz_gradient(&region, &raster, &cam, &agents, &tol).unwrap();
-    for i in 0..agents.len() {
-        let gi = g[i].to_array();
+    for (i, gi) in g.iter().enumerate() {
+        let gi = gi.to_array();
         let fd: Vec<f64> = (0..6)
             .map(|k| ptz_fd(&region, &raster, &cam, &agents, i, k, 0.1 * STEP, &tol))
             .collect();

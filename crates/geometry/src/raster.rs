@@ -180,9 +180,10 @@ impl Raster {
                 got: values.len(),
             });
         }
-        if !(cell[0] > 0.0 && cell[1] > 0.0 && cell[0].is_finite() && cell[1].is_finite())
-            || !(origin.x.is_finite() && origin.y.is_finite())
-        {
+        let finite = [cell[0], cell[1], origin.x, origin.y]
+            .iter()
+            .all(|v| v.is_finite());
+        if !(finite && cell[0] > 0.0 && cell[1] > 0.0) {
             return Err(RasterError::Georeference {
                 cell,
                 origin: [origin.x, origin.y],

@@ -129,10 +129,7 @@ impl Checker<'_> {
             }
         };
         let margin = match fields.margin {
-            Some(m) => match self.non_negative_length("launch_margin_m", m) {
-                Some(v) => Some(Some(v)),
-                None => None,
-            },
+            Some(m) => self.non_negative_length("launch_margin_m", m).map(Some),
             None => Some(None),
         };
         let (Some(point), Some(margin), Some(region), Some(agents)) =
