@@ -387,6 +387,17 @@ fn parameters(s: &Scenario) -> String {
                 g.mean.x, g.mean.y, g.covariance
             );
         }
+        gvcover_geometry::Density::Mixture(m) => {
+            let _ = write!(out, "; mixture of {} Gaussians", m.components().len());
+        }
+        gvcover_geometry::Density::Raster(r) => {
+            let l = r.lines();
+            let _ = write!(
+                out,
+                "; raster density, {} × {} cells of {} m × {} m",
+                l.columns, l.rows, l.cell.x, l.cell.y
+            );
+        }
     }
     out
 }

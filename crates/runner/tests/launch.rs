@@ -10,7 +10,7 @@ use gvcover_runner::{Scenario, Swarm};
 use crate::common::scratch;
 
 fn field_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/missions")
+    crate::common::scenarios().join("missions")
 }
 
 /// The shipped field with its agents' positions replaced by a launch line (`launch`, put before

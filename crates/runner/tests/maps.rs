@@ -12,14 +12,14 @@ use tiff::tags::Tag;
 
 use crate::common::scratch;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+/// The shipped scenarios, as the packaged crate carries them.
+fn scenarios() -> PathBuf {
+    crate::common::scenarios()
 }
 
 /// The Gaussian case-4 scenario with its `[density]` table replaced by `density`.
 fn with_density(density: &str) -> String {
-    let text =
-        std::fs::read_to_string(workspace().join("scenarios/planning-gaussian.toml")).unwrap();
+    let text = std::fs::read_to_string(scenarios().join("planning-gaussian.toml")).unwrap();
     let start = text.find("[density]").unwrap();
     let end = start + text[start..].find("[sensor]").unwrap();
     format!("{}{density}\n\n{}", &text[..start], &text[end..])
@@ -294,7 +294,7 @@ fn a_geotiff_in_metres_is_read_from_its_georeference() {
 fn a_geotiff_in_degrees_covers_the_geographic_field() {
     let dir = scratch("maps-field");
     std::fs::create_dir_all(&dir).unwrap();
-    let field = workspace().join("scenarios/missions");
+    let field = scenarios().join("missions");
     std::fs::copy(field.join("field.geojson"), dir.join("field.geojson")).unwrap();
     let text = std::fs::read_to_string(field.join("field.toml")).unwrap();
     let s0 = Scenario::load(&field.join("field.toml")).unwrap();

@@ -9,7 +9,6 @@ use serde_json::Value;
 
 use crate::common::scenarios;
 
-
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data")
