@@ -57,7 +57,7 @@ fn paper_stepper() -> Stepper {
     let tol = Tolerance::for_extent(s.region().extent());
     Stepper::new(
         s.region().clone(),
-        *s.density(),
+        s.density().clone(),
         s.swarm().clone(),
         law,
         config,

@@ -47,7 +47,7 @@ fn main() {
     let (wall, cpu) = (Instant::now(), process_cpu_ns().unwrap_or(0));
     let stepper = Stepper::new(
         region,
-        *scenario.density(),
+        scenario.density().clone(),
         scenario.swarm().clone(),
         law,
         config,

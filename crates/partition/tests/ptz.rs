@@ -229,7 +229,7 @@ proptest! {
         // with no hit, though a small covered set may simply have been missed): floor it at the
         // standard error of a set hit with probability 3/n (the rule of three), at the largest
         // value the integrand can take.
-        let peak = match density { Density::Uniform => 1.0, Density::Gaussian(g) => g.peak() };
+        let peak = density.sup();
         let v_max = fs.iter().copied().fold(0.0, f64::max) * peak * box_area;
         let rare = v_max * 3f64.sqrt() / n as f64;
         let sd = ((sum2 / n as f64 - mean * mean).max(0.0) / n as f64).sqrt().max(rare);
