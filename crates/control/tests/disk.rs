@@ -148,15 +148,20 @@ fn voronoi_gradient_of_the_benchmark_swarm_matches_finite_differences() {
     }
 }
 
+/// Agents around the concave region's notch corner (2.5, 1.5), whose disks cross its edges.
+fn notch_agents() -> Vec<DiskAgent> {
+    vec![
+        disk(2.3, 1.2, 0.6, 0.1),
+        disk(3.0, 1.0, 0.5, 0.05),
+        disk(2.0, 1.9, 0.55, 0.12),
+    ]
+}
+
 #[test]
 fn gv_gradient_in_the_concave_region_with_a_gaussian() {
     // Agents around the notch corner (2.5, 1.5); the disks cross the notch's edges.
     let region = concave();
-    let agents = vec![
-        disk(2.3, 1.2, 0.6, 0.1),
-        disk(3.0, 1.0, 0.5, 0.05),
-        disk(2.0, 1.9, 0.55, 0.12),
-    ];
+    let agents = notch_agents();
     let g = Gaussian::new(c(2.6, 1.6), [[1.5, 0.2], [0.2, 1.0]]).unwrap();
     check(
         &region,
@@ -353,11 +358,7 @@ fn gv_and_voronoi_gradients_with_a_raster_density_match_finite_differences() {
     // The disks and GV boundaries cross many grid lines where the value jumps: the gradient's
     // boundary integrals must switch there exactly.
     let region = concave();
-    let agents = vec![
-        disk(2.3, 1.2, 0.6, 0.1),
-        disk(3.0, 1.0, 0.5, 0.05),
-        disk(2.0, 1.9, 0.55, 0.12),
-    ];
+    let agents = notch_agents();
     // `H` is only piecewise smooth in the agents' positions (its second derivative jumps where
     // a corner of a cell crosses a grid line), so the central difference's error is first order
     // in the step at such states; with the default step (1 mm) and flattening it was 3e-4
@@ -373,11 +374,7 @@ fn gv_and_voronoi_gradients_with_a_raster_density_match_finite_differences() {
 #[test]
 fn gv_gradient_with_a_mixture_density_matches_finite_differences() {
     let region = concave();
-    let agents = vec![
-        disk(2.3, 1.2, 0.6, 0.1),
-        disk(3.0, 1.0, 0.5, 0.05),
-        disk(2.0, 1.9, 0.55, 0.12),
-    ];
+    let agents = notch_agents();
     check(
         &region,
         &test_mixture(),

@@ -354,30 +354,9 @@ const RADON_WB: f64 = 0.132_394_152_788_506_2; // (155 + √15)/1200
 fn raster_by_clipping(r: &Raster, poly: &Polygon<f64>) -> f64 {
     let ring_mass = |ring: &LineString<f64>| {
         let pts: Vec<Coord<f64>> = ring.0.clone();
-        let (min, max) = pts.iter().fold(
-            (
-                Coord {
-                    x: f64::INFINITY,
-                    y: f64::INFINITY,
-                },
-                Coord {
-                    x: f64::NEG_INFINITY,
-                    y: f64::NEG_INFINITY,
-                },
-            ),
-            |(lo, hi), p| {
-                (
-                    Coord {
-                        x: lo.x.min(p.x),
-                        y: lo.y.min(p.y),
-                    },
-                    Coord {
-                        x: hi.x.max(p.x),
-                        y: hi.y.max(p.y),
-                    },
-                )
-            },
-        );
+        let Some((min, max)) = crate::clip::ring_bounds(&pts) else {
+            return 0.0;
+        };
         let lines = r.lines();
         let (o, d) = (lines.origin, lines.cell);
         let index = |u: f64, o: f64, d: f64, n: usize| {

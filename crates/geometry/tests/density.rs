@@ -57,7 +57,7 @@ fn gaussian_over_a_rectangle_matches_the_normal_cdf() {
 }
 
 /// A star-shaped ring of `n` vertices around `centre` with radii from `radii` (cycled).
-fn star(centre: Coord<f64>, radii: &[f64], n: usize, phase: f64) -> Vec<(f64, f64)> {
+pub(crate) fn star(centre: Coord<f64>, radii: &[f64], n: usize, phase: f64) -> Vec<(f64, f64)> {
     (0..n)
         .map(|k| {
             let t = phase + std::f64::consts::TAU * k as f64 / n as f64;

@@ -1,5 +1,6 @@
 //! Importance maps: mixtures of Gaussians and rasters, against independent references.
 
+use crate::density::star;
 use gvcover_geometry::{
     Coord, Density, Gaussian, LineString, Mixture, MixtureError, Polygon, Raster, RasterError,
 };
@@ -13,17 +14,6 @@ fn poly(pts: &[(f64, f64)], holes: &[&[(f64, f64)]]) -> Polygon<f64> {
         LineString::from(pts.to_vec()),
         holes.iter().map(|h| LineString::from(h.to_vec())).collect(),
     )
-}
-
-/// A star-shaped ring around `centre`.
-fn star(centre: Coord<f64>, radii: &[f64], n: usize, phase: f64) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|k| {
-            let t = phase + std::f64::consts::TAU * k as f64 / n as f64;
-            let r = radii[k % radii.len()];
-            (centre.x + r * t.cos(), centre.y + r * t.sin())
-        })
-        .collect()
 }
 
 /// A 7 × 5 raster of 0.5 m × 0.4 m cells at (−0.3, 0.2), values varying from cell to cell (some

@@ -44,3 +44,11 @@ pub fn shipped_scenarios() -> Vec<PathBuf> {
     files.sort();
     files
 }
+
+/// Runs the `gvcover` command with `args` and returns its output.
+pub fn gvcover(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_gvcover"))
+        .args(args)
+        .output()
+        .unwrap()
+}

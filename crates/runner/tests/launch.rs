@@ -2,12 +2,11 @@
 //! the run spreads them out, and the plans' take-off legs pass the export's checks.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use gvcover_geometry::Coord;
 use gvcover_runner::{Scenario, Swarm};
 
-use crate::common::scratch;
+use crate::common::{gvcover, scratch};
 
 fn field_dir() -> PathBuf {
     crate::common::scenarios().join("missions")
@@ -49,13 +48,6 @@ fn ptz_positions(s: &Scenario) -> Vec<(Coord<f64>, f64)> {
         panic!()
     };
     agents.iter().map(|a| (a.pose.q, a.pose.z_m)).collect()
-}
-
-fn gvcover(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gvcover"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

@@ -3,14 +3,13 @@
 //! `final.toml`.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use gvcover_geometry::{Coord, Density};
 use gvcover_runner::Scenario;
 use tiff::encoder::{TiffEncoder, colortype};
 use tiff::tags::Tag;
 
-use crate::common::scratch;
+use crate::common::{gvcover, scratch};
 
 /// The shipped scenarios, as the packaged crate carries them.
 fn scenarios() -> PathBuf {
@@ -30,13 +29,6 @@ fn err(text: &str, file: &Path) -> String {
         .map(|_| ())
         .unwrap_err()
         .to_string()
-}
-
-fn gvcover(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gvcover"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]
