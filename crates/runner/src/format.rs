@@ -39,6 +39,10 @@ pub(crate) struct RawScenario {
     pub(crate) launch_lonlat: Option<NumList>,
     /// Take-off (issue 16): the gap between neighbours' uncertainty disks on the launch grid.
     pub(crate) launch_margin_m: Option<Num>,
+    /// `[noise]`: noisy localisation in runs (noise.rs).
+    pub(crate) noise: Option<Spanned<crate::noise::RawNoise>>,
+    /// `[communication]`: a limited communication range in runs (communication.rs).
+    pub(crate) communication: Option<Spanned<crate::communication::RawCommunication>>,
 }
 
 /// `[region]`: rings of `[x, y]` vertices in metres.

@@ -6,6 +6,7 @@
 mod awgv;
 mod cli;
 mod common;
+mod communication;
 mod failure;
 mod fast;
 mod flight;
@@ -13,6 +14,7 @@ mod hardening;
 mod launch;
 mod maps;
 mod missions;
+mod noise;
 mod run;
 mod session;
 mod sweep;
