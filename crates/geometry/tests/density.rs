@@ -57,7 +57,7 @@ fn gaussian_over_a_rectangle_matches_the_normal_cdf() {
 }
 
 /// A star-shaped ring of `n` vertices around `centre` with radii from `radii` (cycled).
-fn star(centre: Coord<f64>, radii: &[f64], n: usize, phase: f64) -> Vec<(f64, f64)> {
+pub(crate) fn star(centre: Coord<f64>, radii: &[f64], n: usize, phase: f64) -> Vec<(f64, f64)> {
     (0..n)
         .map(|k| {
             let t = phase + std::f64::consts::TAU * k as f64 / n as f64;
@@ -94,7 +94,7 @@ proptest::proptest! {
         hole.push(hole[0]);
         let poly = Polygon::new(LineString::from(outer), vec![LineString::from(hole)]);
         let (green, tri) = (d.integrate_polygon(&poly), d.integrate_polygon_by_triangles(&poly));
-        let g = match d { Density::Gaussian(g) => g, Density::Uniform => unreachable!() };
+        let g = match d { Density::Gaussian(g) => g, _ => unreachable!() };
         let scale = g.peak() * 60.0;
         proptest::prop_assert!((green - tri).abs() <= 1e-9 * scale + 1e-6 * tri, "{green} vs {tri}");
         proptest::prop_assert!(green >= 0.0);

@@ -33,6 +33,12 @@ pub(crate) struct RawScenario {
     pub(crate) control: Option<Spanned<RawControl>>,
     pub(crate) vehicle: Option<Spanned<RawVehicle>>,
     pub(crate) events: Option<Spanned<Vec<Spanned<RawEvent>>>>,
+    /// Take-off (issue 16): every agent starts on a grid around this point, `[x, y]` metres.
+    pub(crate) launch: Option<NumList>,
+    /// Take-off (issue 16): the launch point as `[lon, lat]`, degrees.
+    pub(crate) launch_lonlat: Option<NumList>,
+    /// Take-off (issue 16): the gap between neighbours' uncertainty disks on the launch grid.
+    pub(crate) launch_margin_m: Option<Num>,
     /// `[noise]`: noisy localisation in runs (noise.rs).
     pub(crate) noise: Option<Spanned<crate::noise::RawNoise>>,
     /// `[communication]`: a limited communication range in runs (communication.rs).
@@ -57,6 +63,10 @@ pub(crate) struct RawRegion {
 pub(crate) enum DensityKind {
     Uniform,
     Gaussian,
+    /// A weighted sum of Gaussians (issue 16).
+    Mixture,
+    /// A piecewise-constant grid from a GeoTIFF, a CSV file or inline values (issue 16).
+    Raster,
 }
 
 /// `[density]`.
@@ -65,6 +75,31 @@ pub(crate) enum DensityKind {
 pub(crate) struct RawDensity {
     pub(crate) kind: Option<Spanned<DensityKind>>,
     pub(crate) mean: Option<NumList>,
+    pub(crate) covariance: Option<Spanned<Vec<NumList>>>,
+    /// `kind = "mixture"`: the Gaussians, `{ weight, mean or mean_lonlat, sigma or covariance }`.
+    pub(crate) components: Option<Spanned<Vec<Spanned<RawComponent>>>>,
+    /// `kind = "raster"`: a single-band GeoTIFF, relative to the scenario.
+    pub(crate) geotiff: Option<Spanned<String>>,
+    /// `kind = "raster"`: a CSV grid (rows from north to south), relative to the scenario.
+    pub(crate) csv: Option<Spanned<String>>,
+    /// `kind = "raster"`: the grid's values inline, rows from north to south.
+    pub(crate) values: Option<Spanned<Vec<NumList>>>,
+    /// `kind = "raster"` with `csv` or `values`: the cell size `[dx, dy]`, metres.
+    pub(crate) cell_m: Option<NumList>,
+    /// `kind = "raster"` with `csv` or `values`: the grid's south-west corner `[x, y]`, metres.
+    pub(crate) origin: Option<NumList>,
+    /// `kind = "raster"` with `csv` or `values`: the south-west corner `[lon, lat]`, degrees.
+    pub(crate) origin_lonlat: Option<NumList>,
+}
+
+/// One `[density] components` entry of a mixture.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawComponent {
+    pub(crate) weight: Option<Num>,
+    pub(crate) mean: Option<NumList>,
+    pub(crate) mean_lonlat: Option<NumList>,
+    pub(crate) sigma: Option<NumList>,
     pub(crate) covariance: Option<Spanned<Vec<NumList>>>,
 }
 
@@ -137,6 +172,8 @@ pub(crate) struct RawPartition {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawAgent {
     pub(crate) position: Option<NumList>,
+    /// With a launch point (issue 16): the agent's altitude there, metres (PTZ sensors).
+    pub(crate) altitude_m: Option<Num>,
     pub(crate) pan_deg: Option<Num>,
     pub(crate) tilt_deg: Option<Num>,
     pub(crate) half_fov_deg: Option<Num>,

@@ -404,7 +404,7 @@ impl Simulation {
         };
         let stepper = Stepper::new(
             region,
-            *scenario.density(),
+            scenario.density().clone(),
             scenario.swarm().clone(),
             law,
             config,

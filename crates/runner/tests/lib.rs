@@ -11,6 +11,8 @@ mod failure;
 mod fast;
 mod flight;
 mod hardening;
+mod launch;
+mod maps;
 mod missions;
 mod noise;
 mod run;
