@@ -1,0 +1,5 @@
+//! The integration tests of gvcover-collide: every query against an independent closed form.
+
+mod cylinder;
+mod step;
+mod zone;
