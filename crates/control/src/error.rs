@@ -78,6 +78,22 @@ pub enum ControlError {
         /// Number of agents in the evaluation.
         got: usize,
     },
+    /// Collisions are to be avoided (`avoid_collisions`) but two agents' horizontal uncertainty
+    /// disks already overlap, which the rule cannot undo. Remedy: move the agents apart, or let
+    /// them separate first (`overlap = "separate"`, [`OverlapPolicy::Separate`](crate::OverlapPolicy)).
+    #[error(
+        "agents {a} and {b} start with overlapping uncertainty disks ({distance_m} m apart, r^q sum {needed_m} m): collision avoidance cannot part them"
+    )]
+    OverlappingStart {
+        /// First agent, from 0.
+        a: usize,
+        /// Second agent.
+        b: usize,
+        /// The distance between their ground positions, metres.
+        distance_m: f64,
+        /// The sum of their horizontal uncertainty radii, metres.
+        needed_m: f64,
+    },
 }
 
 impl From<PartitionError> for ControlError {

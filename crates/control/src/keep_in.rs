@@ -145,6 +145,17 @@ impl KeepIn {
         let Some(target) = self.project(new, r) else {
             return old;
         };
+        self.shorten(old, target, r)
+    }
+
+    /// The farthest point of the straight move from `old` to `target` up to which the disk of
+    /// radius `r` stays allowed (step 2 of the module docs, without the projection): `target`
+    /// when the whole path is allowed, and when `old` itself is not (there is no allowed start
+    /// to keep).
+    pub fn shorten(&self, old: Coord<f64>, target: Coord<f64>, r: f64) -> Coord<f64> {
+        if !self.allows(old, r) {
+            return target;
+        }
         if self.path_allowed(old, target, r) {
             return target;
         }

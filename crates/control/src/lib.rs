@@ -63,7 +63,8 @@
 //!
 //! - Physical limits of a step and the scale-free gains: [`MotionLimits`] ([`Stepper::with_limits`],
 //!   [`advance_limited`]) and [`region_gains`]; no-fly zones: [`KeepIn`]
-//!   ([`Stepper::with_keep_in_region`]).
+//!   ([`Stepper::with_keep_in_region`]); no collisions and the separation of overlapping
+//!   disks: [`Collisions`] with [`OverlapPolicy`] ([`Stepper::with_collisions`]).
 //!
 //! **Errors**: [`ControlError`].
 
@@ -101,6 +102,9 @@ pub use limits::{MotionLimits, region_gains};
 pub mod keep_in;
 #[doc(inline)]
 pub use keep_in::KeepIn;
+pub mod collide;
+#[doc(inline)]
+pub use collide::{Collisions, OverlapPolicy, first_overlap};
 pub mod stepper;
 #[allow(deprecated)]
 #[doc(inline)]

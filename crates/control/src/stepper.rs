@@ -17,7 +17,10 @@
 //! Before the state limits, the displacement of each step is capped by the stepper's
 //! [`MotionLimits`] (horizontal speed, climb and descent rates, pan, tilt and zoom rates; none by
 //! default, set with [`Stepper::with_limits`]), and with [`Stepper::with_keep_in_region`] each
-//! agent's uncertainty disk is kept in the region and out of its holes ([`KeepIn`]).
+//! agent's uncertainty disk is kept in the region and out of its holes ([`KeepIn`]). With
+//! [`Stepper::with_collisions`] overlapping agents first separate and no two uncertainty disks
+//! overlap along or at the end of a step ([`crate::collide`]); [`Stepper::step_with`] applies
+//! neither these rules nor `keep_in_region`.
 //!
 //! Disk sensors move in `x, y` only. The limits apply after every step whatever the gains, so a
 //! state that starts outside them is brought inside by the first step.
@@ -38,7 +41,8 @@ use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
 use crate::{
-    ControlError, ControlLaw, Gains, KeepIn, MotionLimits, PtzGradient, Swarm, Velocities,
+    Collisions, ControlError, ControlLaw, Gains, KeepIn, MotionLimits, OverlapPolicy, PtzGradient,
+    Swarm, Velocities,
 };
 
 /// How far below the horizon the stepper keeps `|h| + δ`, radians.
@@ -95,6 +99,7 @@ pub struct Stepper {
     config: StepperConfig,
     limits: MotionLimits,
     keep_in: Option<KeepIn>,
+    collisions: Option<Collisions>,
     tol: Tolerance,
     steps: u64,
     evaluation: Evaluation,
@@ -155,6 +160,7 @@ impl Stepper {
             config,
             limits: MotionLimits::UNLIMITED,
             keep_in: None,
+            collisions: None,
             tol,
             steps: 0,
             evaluation,
@@ -182,6 +188,25 @@ impl Stepper {
         self.keep_in.is_some()
     }
 
+    /// The same stepper with the collision rules of [`Collisions`] (`avoid_collisions`,
+    /// `overlap`) applied to every later step. Errors when collisions are to be avoided with the
+    /// `paper` overlap policy and two disks already overlap ([`ControlError::OverlappingStart`]).
+    pub fn with_collisions(
+        mut self,
+        avoid: bool,
+        overlap: OverlapPolicy,
+    ) -> Result<Self, ControlError> {
+        let c = Collisions::new(avoid, overlap, &self.tol);
+        c.check_start(&self.swarm)?;
+        self.collisions = c.active().then_some(c);
+        Ok(self)
+    }
+
+    /// The collision rules, if any ([`Stepper::with_collisions`]).
+    pub fn collisions(&self) -> Option<&Collisions> {
+        self.collisions.as_ref()
+    }
+
     /// The motion limits of a step.
     pub fn limits(&self) -> &MotionLimits {
         &self.limits
@@ -200,8 +225,14 @@ impl Stepper {
                 dt,
                 &self.limits,
             );
+            if let Some(c) = &self.collisions {
+                c.separate(&self.swarm, &mut candidate, &self.limits, self.config.dt_s);
+            }
             if let Some(k) = &self.keep_in {
                 keep_in(k, &self.swarm, &mut candidate);
+            }
+            if let Some(c) = &self.collisions {
+                c.avoid(&self.swarm, &mut candidate, self.keep_in.as_ref());
             }
             let e = evaluate_swarm(&self.region, &self.density, &candidate, &self.tol)?;
             if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {

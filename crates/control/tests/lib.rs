@@ -4,6 +4,7 @@
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod awgv;
+mod collide;
 mod common;
 mod degenerate;
 mod disk;
