@@ -517,6 +517,7 @@ fn tables(
         );
     }
     awgv_table(&mut md, outcomes);
+    separate_table(&mut md, outcomes);
     md.push_str("\n## Flown runs (Figs. 11, 13, 15)\n\n");
     md.push_str("The paper shows each UAV's position and position error while it flies to its planned site, errors \"less than 0.2 m converging to 0\". In the `-flown` scenarios every agent is a quadrotor (`gvcover-vehicle`, the default 27 g vehicle) tracking the planned set-points; coverage is evaluated at the actual positions. Deviation = distance between actual and planned position after the first 2 s, against the planner's uncertainty radii.\n\n");
     md.push_str("| run | coverage (flown) | coverage (kinematic) | largest tracking error | after 2 s | horizontal deviation | vertical deviation | within r^q, r^z |\n|---|---|---|---|---|---|---|---|\n");
@@ -614,6 +615,69 @@ fn awgv_table(md: &mut String, outcomes: &BTreeMap<String, Outcome>) {
         );
     }
     md.push_str("\nFigures: [partitions at the start](figures/awgv-vs-gv-start.png), [at the end](figures/awgv-vs-gv-end.png), [H over the run](figures/awgv-vs-gv-h.png).\n");
+}
+
+/// Section 5.1 case 4's far start with `[control] overlap = "separate"`: beyond the paper
+/// (issue 17 part 5), so its own table, not a row of the paper's.
+fn separate_table(md: &mut String, outcomes: &BTreeMap<String, Outcome>) {
+    let rows: Vec<(&Outcome, &Outcome)> = ["0.1", "0.2"]
+        .iter()
+        .filter_map(|r| {
+            Some((
+                outcomes.get(&format!("5.1-case4-far-gv-r{r}"))?,
+                outcomes.get(&format!("5.1-case4-far-gv-r{r}-separate"))?,
+            ))
+        })
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    md.push_str(
+        "\n## Section 5.1 case 4, far start, with `overlap = \"separate\"` (our own rows)\n\n",
+    );
+    md.push_str("Beyond the paper, which does not say how its run leaves the far start: the same scenarios with\n");
+    md.push_str("`[control] overlap = \"separate\"` (`scenarios/paper/5.1-case4-far-gv-r*-separate.toml`). The rule that\n");
+    md.push_str("made it work: an agent whose uncertainty disk overlaps another's spends its step moving apart along\n");
+    md.push_str("their line of centres, by half of what leaves a gap of 0.1 (r_i + r_j) (the moves of several overlaps\n");
+    md.push_str("add up), instead of following the law; once no disk overlaps, the GV cells are no longer empty and\n");
+    md.push_str("the centroidal law takes over (`docs/model.md`, \"Never collide\").\n\n");
+    md.push_str("| r^u (m) | paper | ours, paper policy | ours, separate | steps until no disks overlap | H, separate |\n|---|---|---|---|---|---|\n");
+    for (paper, sep) in rows {
+        let r = sep
+            .scenario
+            .swarm()
+            .disk_agents()
+            .and_then(|a| a.first())
+            .map_or(f64::NAN, |a| a.uncertainty_m);
+        let separated = separated_after(sep).map_or_else(|| "never".to_owned(), |k| k.to_string());
+        let _ = writeln!(
+            md,
+            "| {r} | 100.00 % | {:.2} % | {:.2} % | {separated} | {:.4} |",
+            pct(paper.summary.quality_ratio),
+            pct(sep.summary.quality_ratio),
+            sep.summary.h
+        );
+    }
+}
+
+/// The first step after which no two uncertainty disks overlap in a disk run's trajectory.
+fn separated_after(o: &Outcome) -> Option<usize> {
+    let radii: Vec<f64> = o
+        .scenario
+        .swarm()
+        .disk_agents()?
+        .iter()
+        .map(|a| a.uncertainty_m)
+        .collect();
+    let steps = o.paths.first()?.len();
+    (0..steps).find(|&k| {
+        (0..radii.len()).all(|i| {
+            (i + 1..radii.len()).all(|j| {
+                let (a, b) = (&o.paths[i][k], &o.paths[j][k]);
+                (a[1] - b[1]).hypot(a[2] - b[2]) >= radii[i] + radii[j]
+            })
+        })
+    })
 }
 
 pub(crate) fn reproduce(root: &Path, options: &Options) -> Result<()> {

@@ -33,6 +33,9 @@ pub use gvcover_control::Gains;
 /// Per-step caps on the motion (`[control.limits]`), in SI units and radians per second.
 pub use gvcover_control::MotionLimits;
 
+/// What agents whose uncertainty disks overlap do (`control.overlap`): `paper` or `separate`.
+pub use gvcover_control::OverlapPolicy;
+
 /// How `[control.gains]` is read (`control.gains.scale`, docs/model.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum GainScale {
@@ -67,6 +70,8 @@ pub struct ControlSpec {
     gain_scale: GainScale,
     limits: MotionLimits,
     keep_in_region: bool,
+    avoid_collisions: bool,
+    overlap: OverlapPolicy,
 }
 
 impl ControlSpec {
@@ -89,7 +94,29 @@ impl ControlSpec {
             gain_scale: GainScale::Absolute,
             limits: MotionLimits::UNLIMITED,
             keep_in_region: false,
+            avoid_collisions: false,
+            overlap: OverlapPolicy::Paper,
         }
+    }
+
+    /// The same settings with `avoid_collisions` and `overlap` set (issue 17 part 5).
+    pub(crate) fn with_collisions(self, avoid_collisions: bool, overlap: OverlapPolicy) -> Self {
+        Self {
+            avoid_collisions,
+            overlap,
+            ..self
+        }
+    }
+
+    /// `control.avoid_collisions` (default `false`): every step keeps the agents' horizontal
+    /// uncertainty disks apart, along the move and at its end (`gvcover_control::Collisions`).
+    pub fn avoid_collisions(&self) -> bool {
+        self.avoid_collisions
+    }
+
+    /// `control.overlap` (default `paper`): what agents whose uncertainty disks overlap do.
+    pub fn overlap(&self) -> OverlapPolicy {
+        self.overlap
     }
 
     /// The same settings with gains read as `scale` and the motion capped by `limits`.

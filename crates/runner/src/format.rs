@@ -162,6 +162,18 @@ pub(crate) struct RawControl {
     pub(crate) limits: Option<Spanned<RawLimits>>,
     /// Keep every uncertainty disk in the region and out of its holes (issue 16).
     pub(crate) keep_in_region: Option<Spanned<bool>>,
+    /// Keep the agents' uncertainty disks apart at every step (issue 17 part 5).
+    pub(crate) avoid_collisions: Option<Spanned<bool>>,
+    /// What overlapping uncertainty disks do (issue 17 part 5).
+    pub(crate) overlap: Option<Spanned<OverlapKind>>,
+}
+
+/// `control.overlap`: what agents whose uncertainty disks overlap do (issue 17 part 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum OverlapKind {
+    Paper,
+    Separate,
 }
 
 /// `control.gains.scale`: how the gains are read (docs/model.md).

@@ -402,6 +402,7 @@ impl Simulation {
                 s
             }
         })
+        .and_then(|s| s.with_collisions(spec.avoid_collisions(), spec.overlap()))
         .map_err(|source| RunError::Control { t_s: 0.0, source })?;
         let fleet = match scenario.vehicle() {
             Some(config) => Some(Fleet::new(config, stepper.swarm()).map_err(RunError::Vehicle)?),

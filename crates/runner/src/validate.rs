@@ -20,9 +20,9 @@ use toml::Spanned;
 
 use crate::control::whole_steps;
 use crate::format::{
-    DensityKind, GainScaleKind, LawKind, ModelChoice, Num, NumList, PartitionKind, RawAgent,
-    RawControl, RawDensity, RawPartition, RawRegion, RawScenario, RawSensor, RawUncertainty,
-    RawVehicle, SensorKind,
+    DensityKind, GainScaleKind, LawKind, ModelChoice, Num, NumList, OverlapKind, PartitionKind,
+    RawAgent, RawControl, RawDensity, RawPartition, RawRegion, RawScenario, RawSensor,
+    RawUncertainty, RawVehicle, SensorKind,
 };
 use crate::problem::{Problem, Source};
 use crate::scenario::{DegreeLimits, MAX_AGENTS, MAX_LENGTH_M};
@@ -153,6 +153,11 @@ pub(crate) fn validate(
                 }
                 _ => return Err(vec![internal(source)]),
             };
+            // `avoid_collisions` keeps disks apart; it cannot part disks that start overlapping.
+            if let Some(p) = collision_start(control.as_ref(), &swarm, raw.control.as_ref(), source)
+            {
+                return Err(vec![p]);
+            }
             Ok(Scenario {
                 name,
                 description,
@@ -1430,10 +1435,18 @@ impl Checker<'_> {
             Some(s) if *s.get_ref() == GainScaleKind::Region => GainScale::Region,
             _ => GainScale::Absolute,
         };
+        let overlap = match raw.overlap.as_ref().map(|o| *o.get_ref()) {
+            Some(OverlapKind::Separate) => gvcover_control::OverlapPolicy::Separate,
+            _ => gvcover_control::OverlapPolicy::Paper,
+        };
         Some(
             ControlSpec::new(law?, dt?, duration?, steps?, monotone, gains?)
                 .with_scale_and_limits(scale, limits?)
-                .with_keep_in_region(raw.keep_in_region.as_ref().is_some_and(|k| *k.get_ref())),
+                .with_keep_in_region(raw.keep_in_region.as_ref().is_some_and(|k| *k.get_ref()))
+                .with_collisions(
+                    raw.avoid_collisions.as_ref().is_some_and(|k| *k.get_ref()),
+                    overlap,
+                ),
         )
     }
 
@@ -1648,4 +1661,32 @@ impl CsvAgents {
         }));
         result
     }
+}
+
+/// The problem of a start that `avoid_collisions` cannot keep: two uncertainty disks overlap and
+/// `control.overlap` is `paper` (issue 17 part 5).
+fn collision_start(
+    control: Option<&ControlSpec>,
+    swarm: &Swarm,
+    raw: Option<&Spanned<RawControl>>,
+    source: &Source<'_>,
+) -> Option<Problem> {
+    let spec = control?;
+    if !spec.avoid_collisions() || spec.overlap() != gvcover_control::OverlapPolicy::Paper {
+        return None;
+    }
+    let (a, b, distance_m, needed_m) = gvcover_control::first_overlap(swarm)?;
+    let span = raw
+        .and_then(|r| r.get_ref().avoid_collisions.as_ref())
+        .map(Spanned::span);
+    Some(source.problem(
+        "control.avoid_collisions",
+        span,
+        Some("true".into()),
+        format!(
+            "agents[{a}] and agents[{b}] start with overlapping uncertainty disks ({} m apart, their radii add up to {} m); collision avoidance keeps disks apart but cannot part them: move the agents apart or set control.overlap = \"separate\"",
+            num_text(distance_m),
+            num_text(needed_m)
+        ),
+    ))
 }

@@ -276,6 +276,12 @@ impl Scenario {
             if c.keep_in_region() {
                 control.push(("keep_in_region", Value::Boolean(true)));
             }
+            if c.avoid_collisions() {
+                control.push(("avoid_collisions", Value::Boolean(true)));
+            }
+            if c.overlap() != gvcover_control::OverlapPolicy::Paper {
+                control.push(("overlap", Value::String(c.overlap().name().into())));
+            }
             root.insert("control".into(), table(control));
         }
         if let Some(v) = &self.vehicle {

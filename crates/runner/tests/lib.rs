@@ -5,6 +5,7 @@
 
 mod awgv;
 mod cli;
+mod collide;
 mod common;
 mod failure;
 mod fast;
