@@ -1,22 +1,26 @@
 //! Export-time checks of a [`Mission`]: stations apart, legs that keep the UAVs apart, legs that
-//! keep out of no-fly zones.
+//! keep out of no-fly zones. The queries are `gvcover-collide`'s (parry2d and parry3d).
 //!
 //! - **Stations.** Every pair's planned end positions are at least `r^q_i + r^q_j + margin` apart
-//!   horizontally.
-//! - **Legs between UAVs.** All UAVs take off together, climb vertically at `climb_m_s` to their
-//!   first station's altitude and fly their legs in straight lines at `speed_m_s`, holding at the
-//!   last station. Between consecutive breakpoints of two UAVs' paths both move linearly, so their
-//!   horizontal distance has a closed-form minimum (the time of closest approach of two points in
-//!   uniform motion, clamped to the interval); it must stay at least `r^q_i + r^q_j + margin`.
-//!   The check is on horizontal distance alone: the uncertainty cylinders are taken as unbounded
-//!   in height, which is conservative (two UAVs stacked vertically are refused too).
+//!   horizontally (the coverage model needs disjoint uncertainty disks whatever the altitudes).
+//! - **Legs between UAVs.** All UAVs take off together, climb vertically at `climb_m_s` from the
+//!   ground to their first station's altitude and fly their legs in straight lines at
+//!   `speed_m_s` (the altitude changing linearly along a leg), holding at the last station.
+//!   Between consecutive breakpoints of two UAVs' paths both move linearly, so their uncertainty
+//!   cylinders (the disk of radius `r^q`, widened by the margin for the first of the two, over
+//!   `[z − r^z, z + r^z]`) are cast against each other with parry3d's time of impact
+//!   (`gvcover_collide::first_contact`); they must never touch. Two UAVs may pass over each
+//!   other when their altitude intervals stay apart.
 //! - **Legs and no-fly zones.** No leg (nor the vertical take-off) brings a UAV's uncertainty disk
-//!   within the zone: the distance from the leg's segment to every hole and no-fly polygon is at
-//!   least `r^q`, and the segment does not start or end inside one. No-fly zones are prisms of
-//!   unbounded height.
+//!   within the zone: the distance from the leg's segment to every hole and no-fly polygon
+//!   (parry2d, `gvcover_collide::segment_ring_distance`) is at least `r^q`, and the segment does
+//!   not start or end inside one. No-fly zones are prisms of unbounded height.
 //!
 //! The first failure is returned, pairs in index order, so the message names one pair or leg.
+//! `tests/checks.rs` checks the casts against the closed form (the horizontal and vertical
+//! windows of two points in uniform motion).
 
+use gvcover_collide::{Cylinder, Disk, disk_gap, first_contact, segment_ring_distance};
 use gvcover_geometry::Coord;
 
 use crate::mission::Mission;
@@ -45,9 +49,9 @@ pub enum CheckError {
         /// The margin, metres.
         margin_m: f64,
     },
-    /// Two UAVs come too close while flying their legs.
+    /// Two UAVs' uncertainty cylinders touch while they fly their legs.
     #[error(
-        "UAVs {a} and {b} come {distance_m:.3} m apart at t = {t_s:.1} s while flying their legs (speed {speed_m_s} m/s); they need at least {needed_m:.3} m"
+        "UAVs {a} and {b} come {distance_m:.3} m apart horizontally and {vertical_m:.3} m vertically at t = {t_s:.1} s while flying their legs (speed {speed_m_s} m/s); they need at least {needed_m:.3} m horizontally or {needed_vertical_m:.3} m vertically"
     )]
     Legs {
         /// First agent.
@@ -60,6 +64,10 @@ pub enum CheckError {
         distance_m: f64,
         /// The separation they need, metres.
         needed_m: f64,
+        /// Their vertical distance then, metres.
+        vertical_m: f64,
+        /// The vertical separation that would do instead (`r^z_a + r^z_b`), metres.
+        needed_vertical_m: f64,
         /// The cruise speed, m/s.
         speed_m_s: f64,
     },
@@ -83,109 +91,41 @@ pub enum CheckError {
     },
 }
 
-/// Timed horizontal path: `(t, position)` breakpoints, linear in between, constant after.
-fn timed_path(m: &Mission, k: usize) -> Vec<(f64, Coord<f64>)> {
+/// Timed path: `(t, position, altitude)` breakpoints, linear in between, constant after.
+fn timed_path(m: &Mission, k: usize) -> Vec<(f64, Coord<f64>, f64)> {
     let a = &m.agents[k];
     let mut t = 0.0;
-    let mut out = vec![(0.0, a.launch)];
+    let mut out = vec![(0.0, a.launch, 0.0)];
     let z0 = a.stations.first().map_or(0.0, |s| s.z_m);
     t += z0 / m.climb_m_s;
-    out.push((t, a.launch));
+    out.push((t, a.launch, z0));
     let mut at = a.launch;
     for s in &a.stations {
         let d = (s.q.x - at.x).hypot(s.q.y - at.y);
         t += d / m.speed_m_s;
-        out.push((t, s.q));
+        out.push((t, s.q, s.z_m));
         at = s.q;
     }
     out
 }
 
-fn position_at(path: &[(f64, Coord<f64>)], t: f64) -> Coord<f64> {
+/// `[x, y, z]` on a timed path at time `t`.
+fn position_at(path: &[(f64, Coord<f64>, f64)], t: f64) -> [f64; 3] {
     for w in path.windows(2) {
-        let ((t0, p0), (t1, p1)) = (w[0], w[1]);
+        let ((t0, p0, z0), (t1, p1, z1)) = (w[0], w[1]);
         if t <= t1 {
             if t1 <= t0 {
-                return p1;
+                return [p1.x, p1.y, z1];
             }
             let s = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-            return Coord {
-                x: p0.x + s * (p1.x - p0.x),
-                y: p0.y + s * (p1.y - p0.y),
-            };
+            return [
+                p0.x + s * (p1.x - p0.x),
+                p0.y + s * (p1.y - p0.y),
+                z0 + s * (z1 - z0),
+            ];
         }
     }
-    path.last().map_or(Coord { x: 0.0, y: 0.0 }, |p| p.1)
-}
-
-/// The smallest `|d0 + s (d1 − d0)|` over `s ∈ [0, 1]`, and its `s`.
-fn closest(d0: Coord<f64>, d1: Coord<f64>) -> (f64, f64) {
-    let v = Coord {
-        x: d1.x - d0.x,
-        y: d1.y - d0.y,
-    };
-    let vv = v.x * v.x + v.y * v.y;
-    let s = if vv > 0.0 {
-        (-(d0.x * v.x + d0.y * v.y) / vv).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    ((d0.x + s * v.x).hypot(d0.y + s * v.y), s)
-}
-
-/// Distance from point `p` to segment `ab`.
-fn point_segment(p: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> f64 {
-    closest(
-        Coord {
-            x: a.x - p.x,
-            y: a.y - p.y,
-        },
-        Coord {
-            x: b.x - p.x,
-            y: b.y - p.y,
-        },
-    )
-    .0
-}
-
-/// Whether segments `ab` and `cd` cross or touch.
-fn segments_cross(a: Coord<f64>, b: Coord<f64>, c: Coord<f64>, d: Coord<f64>) -> bool {
-    gvcover_geometry::segments_intersect(a, b, c, d)
-}
-
-/// Distance between segments `ab` and `cd` (0 if they cross).
-fn segment_segment(a: Coord<f64>, b: Coord<f64>, c: Coord<f64>, d: Coord<f64>) -> f64 {
-    if segments_cross(a, b, c, d) {
-        return 0.0;
-    }
-    point_segment(a, c, d)
-        .min(point_segment(b, c, d))
-        .min(point_segment(c, a, b))
-        .min(point_segment(d, a, b))
-}
-
-/// Whether `p` lies inside the ring (even-odd rule).
-fn inside(ring: &[Coord<f64>], p: Coord<f64>) -> bool {
-    let mut c = false;
-    let n = ring.len();
-    for k in 0..n {
-        let (a, b) = (ring[k], ring[(k + 1) % n]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
-            c = !c;
-        }
-    }
-    c
-}
-
-/// Distance from segment `ab` to the zone bounded by `ring` (0 when it enters it).
-fn segment_zone(a: Coord<f64>, b: Coord<f64>, ring: &[Coord<f64>]) -> f64 {
-    if inside(ring, a) || inside(ring, b) {
-        return 0.0;
-    }
-    let n = ring.len();
-    (0..n)
-        .map(|k| segment_segment(a, b, ring[k], ring[(k + 1) % n]))
-        .fold(f64::INFINITY, f64::min)
+    path.last().map_or([0.0; 3], |p| [p.1.x, p.1.y, p.2])
 }
 
 /// Runs every check of the module docs with the separation margin `margin_m`.
@@ -198,9 +138,19 @@ pub fn check(m: &Mission, margin_m: f64) -> Result<(), CheckError> {
             let (Some(p), Some(q)) = (a.stations.last(), b.stations.last()) else {
                 continue;
             };
-            let d = (p.q.x - q.q.x).hypot(p.q.y - q.q.y);
             let needed = a.horizontal_m + b.horizontal_m + margin_m;
-            if d < needed {
+            let gap = disk_gap(
+                &Disk {
+                    centre: p.q,
+                    radius_m: a.horizontal_m + margin_m,
+                },
+                &Disk {
+                    centre: q.q,
+                    radius_m: b.horizontal_m,
+                },
+            );
+            let d = gap + needed;
+            if gap < 0.0 {
                 return Err(CheckError::Stations {
                     a: a.agent,
                     b: b.agent,
@@ -224,7 +174,7 @@ pub fn check(m: &Mission, margin_m: f64) -> Result<(), CheckError> {
         );
         for (leg, (to, what)) in legs.enumerate() {
             for (zone, ring) in m.holes.iter().enumerate() {
-                let d = segment_zone(at, to, ring);
+                let d = segment_ring_distance(at, to, ring);
                 if d < a.horizontal_m || (d == 0.0 && a.horizontal_m == 0.0) {
                     return Err(CheckError::NoFly {
                         agent: a.agent,
@@ -239,31 +189,45 @@ pub fn check(m: &Mission, margin_m: f64) -> Result<(), CheckError> {
             at = to;
         }
     }
-    // Legs between UAVs.
-    let paths: Vec<Vec<(f64, Coord<f64>)>> = (0..n).map(|k| timed_path(m, k)).collect();
+    // Legs between UAVs: the uncertainty cylinders in uniform motion between breakpoints.
+    let paths: Vec<Vec<(f64, Coord<f64>, f64)>> = (0..n).map(|k| timed_path(m, k)).collect();
     for i in 0..n {
         for j in i + 1..n {
-            let needed = m.agents[i].horizontal_m + m.agents[j].horizontal_m + margin_m;
+            let (a, b) = (&m.agents[i], &m.agents[j]);
+            let needed = a.horizontal_m + b.horizontal_m + margin_m;
             let mut times: Vec<f64> = paths[i].iter().chain(&paths[j]).map(|p| p.0).collect();
             times.sort_by(f64::total_cmp);
             times.dedup();
+            let cylinder = |p: [f64; 3], r: f64, h: f64| Cylinder {
+                centre: p,
+                radius_m: r,
+                half_height_m: h,
+            };
             for w in times.windows(2) {
                 let (t0, t1) = (w[0], w[1]);
-                let rel = |t: f64| {
-                    let (p, q) = (position_at(&paths[i], t), position_at(&paths[j], t));
-                    Coord {
-                        x: p.x - q.x,
-                        y: p.y - q.y,
-                    }
+                let dt = t1 - t0;
+                let velocity = |path: &[(f64, Coord<f64>, f64)]| {
+                    let (p, q) = (position_at(path, t0), position_at(path, t1));
+                    [(q[0] - p[0]) / dt, (q[1] - p[1]) / dt, (q[2] - p[2]) / dt]
                 };
-                let (d, s) = closest(rel(t0), rel(t1));
-                if d < needed {
+                let (va, vb) = (velocity(&paths[i]), velocity(&paths[j]));
+                let ca = cylinder(
+                    position_at(&paths[i], t0),
+                    a.horizontal_m + margin_m,
+                    a.vertical_m,
+                );
+                let cb = cylinder(position_at(&paths[j], t0), b.horizontal_m, b.vertical_m);
+                if let Some(tau) = first_contact(&ca, va, &cb, vb, dt) {
+                    let t = t0 + tau;
+                    let (p, q) = (position_at(&paths[i], t), position_at(&paths[j], t));
                     return Err(CheckError::Legs {
-                        a: m.agents[i].agent,
-                        b: m.agents[j].agent,
-                        t_s: t0 + s * (t1 - t0),
-                        distance_m: d,
+                        a: a.agent,
+                        b: b.agent,
+                        t_s: t,
+                        distance_m: (p[0] - q[0]).hypot(p[1] - q[1]),
                         needed_m: needed,
+                        vertical_m: (p[2] - q[2]).abs(),
+                        needed_vertical_m: a.vertical_m + b.vertical_m,
                         speed_m_s: m.speed_m_s,
                     });
                 }

@@ -4,4 +4,5 @@
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod area;
+mod checks;
 mod frame;
