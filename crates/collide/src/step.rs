@@ -74,7 +74,7 @@ pub fn overlapping_pairs(disks: &[Disk], within_m: f64) -> Vec<(usize, usize, f6
             }
         }
     }
-    pairs.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+    pairs.sort_by_key(|a| (a.0, a.1));
     pairs
 }
 
