@@ -11,6 +11,10 @@ use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::{self, ShapeCastOptions};
 use parry3d_f64::shape::Cylinder as ParryCylinder;
 
+/// How much the cylinders are shrunk, relatively, so that cylinders that only touch are not in
+/// contact.
+pub const TOUCH_REL: f64 = 1e-9;
+
 /// A vertical cylinder: the disk of radius `radius_m` around `(x, y)` over `[z − h, z + h]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cylinder {
@@ -28,7 +32,8 @@ fn v(p: [f64; 3]) -> Vector {
 }
 
 /// The first time in `[0, duration_s]` at which `a`, moving with velocity `va` (m/s), and `b`,
-/// moving with `vb`, touch (`Some(0.0)` when they already overlap), or `None`. Negative or
+/// moving with `vb`, overlap (`Some(0.0)` when they already do), or `None`; cylinders that only
+/// touch (to a relative [`TOUCH_REL`] of their sizes) do not count. Negative or
 /// non-finite radii, heights or durations give `None` only when parry cannot build the shapes; the
 /// callers validate them first.
 ///
@@ -54,8 +59,10 @@ pub fn first_contact(
     if !(ok(a) && ok(b) && duration_s >= 0.0) {
         return None;
     }
-    let ga = ParryCylinder::new(a.half_height_m, a.radius_m);
-    let gb = ParryCylinder::new(b.half_height_m, b.radius_m);
+    // Touching is not a contact: the sets are shrunk by a relative 1e-9 (a closed form's `≥`).
+    let k = 1.0 - TOUCH_REL;
+    let ga = ParryCylinder::new(a.half_height_m * k, a.radius_m * k);
+    let gb = ParryCylinder::new(b.half_height_m * k, b.radius_m * k);
     // Relative to `a`'s centre, so that coordinates far from the origin keep their precision.
     let rel = [
         b.centre[0] - a.centre[0],

@@ -43,4 +43,4 @@ pub mod zone;
 pub use zone::segment_ring_distance;
 pub mod cylinder;
 #[doc(inline)]
-pub use cylinder::{Cylinder, first_contact};
+pub use cylinder::{Cylinder, TOUCH_REL, first_contact};
