@@ -6,3 +6,4 @@
 mod area;
 mod checks;
 mod frame;
+mod kml_reader;
