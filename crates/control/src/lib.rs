@@ -66,6 +66,9 @@
 //!   ([`Stepper::with_keep_in_region`]); no collisions and the separation of overlapping
 //!   disks: [`Collisions`] with [`OverlapPolicy`] ([`Stepper::with_collisions`]).
 //!
+//! - Noisy localisation: [`Localisation`] ([`Stepper::with_localisation`]); limited
+//!   communication: [`LocalLaw`], [`local_views`], [`safe_range_m`].
+//!
 //! **Errors**: [`ControlError`].
 
 pub use gvcover_partition as partition;
@@ -105,6 +108,12 @@ pub use keep_in::KeepIn;
 pub mod collide;
 #[doc(inline)]
 pub use collide::{Collisions, OverlapPolicy, first_overlap};
+pub mod localisation;
+#[doc(inline)]
+pub use localisation::Localisation;
+pub mod local;
+#[doc(inline)]
+pub use local::{LocalLaw, LocalViews, local_views, safe_range_m};
 pub mod stepper;
 #[allow(deprecated)]
 #[doc(inline)]
