@@ -46,8 +46,8 @@ use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
 use crate::{
-    Collisions, ControlError, ControlLaw, Gains, KeepIn, Localisation, MotionLimits,
-    OverlapPolicy, PtzGradient, Swarm, Velocities,
+    Collisions, ControlError, ControlLaw, Gains, KeepIn, Localisation, MotionLimits, OverlapPolicy,
+    PtzGradient, Swarm, Velocities,
 };
 
 /// How far below the horizon the stepper keeps `|h| + δ`, radians.
