@@ -15,4 +15,5 @@ mod local;
 mod props;
 mod ptz;
 mod random_states;
+mod readme;
 mod stepper;
