@@ -63,7 +63,8 @@
 //!
 //! - Physical limits of a step and the scale-free gains: [`MotionLimits`] ([`Stepper::with_limits`],
 //!   [`advance_limited`]) and [`region_gains`]; no-fly zones: [`KeepIn`]
-//!   ([`Stepper::with_keep_in_region`]).
+//!   ([`Stepper::with_keep_in_region`]); no collisions and the separation of overlapping
+//!   disks: [`Collisions`] with [`OverlapPolicy`] ([`Stepper::with_collisions`]).
 //!
 //! - Noisy localisation: [`Localisation`] ([`Stepper::with_localisation`]); limited
 //!   communication: [`LocalLaw`], [`local_views`], [`safe_range_m`].
@@ -104,6 +105,9 @@ pub use limits::{MotionLimits, region_gains};
 pub mod keep_in;
 #[doc(inline)]
 pub use keep_in::KeepIn;
+pub mod collide;
+#[doc(inline)]
+pub use collide::{Collisions, OverlapPolicy, first_overlap};
 pub mod localisation;
 #[doc(inline)]
 pub use localisation::Localisation;

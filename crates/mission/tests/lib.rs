@@ -4,5 +4,6 @@
 #![allow(missing_docs, unreachable_pub, clippy::unwrap_used)]
 
 mod area;
+mod checks;
 mod frame;
 mod kml_reader;

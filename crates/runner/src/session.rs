@@ -418,6 +418,7 @@ impl Simulation {
                 s
             }
         })
+        .and_then(|s| s.with_collisions(spec.avoid_collisions(), spec.overlap()))
         // `[noise]`: the planner sees estimates of the true state (noise.rs).
         .and_then(|s| match scenario.noise() {
             Some(n) => s.with_localisation(Box::new(crate::SampledLocalisation::new(*n))),

@@ -5,6 +5,7 @@
 
 mod awgv;
 mod cli;
+mod collide;
 mod common;
 mod communication;
 mod failure;
