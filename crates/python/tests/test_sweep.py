@@ -143,11 +143,10 @@ def test_bad_sweeps_are_refused_before_anything_runs(tmp_path: Path) -> None:
 
 
 def test_dask_cluster_survives_a_killed_worker(
-    grid: tuple[Path, list[dict]], gvcover_bin: Path
+    grid: tuple[Path, list[dict]], gvcover_bin: Path, tmp_path: Path
 ) -> None:
     distributed = pytest.importorskip("distributed")
     file, expected = grid
-    # Long enough runs that a worker is killed while it runs one.
     with distributed.LocalCluster(
         n_workers=2,
         threads_per_worker=1,
@@ -158,37 +157,39 @@ def test_dask_cluster_survives_a_killed_worker(
     ) as cluster, distributed.Client(cluster) as client:
         assert gvcover.sweep(file, client=client) == expected
 
+        # Longer runs (200 to 300 steps), so that a worker is killed while it runs one.
         slow = sweep_file(
-            file.parent, GRID.replace("[1.0, 2.0, 3.0]", "[16.0, 20.0, 24.0]"), "py-sweep-slow"
+            file.parent, GRID.replace("[1.0, 2.0, 3.0]", "[40.0, 50.0, 60.0]"), "py-sweep-slow"
         )
+        out = tmp_path / "dask-out"
         pids = list(client.run(os.getpid).values())
         assert len(pids) == 2
         killed: list[int] = []
-        killed_at: list[float] = []
+        done_at_kill: list[int] = []
 
         def kill_one() -> None:
-            # Kill the first worker as soon as it is running a task of the sweep.
-            deadline = time.monotonic() + 60
+            # Kill a worker as soon as it is running a task of the sweep, and note how many runs
+            # were recorded then (out= appends each row as it arrives).
+            deadline = time.monotonic() + 120
             while time.monotonic() < deadline:
-                processing = client.processing()
-                busy = [w for w, tasks in processing.items() if tasks]
+                busy = [w for w, tasks in client.processing().items() if tasks]
                 if busy:
                     pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
-                    time.sleep(0.3)
+                    results = out / "results.jsonl"
+                    done = len(results.read_text().splitlines()) if results.exists() else 0
                     os.kill(pid, signal.SIGKILL)
                     killed.append(pid)
-                    killed_at.append(time.monotonic())
+                    done_at_kill.append(done)
                     return
-                time.sleep(0.05)
+                time.sleep(0.02)
 
         killer = threading.Thread(target=kill_one)
         killer.start()
-        rows = gvcover.sweep(slow, client=client)
-        returned_at = time.monotonic()
+        rows = gvcover.sweep(slow, client=client, out=out)
         killer.join()
         assert killed, "no worker was busy: nothing was killed"
-        # Killed mid-sweep, not after it.
-        assert killed_at[0] < returned_at - 0.5, (killed_at[0], returned_at)
+        # Killed mid-sweep: runs were still to come.
+        assert done_at_kill[0] < 12, done_at_kill
         # The nanny restarted the killed worker: a new process.
         assert killed[0] not in client.run(os.getpid).values()
 
