@@ -1,7 +1,7 @@
 //! `[control] avoid_collisions` and `overlap = "separate"`: the stepper's collision rules, with
 //! the queries of `gvcover-collide` (the crate that owns them).
 //!
-//! - **Avoiding collisions** ([`Collisions::avoid`]). After the law's step (and the motion limits
+//! - **Avoiding collisions** (`Collisions::avoid`). After the law's step (and the motion limits
 //!   and `keep_in_region`), each agent's new ground position is projected onto its buffered cell:
 //!   the half-planes that keep its horizontal uncertainty disk on its side of every neighbour's,
 //!   each pair sharing the gap between them half and half ([`gvcover_collide::limit_moves`]). The
@@ -10,7 +10,7 @@
 //!   uniformly over the step). With `keep_in_region` as well, a projected move is then only
 //!   shortened by the keep-in path check ([`KeepIn::shorten`]), never projected again: a shorter
 //!   move stays in the convex cell, so both invariants hold.
-//! - **Separating** ([`Collisions::separate`]). With `overlap = "separate"`, an agent whose disk
+//! - **Separating** (`Collisions::separate`). With `overlap = "separate"`, an agent whose disk
 //!   overlaps another's at the start of a step spends the step moving apart along their line of
 //!   centres ([`gvcover_collide::separation_moves`], capped by the horizontal speed limit) instead
 //!   of following the law on its ground position; altitude and camera angles still follow the law.
