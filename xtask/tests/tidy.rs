@@ -362,21 +362,31 @@ fn every_reference_to_a_repository_file_resolves() {
     );
 }
 
+/// `FILE:LINE: TEXT` (relative to `root`) of every line of `files` that contains `needle`.
+fn lines_containing(
+    root: &Path,
+    files: impl IntoIterator<Item = PathBuf>,
+    needle: &str,
+) -> Vec<String> {
+    let mut found = Vec::new();
+    for file in files {
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            if line.contains(needle) {
+                let rel = file.strip_prefix(root).unwrap();
+                found.push(format!("{}:{}: {}", rel.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    found
+}
+
 #[test]
 fn no_file_cites_the_reading_notes_outside_the_repository() {
     // The name is assembled so that this file does not mention it.
     let needle = ["NOTES", ".md"].concat();
     let root = root();
-    let mut found = Vec::new();
-    for file in text_files(&root) {
-        let text = std::fs::read_to_string(&file).unwrap();
-        for (i, line) in text.lines().enumerate() {
-            if line.contains(&needle) {
-                let rel = file.strip_prefix(&root).unwrap();
-                found.push(format!("{}:{}: {}", rel.display(), i + 1, line.trim()));
-            }
-        }
-    }
+    let found = lines_containing(&root, text_files(&root), &needle);
     assert!(
         found.is_empty(),
         "{needle} is not in the repository; cite the section of docs/model.md instead:\n{}",
@@ -391,19 +401,10 @@ fn no_crate_reads_files_outside_itself() {
     // `"../..` catches `join("../..")` as well as `"../../scenarios`.
     let needle = ["\"", "../", ".."].concat();
     let root = root();
-    let mut found = Vec::new();
-    for file in text_files(&root.join("crates")) {
-        if file.extension().is_none_or(|e| e != "rs") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&file).unwrap();
-        for (i, line) in text.lines().enumerate() {
-            if line.contains(&needle) {
-                let rel = file.strip_prefix(&root).unwrap();
-                found.push(format!("{}:{}: {}", rel.display(), i + 1, line.trim()));
-            }
-        }
-    }
+    let rust = text_files(&root.join("crates"))
+        .into_iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "rs"));
+    let found = lines_containing(&root, rust, &needle);
     assert!(
         found.is_empty(),
         "paths outside the crate, missing from its package:\n{}",

@@ -120,6 +120,10 @@ def sweep(
     it); the others are unaffected. ``progress`` (default: when stderr is a terminal) prints the
     count and an ETA on stderr.
     """
+    # Checked before anything is read or written (out= creates its directory).
+    n = jobs if jobs is not None else (os.cpu_count() or 1)
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+        raise ValueError(f"jobs: must be a whole number of at least 1, got {jobs!r}")
     plan = _plan(path_or_dict)
     tasks: list[tuple[str, str]] = plan.tasks()
     recorder = plan.recorder(os.fspath(out)) if out is not None else None
@@ -135,9 +139,6 @@ def sweep(
         report(json.loads(line))
 
     if client is None:
-        n = jobs if jobs is not None else (os.cpu_count() or 1)
-        if not isinstance(n, int) or isinstance(n, bool) or n < 1:
-            raise ValueError(f"jobs: must be a whole number of at least 1, got {jobs!r}")
         _local(todo, n, done)
     else:
         _dask(client, plan.sweep_id, todo, done)
