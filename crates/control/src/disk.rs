@@ -18,8 +18,10 @@
 //! same speed: hence the minus sign. The disk's boundary moves rigidly with `q_i`. `∂Ω` does not
 //! move. With equal disks both covering a Voronoi bisector, the two hyperbolic terms cancel.
 //!
-//! The arcs are found from the tags of the cells before the intersection with `Ω`
-//! ([`gvcover_partition::GvCells::convex`]): edges tagged `CurveId(j)` lie on `∂H_ij`. Each run of
+//! The arcs are found from the tags of the covered cells before the intersection with `Ω`
+//! ([`gvcover_partition::gv::covered_cells`]: each cell ∩ its flattened guaranteed disk, built
+//! from the disk so that it depends only on the neighbours that cut the disk): edges tagged
+//! `CurveId(j)` lie on `∂H_ij`. Each run of
 //! such edges is integrated over its hyperbola parameter, slightly extended, with the weight
 //! `[γ ∈ C_i][γ ∈ Ω][γ ∈ H_ik for the other tagged k]` evaluated exactly, so the corners are where
 //! the curves cross, not where the flattened polygons do ([`crate::arcs`]).
@@ -28,7 +30,7 @@ use gvcover_geometry::region::fast_hypot;
 use gvcover_geometry::{
     ConvexRegion, Coord, CurveId, CurvedPolygon, Density, HyperbolicHalfPlane, Region, Tolerance,
 };
-use gvcover_partition::gv::convex_cells;
+use gvcover_partition::gv::covered_cells;
 use gvcover_partition::{
     DiskPartitionKind, PairBoundary, PairConstraint, PairWeight, PartitionError, pair_constraint,
     pair_weights,
@@ -75,11 +77,12 @@ pub fn disk_gradient(
     tol: &Tolerance,
 ) -> Result<Vec<Coord<f64>>, ControlError> {
     check_agents(agents)?;
-    // The tagged cells before the intersection with Ω are all the gradient reads (Ω enters
-    // through the weights), so that intersection is not computed.
-    let convex = convex_cells(region, agents, kind, tol);
+    // The tagged covered cells before the intersection with Ω are all the gradient reads (Ω
+    // enters through the weights), so neither the whole cells nor that intersection are
+    // computed.
+    let covered = covered_cells(region, agents, kind, tol);
     Ok(disk_gradient_with_cells(
-        region, density, agents, kind, &convex, tol,
+        region, density, agents, kind, &covered, tol,
     ))
 }
 
@@ -92,20 +95,24 @@ pub(crate) fn check_agents(agents: &[DiskAgent]) -> Result<(), ControlError> {
     Ok(())
 }
 
-/// [`disk_gradient`] for cells already computed (`convex` as in
-/// [`gvcover_partition::GvCells::convex`], for the same agents and kind).
+/// [`disk_gradient`] for covered cells already computed (`covered` as
+/// [`gvcover_partition::gv::covered_cells`] gives them, or [`Evaluation::covered_cells`](gvcover_partition::Evaluation::covered_cells),
+/// for the same agents and kind).
+///
+/// Everything it reads of the cells lies in the guaranteed disks, so an agent's gradient is a
+/// function of the agents within the safe range ([`crate::safe_range_m`]) bit for bit.
 pub fn disk_gradient_with_cells(
     region: &Region,
     density: &Density,
     agents: &[DiskAgent],
     kind: DiskPartitionKind,
-    convex: &[CurvedPolygon],
+    covered: &[CurvedPolygon],
     tol: &Tolerance,
 ) -> Vec<Coord<f64>> {
     let weights = pair_weights(agents, kind);
     let parts: Vec<Terms> = (0..agents.len())
         .into_par_iter()
-        .map(|j| agent_terms(region, density, agents, &weights, convex, j, tol))
+        .map(|j| agent_terms(region, density, agents, &weights, covered, j, tol))
         .collect();
     let mut grad = vec![Coord { x: 0.0, y: 0.0 }; agents.len()];
     for (j, t) in parts.into_iter().enumerate() {
@@ -318,7 +325,32 @@ fn agent_terms(
         }
         let (first, second) = (params[0], params[1]);
         let (last, before) = (params[params.len() - 1], params[params.len() - 2]);
-        let (lo, hi) = (first - (second - first), last + (last - before));
+        // Widened by a piece each way, and by at least two chords of the flattened disk (the
+        // speed along the branch is at least `β`): a run that ends on the disk's flattened circle
+        // ends up to a sagitta inside the true one, whose crossing the range must hold.
+        let widen = 2.0 * disk.a * tol.max_turn_rad / h.beta();
+        // ... and cut to the part of the branch in the closed disk, `|t| ≤ T`: the distance from
+        // the focus `q_j` of an inner branch is `c cosh t − α` (from the other focus, an outer
+        // branch's, `c cosh t + α`). Outside it the weight is zero; and inside it only
+        // neighbours whose boundaries meet `∂H_ji` in `C_j` can cross, which a local view holds
+        // ([`crate::safe_range_m`]), so the knots do not depend on the agents far from `i`.
+        let reach = if outer {
+            disk.a - h.alpha()
+        } else {
+            disk.a + h.alpha()
+        };
+        let cosh_t = reach / h.c();
+        if !(cosh_t >= 1.0) {
+            continue;
+        }
+        let t_disk = cosh_t.acosh();
+        let (lo, hi) = (
+            (first - (second - first).max(widen)).max(-t_disk),
+            (last + (last - before).max(widen)).min(t_disk),
+        );
+        if !(hi > lo) {
+            continue;
+        }
         // Quadrature knots over the run, widened by one piece each way: the flattening's chord
         // bound, but turns of up to `QUADRATURE_TURN_RAD` (all Gauss-Legendre needs), so a few
         // pieces where the cell has a vertex every 0.015 rad.

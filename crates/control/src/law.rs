@@ -145,14 +145,14 @@ impl ControlLaw for GradientLaw {
             Swarm::Ptz { camera, agents } => Ok(Velocities::Ptz(crate::ptz_gradient_with(
                 region, density, camera, agents, evaluation, tol,
             )?)),
-            Swarm::Disk { partition, agents } if evaluation.gv_cells.len() == agents.len() => {
+            Swarm::Disk { partition, agents } if evaluation.covered_cells.len() == agents.len() => {
                 crate::disk::check_agents(agents)?;
                 Ok(Velocities::Disk(crate::disk_gradient_with_cells(
                     region,
                     density,
                     agents,
                     *partition,
-                    &evaluation.gv_cells,
+                    &evaluation.covered_cells,
                     tol,
                 )))
             }

@@ -163,12 +163,16 @@ fn gv_gradient_in_the_concave_region_with_a_gaussian() {
     let region = concave();
     let agents = notch_agents();
     let g = Gaussian::new(c(2.6, 1.6), [[1.5, 0.2], [0.2, 1.0]]).unwrap();
+    // With the flattening of `fine` the difference quotient of `H` at this state is off by
+    // 4.6e-4 (scaled) for agent 2's x component, its hyperbolic arcs' flattening jumping within
+    // the step (at 3 mm and 0.1 mm it is within 3e-5 and 1e-4 of the gradient, which the
+    // covered cells built from the disks left unchanged to 1e-16); ten times finer it settles.
     check(
         &region,
         &Density::Gaussian(g),
         &agents,
         DiskPartitionKind::Gv,
-        &fine(&region),
+        &fine(&region).refined(0.1),
         REL,
     );
     check(

@@ -58,3 +58,134 @@ proptest! {
         prop_assert!(alone.h_local >= h - 1e-3 * h.max(1.0));
     }
 }
+
+/// A disk swarm's directions, as bits.
+fn bits(v: &Velocities) -> Vec<[u64; 2]> {
+    disk_directions(v)
+        .iter()
+        .map(|g| [g[0].to_bits(), g[1].to_bits()])
+        .collect()
+}
+
+/// The state of every agent of a disk swarm, as bits.
+fn disk_state_bits(swarm: &Swarm) -> Vec<[u64; 2]> {
+    swarm
+        .disk_agents()
+        .unwrap()
+        .iter()
+        .map(|a| [a.q.x.to_bits(), a.q.y.to_bits()])
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// GV and Voronoi disks: with a range at least the safe range, every agent's direction from
+    /// its own neighbourhood is its full-information gradient bit for bit (its covered cell and
+    /// its neighbours' are built from the disks, so the far agents that drop out of the views
+    /// change no operation on them), whether the full law partitions again or reuses an
+    /// evaluation's cells, and `Σ H_i` is `H` bit for bit. Swarms large enough that the range
+    /// prunes, and a whole short run of the stepper ends in the same state bit for bit.
+    #[test]
+    fn the_safe_range_gives_the_full_information_gradient_bit_for_bit(
+        points in proptest::collection::vec(
+            (0.0..12.0f64, 0.0..12.0f64, 0.3..0.8f64, 0.0..0.12f64),
+            8..40,
+        ),
+        kind in 0usize..2,
+        extra in 0.0..1.0f64,
+    ) {
+        use gvcover_control::{LocalLaw, Stepper, StepperConfig, evaluate_swarm};
+        let kind = [DiskPartitionKind::Gv, DiskPartitionKind::Voronoi][kind];
+        let region = square(12.0);
+        let tol = Tolerance::for_region(&region);
+        let swarm = Swarm::disk(kind, points.iter().map(|&(x, y, rs, ru)| disk(x, y, rs, ru)).collect());
+        let law = GradientLaw;
+        let full = law.velocities(&region, &Density::Uniform, &swarm, &tol).unwrap();
+        let e = evaluate_swarm(&region, &Density::Uniform, &swarm, &tol).unwrap();
+        let reused = law.velocities_evaluated(&region, &Density::Uniform, &swarm, &e, &tol).unwrap();
+        prop_assert_eq!(bits(&full), bits(&reused));
+        let range = safe_range_m(&swarm).unwrap() + extra;
+        let views = local_views(&law, &region, &Density::Uniform, &swarm, range, &tol).unwrap();
+        prop_assert_eq!(bits(&views.velocities), bits(&full), "range {} m", range);
+        prop_assert!(views.fewest_neighbours < swarm.len() || swarm.len() < 12, "the range prunes");
+        prop_assert_eq!(views.h_local.to_bits(), e.h.to_bits(), "{} vs {}", views.h_local, e.h);
+        let local = LocalLaw::new(Box::new(GradientLaw), range);
+        prop_assert_eq!(bits(&local.velocities(&region, &Density::Uniform, &swarm, &tol).unwrap()), bits(&full));
+        // A short run: the local law's agents fly where the full-information ones do.
+        let run = |law: Box<dyn ControlLaw>| {
+            let mut stepper = Stepper::new(
+                region.clone(),
+                Density::Uniform,
+                swarm.clone(),
+                law,
+                StepperConfig::default(),
+                tol,
+            )
+            .unwrap();
+            for _ in 0..3 {
+                stepper.step().unwrap();
+            }
+            disk_state_bits(stepper.swarm())
+        };
+        // A disk swarm's safe range depends on the radii only: it holds at every step.
+        prop_assert_eq!(run(Box::new(GradientLaw)), run(Box::new(LocalLaw::new(Box::new(GradientLaw), range))));
+    }
+}
+
+/// The shipped `communication-square` scenario's swarm (nine GV disks of radius 1 m and
+/// uncertainty 0.1 m on a 0.8 m lattice in an 8 m square, gain 1, steps of 0.1 s): with the
+/// safe range, 2.2 m, thirty steps of the local law end where the full-information law's do, bit
+/// for bit, though the range prunes (the lattice's corners are 2.26 m apart) and the disks
+/// overlap their neighbours' cells everywhere.
+#[test]
+fn the_lattice_of_communication_square_flies_the_full_information_run_bit_for_bit() {
+    use gvcover_control::{Gains, LocalLaw, Stepper, StepperConfig};
+    let region = square(8.0);
+    let tol = Tolerance::for_region(&region);
+    let agents: Vec<_> = (0..9)
+        .map(|k| {
+            disk(
+                1.0 + 0.8 * (k / 3) as f64,
+                1.0 + 0.8 * (k % 3) as f64,
+                1.0,
+                0.1,
+            )
+        })
+        .collect();
+    let swarm = Swarm::disk(DiskPartitionKind::Gv, agents);
+    let safe = safe_range_m(&swarm).unwrap();
+    assert!((safe - 2.2).abs() < 1e-12, "{safe}");
+    assert!(neighbours(&swarm, 0, safe).len() < 9, "the range prunes");
+    let config = StepperConfig {
+        dt_s: 0.1,
+        gains: Gains {
+            xy: 1.0,
+            ..Gains::default()
+        },
+        ..StepperConfig::default()
+    };
+    let run = |law: Box<dyn ControlLaw>| {
+        let mut stepper = Stepper::new(
+            region.clone(),
+            Density::Uniform,
+            swarm.clone(),
+            law,
+            config,
+            tol,
+        )
+        .unwrap();
+        (0..30)
+            .map(|_| {
+                stepper.step().unwrap();
+                disk_state_bits(stepper.swarm())
+            })
+            .collect::<Vec<_>>()
+    };
+    let full = run(Box::new(GradientLaw));
+    let local = run(Box::new(LocalLaw::new(Box::new(GradientLaw), safe)));
+    for (k, (f, l)) in full.iter().zip(&local).enumerate() {
+        assert_eq!(f, l, "step {}", k + 1);
+    }
+    assert_ne!(full[0], full[29], "the agents move");
+}

@@ -2,7 +2,7 @@
 
 use gvcover_geometry::{
     Coord, CurveId, CurvedPolygon, Density, LineString, MultiPolygon, Polygon, Region, Tolerance,
-    clip_convex, flattened_ring,
+    flattened_ring,
 };
 use gvcover_sensing::{
     DiskAgent, PtzCamera, PtzPose, SensingError, Uncertainty, footprint, guaranteed_footprint,
@@ -113,6 +113,11 @@ pub struct Evaluation {
     /// ([`crate::GvCells::convex`]), which the gradient of the same swarm reuses instead of
     /// partitioning again. Empty for PTZ swarms.
     pub gv_cells: Vec<CurvedPolygon>,
+    /// Disk swarms: each agent's covered cell before the intersection with `Ω`, its cell ∩ its
+    /// flattened guaranteed disk with its edge tags ([`crate::gv::covered_cells`]), which
+    /// `covered_measure` is taken over and the gradient of the same swarm reads. Empty for PTZ
+    /// swarms.
+    pub covered_cells: Vec<CurvedPolygon>,
     /// The tolerances the evaluation was computed with. [`Footprint::ring`] with them flattens a
     /// report's footprints as the evaluation flattens them (a guaranteed disk's ring is the one
     /// its `∫ φ` is taken over).
@@ -205,6 +210,7 @@ pub fn evaluate_ptz(
         ties: partition.ties,
         agents: reports,
         gv_cells: Vec::new(),
+        covered_cells: Vec::new(),
         tolerance: *tol,
     })
 }
@@ -233,7 +239,8 @@ pub fn evaluate_disk(
     tol: &Tolerance,
 ) -> Result<Evaluation, PartitionError> {
     crate::gv::check_disk_agents(agents)?;
-    let GvCells { convex, cells } = crate::gv::gv_cells_of_checked(region, agents, kind, tol);
+    let (GvCells { convex, cells }, covered_cells) =
+        crate::gv::gv_and_covered_cells_of_checked(region, agents, kind, tol);
     let region_measure = density.integrate_polygon(region.polygon());
     // Per agent and independent: in parallel, collected in index order; the sums below run in
     // that order, so the result does not depend on the number of threads. Each cell moves into
@@ -252,10 +259,9 @@ pub fn evaluate_disk(
                     }
                     let footprint =
                         density.integrate_polygon(&Polygon::new(LineString::new(ring), vec![]));
-                    let seen = clip_convex(&convex[i], &disk, SENSING_CURVE, tol);
                     (
                         Footprint::disk(agent.q, disk.a),
-                        crate::awgv::cell_in_region(region, &seen, kind, tol),
+                        crate::awgv::cell_in_region(region, &covered_cells[i], kind, tol),
                         footprint,
                         Some((agent.q, disk.a)),
                     )
@@ -299,6 +305,7 @@ pub fn evaluate_disk(
         ties: Vec::new(),
         agents: reports,
         gv_cells: convex,
+        covered_cells,
         tolerance: *tol,
     })
 }

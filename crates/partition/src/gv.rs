@@ -129,6 +129,24 @@ pub(crate) fn gv_cells_of_checked(
     GvCells { convex, cells }
 }
 
+/// The convex cells, the cells within `Ω` and the covered cells ([`covered_cells`]) of agents
+/// that passed [`check_disk_agents`], from one neighbour query per agent.
+pub(crate) fn gv_and_covered_cells_of_checked(
+    region: &Region,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+) -> (GvCells, Vec<CurvedPolygon>) {
+    let (convex, covered): (Vec<_>, Vec<_>) = cells_of(region, agents, kind, tol, Want::Both)
+        .into_iter()
+        .unzip();
+    let cells = convex
+        .par_iter()
+        .map(|c| cell_in_region(region, c, kind, tol))
+        .collect();
+    (GvCells { convex, cells }, covered)
+}
+
 /// The cells before the intersection with `Ω` (see [`GvCells::convex`]), for agents that passed
 /// [`DiskAgent::check`] (as [`gv_cells`] checks them); an agent with a non-finite position gets an
 /// empty cell and does not affect the others.
@@ -138,12 +156,66 @@ pub fn convex_cells(
     kind: DiskPartitionKind,
     tol: &Tolerance,
 ) -> Vec<CurvedPolygon> {
+    cells_of(region, agents, kind, tol, Want::Convex)
+        .into_iter()
+        .map(|(convex, _)| convex)
+        .collect()
+}
+
+/// Each agent's covered cell before the intersection with `Ω`: its cell ∩ its flattened
+/// guaranteed disk, edges tagged `CurveId(j)` on the boundary against agent `j` and
+/// [`crate::SENSING_CURVE`] on the disk's circle; empty for an agent with an empty guaranteed
+/// disk or cell (agents as for [`convex_cells`]).
+///
+/// Built from the flattened disk, clipped by the neighbours nearest first (not by clipping the
+/// cell [`convex_cells`] gives), so that its exact value depends only on the agent and the
+/// neighbours that can cut its disk: those within `2 ρ_i + r_i + r_j` (`2 ρ_i + r_i + r_j + s_j −
+/// s_i` for AWGV). The cell's own construction starts from a window that far agents set, and
+/// its flattened arcs move with it at rounding level; the covered cells do not, which is what
+/// makes a local view ([`docs/model.md` §13](https://github.com/gvcover/gvcover/blob/main/docs/model.md#13-limited-communication))
+/// give the full-information `H_i` and gradient bit for bit.
+pub fn covered_cells(
+    region: &Region,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+) -> Vec<CurvedPolygon> {
+    cells_of(region, agents, kind, tol, Want::Covered)
+        .into_iter()
+        .map(|(_, covered)| covered)
+        .collect()
+}
+
+/// Which cells [`cells_of`] builds (the one not asked for is left empty).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Want {
+    Convex,
+    Covered,
+    Both,
+}
+
+/// Each agent's convex cell and covered cell ([`convex_cells`], [`covered_cells`]), as `want`
+/// asks, from one neighbour query per agent.
+pub(crate) fn cells_of(
+    region: &Region,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    want: Want,
+) -> Vec<(CurvedPolygon, CurvedPolygon)> {
     let weights = pair_weights(agents, kind);
     let finite = |a: &DiskAgent| a.q.x.is_finite() && a.q.y.is_finite();
     let index = Index::new(agents, finite);
     // The largest `r_j + s_j` (the pruning bound of the module docs; `r_max` for GV).
     let w_max = weights.iter().map(|w| w.r + w.s).fold(0.0, f64::max);
     let (frame, pad) = window(region);
+    let scan = Scan {
+        agents,
+        weights: &weights,
+        w_max,
+        index: &index,
+        tol,
+    };
     // One cell per agent, independent of the others: in parallel on rayon's pool (the caller's
     // thread count), collected in index order, so the result does not depend on the threads.
     // Each worker keeps its clipping buffers from cell to cell ([`CellScratch`]).
@@ -151,15 +223,46 @@ pub fn convex_cells(
         .par_iter()
         .enumerate()
         .map_init(CellScratch::default, |scratch, (i, a)| {
-            if finite(a) {
+            if !finite(a) {
+                return (CurvedPolygon::empty(), CurvedPolygon::empty());
+            }
+            let near = scan.near(i);
+            let convex = if want == Want::Covered {
+                CurvedPolygon::empty()
+            } else {
                 let own = frame_holding(&frame, a.q, weights[i], pad);
                 let frame = own.as_ref().unwrap_or(&frame);
-                cell_of(i, agents, &weights, w_max, &index, frame, tol, scratch)
-            } else {
+                cell_of(i, &scan, &near, frame, scratch)
+            };
+            let covered = if want == Want::Convex {
                 CurvedPolygon::empty()
-            }
+            } else {
+                covered_of(i, &scan, &near, scratch)
+            };
+            (convex, covered)
         })
         .collect()
+}
+
+/// What every cell's scan of its neighbours reads.
+struct Scan<'a> {
+    agents: &'a [DiskAgent],
+    weights: &'a [PairWeight],
+    w_max: f64,
+    index: &'a Index,
+    tol: &'a Tolerance,
+}
+
+impl Scan<'_> {
+    /// The [`NEAR`] agents nearest agent `i` (a query costs far more per agent than the clipping
+    /// test that dismisses most of them), by distance and then index: the index's order, the
+    /// same in any subset of the swarm that holds them.
+    fn near(&self, i: usize) -> Vec<(f64, usize)> {
+        let mut near: Vec<(f64, usize)> = Vec::with_capacity(NEAR);
+        near.extend(self.index.by_distance(self.agents[i].q).take(NEAR));
+        near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        near
+    }
 }
 
 /// Where the neighbours come from, by increasing distance: a bucket grid when the swarm spreads
@@ -277,37 +380,23 @@ const WINDOW_GROWTH: f64 = 4.0;
 /// (the pruning bound holds for any convex starting set); if the cell reaches a side of the window
 /// that is not a side of the frame, the true cell may extend beyond it, and the cell is rebuilt in
 /// a window [`WINDOW_GROWTH`] times wider, up to the frame itself.
-#[allow(clippy::too_many_arguments)]
 fn cell_of(
     i: usize,
-    agents: &[DiskAgent],
-    weights: &[PairWeight],
-    w_max: f64,
-    index: &Index,
+    scan: &Scan<'_>,
+    near: &[(f64, usize)],
     frame: &CurvedPolygon,
-    tol: &Tolerance,
     scratch: &mut CellScratch,
 ) -> CurvedPolygon {
-    let qi = agents[i].q;
-    // The nearest agents, found once for every window (a query costs far more per agent than the
-    // clipping test that dismisses most of them).
-    let mut near: Vec<(f64, usize)> = Vec::with_capacity(NEAR);
-    near.extend(index.by_distance(qi).take(NEAR));
+    let qi = scan.agents[i].q;
+    let tol = scan.tol;
     let CellScratch {
         cell,
         clip,
         outside,
     } = scratch;
-    // The finished cell, copied out at its size (`Vec::clone` allocates exactly its length).
-    let finished = |cell: &CurvedPolygon| CurvedPolygon {
-        points: cell.points.clone(),
-        edges: cell.edges.clone(),
-    };
     let (Some((fmin, fmax)), Some(&(d, _))) = (frame.bounds(), near.get(WINDOW_NEIGHBOUR)) else {
         cell.set_from(frame);
-        clipped_cell(
-            i, agents, weights, w_max, index, &near, cell, tol, clip, outside,
-        );
+        clipped_cell(i, scan, near, cell, None, clip, outside);
         return finished(cell);
     };
     let mut half = d.max(tol.merge_m);
@@ -326,9 +415,7 @@ fn cell_of(
         } else {
             cell.set_rectangle(wmin, wmax);
         }
-        clipped_cell(
-            i, agents, weights, w_max, index, &near, cell, tol, clip, outside,
-        );
+        clipped_cell(i, scan, near, cell, None, clip, outside);
         // Sides of the window inside the frame; a vertex exactly on one means the cell was cut
         // by the window (clipping keeps points on straight edges exactly on them).
         let artificial = |p: &Coord<f64>| {
@@ -344,26 +431,75 @@ fn cell_of(
     }
 }
 
+/// The finished cell, copied out of the scratch at its size (`Vec::clone` allocates exactly its
+/// length).
+fn finished(cell: &CurvedPolygon) -> CurvedPolygon {
+    CurvedPolygon {
+        points: cell.points.clone(),
+        edges: cell.edges.clone(),
+    }
+}
+
+/// Agent `i`'s covered cell ([`covered_cells`]): its flattened guaranteed disk clipped by the
+/// neighbours nearest first. Every step is a function of the disk and of the neighbours that cut
+/// it, in the order of their distances, so a subset of the swarm that holds those neighbours
+/// gives the same polygon bit for bit.
+fn covered_of(
+    i: usize,
+    scan: &Scan<'_>,
+    near: &[(f64, usize)],
+    scratch: &mut CellScratch,
+) -> CurvedPolygon {
+    let Some(disk) = scan.agents[i].guaranteed_disk() else {
+        return CurvedPolygon::empty();
+    };
+    let CellScratch {
+        cell,
+        clip,
+        outside,
+    } = scratch;
+    cell.set_from(&CurvedPolygon::from_region(
+        &disk,
+        crate::SENSING_CURVE,
+        scan.tol,
+    ));
+    clipped_cell(
+        i,
+        scan,
+        near,
+        cell,
+        Some((disk.center, disk.a)),
+        clip,
+        outside,
+    );
+    finished(cell)
+}
+
 /// How many nearest agents [`cell_of`] fetches at once; the scan goes on in the index past them
 /// when the pruning bound asks for more.
 const NEAR: usize = 16;
 
 /// Clips `cell` in place by the GV half-planes of agent `i`'s neighbours, nearest first, with the safe
 /// pruning bound of the module docs. `near` holds the first neighbours by distance (with their
-/// distances), as the index returns them.
-#[allow(clippy::too_many_arguments)]
+/// distances), as [`Scan::near`] gives them. `disk` (centre, radius), when given, holds `cell`: a
+/// half-plane whose level bound shows it holds the disk is skipped without looking at the
+/// vertices (it cannot cut).
 fn clipped_cell(
     i: usize,
-    agents: &[DiskAgent],
-    weights: &[PairWeight],
-    w_max: f64,
-    index: &Index,
+    scan: &Scan<'_>,
     near: &[(f64, usize)],
     cell: &mut CurvedPolygon,
-    tol: &Tolerance,
+    disk: Option<(Coord<f64>, f64)>,
     scratch: &mut ClipScratch,
     outside: &mut OutsideScratch,
 ) {
+    let Scan {
+        agents,
+        weights,
+        w_max,
+        index,
+        tol,
+    } = *scan;
     let qi = agents[i].q;
     let wi = weights[i];
     let mut reach = max_distance(cell, qi);
@@ -393,6 +529,12 @@ fn clipped_cell(
             }
             PairConstraint::Free => continue,
             PairConstraint::Bounded(PairBoundary::Inner(h)) => {
+                // The level is `K`-Lipschitz: at most `level(c) + K ρ` over the disk.
+                if let Some((c, rho)) = disk
+                    && h.level(c) + h.level_lipschitz() * rho <= 0.0
+                {
+                    continue;
+                }
                 // The half-plane is convex: holding the bounding box's corners, it holds the
                 // cell, and four level values replace one per vertex for most neighbours.
                 if corners.iter().all(|&p| h.level(p) <= 0.0) {

@@ -79,17 +79,21 @@ fn a_range_at_least_the_safe_radius_gives_the_full_information_run_of_disks() {
     let local = parse(&base.replace("range_m = 1.2", &format!("range_m = {safe}")));
     let (got, _, h) = states(&local);
     assert!(prunes(&full, &reference, safe), "the range must prune");
-    // Every agent's direction from its neighbourhood is the full-information one; the states
-    // agree to rounding (a GV cell's flattened edges outside its guaranteed disk depend on its
-    // window, which the far agents set: docs/model.md §13).
-    let d = max_difference(&reference, &got);
-    assert!(d < 1e-9, "the runs differ by {d} m");
-    // The local objectives add up to H, to the flattening of the guaranteed disks (chords of
-    // `chord_m`, each disk's area within `2π ρ chord_m`), which a cell's window changes.
-    let slack = flattening(&full);
+    // Every agent's direction from its neighbourhood is the full-information one bit for bit:
+    // the covered cells the gradient reads are built from the guaranteed disks, and the far
+    // agents change no operation on them (docs/model.md §13).
+    assert_eq!(
+        reference,
+        got,
+        "max difference {}",
+        max_difference(&reference, &got)
+    );
+    // The local objectives add up to H bit for bit: each `H_i` is the covered measure the
+    // global evaluation has.
     for (k, (h, h_local)) in h.iter().enumerate() {
-        assert!(
-            (h - h_local).abs() <= slack,
+        assert_eq!(
+            h.to_bits(),
+            h_local.to_bits(),
             "step {k}: H {h}, H_local {h_local}"
         );
     }
