@@ -10,8 +10,8 @@
 //!
 //! [`safe_range_m`] is a range beyond which no other agent can change an agent's term of `H` or
 //! its gradient: with `R` at least that radius the local views give the full-information
-//! directions (the same numbers up to the flattening of cell edges that lie outside the
-//! footprints, see `docs/model.md`).
+//! directions bit for bit (disks: the covered cells the gradient reads are built from the
+//! guaranteed disks, `gvcover_partition::gv::covered_cells`; see `docs/model.md` §13).
 
 use gvcover_geometry::{Coord, Density, Region, Tolerance};
 use gvcover_partition::{Evaluation, PartitionError};

@@ -379,12 +379,16 @@ fn gv_and_voronoi_gradients_with_a_raster_density_match_finite_differences() {
 fn gv_gradient_with_a_mixture_density_matches_finite_differences() {
     let region = concave();
     let agents = notch_agents();
+    // As for the Gaussian above: at `fine` the difference quotient of `H` is off by 2.1e-4
+    // (scaled) for agent 1's y component, the flattening of the arcs jumping within the step
+    // (the gradient from the covered cells equals the one from the whole cells bit for bit);
+    // ten times finer the quotients at 3, 1 and 0.3 mm agree with it within 1e-5.
     check(
         &region,
         &test_mixture(),
         &agents,
         DiskPartitionKind::Gv,
-        &fine(&region),
+        &fine(&region).refined(0.1),
         REL,
     );
 }

@@ -249,16 +249,17 @@ pub fn evaluate_disk(
         .into_par_iter()
         .zip(agents.par_iter())
         .enumerate()
-        .map(|(i, (cell, agent))| {
+        .map_init(Vec::new, |areas, (i, (cell, agent))| {
             let (guaranteed, covered, footprint, disc) = match agent.guaranteed_disk() {
                 Some(disk) => {
-                    // `∫ φ` over the flattened disk, whose ring the report does not keep.
-                    let mut ring = flattened_ring(&disk, tol);
-                    if let Some(&first) = ring.first() {
-                        ring.push(first);
-                    }
-                    let footprint =
-                        density.integrate_polygon(&Polygon::new(LineString::new(ring), vec![]));
+                    // `∫ φ` over the flattened disk, whose ring the report does not keep; with a
+                    // uniform density its area, which depends on the radius alone: the flattened
+                    // ring about the origin, once per radius and worker.
+                    let footprint = if density.is_uniform() {
+                        ring_area(areas, disk.a, tol)
+                    } else {
+                        density.integrate_polygon(&closed_ring(&disk, tol))
+                    };
                     (
                         Footprint::disk(agent.q, disk.a),
                         crate::awgv::cell_in_region(region, &covered_cells[i], kind, tol),
@@ -308,6 +309,29 @@ pub fn evaluate_disk(
         covered_cells,
         tolerance: *tol,
     })
+}
+
+/// The flattened ring of `disk`, closed, as a polygon.
+fn closed_ring(disk: &gvcover_geometry::Ellipse, tol: &Tolerance) -> Polygon<f64> {
+    let mut ring = flattened_ring(disk, tol);
+    if let Some(&first) = ring.first() {
+        ring.push(first);
+    }
+    Polygon::new(LineString::new(ring), vec![])
+}
+
+/// The area of the flattened disk of radius `r` (about the origin), from `cache` (radius bits,
+/// area) when this worker has seen the radius; a cache of a few radii, for swarms of many.
+fn ring_area(cache: &mut Vec<(u64, f64)>, r: f64, tol: &Tolerance) -> f64 {
+    if let Some(&(_, a)) = cache.iter().find(|(bits, _)| *bits == r.to_bits()) {
+        return a;
+    }
+    let disk = gvcover_geometry::Ellipse::circle(Coord { x: 0.0, y: 0.0 }, r);
+    let a = Density::Uniform.integrate_polygon(&closed_ring(&disk, tol));
+    if cache.len() < 16 {
+        cache.push((r.to_bits(), a));
+    }
+    a
 }
 
 /// One PTZ agent's nominal footprint, guaranteed footprint and quality.

@@ -440,10 +440,13 @@ fn finished(cell: &CurvedPolygon) -> CurvedPolygon {
     }
 }
 
-/// Agent `i`'s covered cell ([`covered_cells`]): its flattened guaranteed disk clipped by the
-/// neighbours nearest first. Every step is a function of the disk and of the neighbours that cut
-/// it, in the order of their distances, so a subset of the swarm that holds those neighbours
-/// gives the same polygon bit for bit.
+/// Agent `i`'s covered cell ([`covered_cells`]): a box around its guaranteed disk clipped by the
+/// neighbours whose boundaries may meet the disk, nearest first, then by the disk. A neighbour is
+/// passed over when its level bound shows that its region holds the disk (it cannot change the
+/// result); one that is not passed over is within `2 K ρ_i + r_i + r_j` of `q_i` (`K` its level's
+/// Lipschitz bound, `1 + O(r²/d²)`), inside the safe range. Every step is a function of the disk
+/// and of those neighbours in the order of their distances, so a subset of the swarm that holds
+/// them gives the same polygon bit for bit.
 fn covered_of(
     i: usize,
     scan: &Scan<'_>,
@@ -458,11 +461,19 @@ fn covered_of(
         clip,
         outside,
     } = scratch;
-    cell.set_from(&CurvedPolygon::from_region(
-        &disk,
-        crate::SENSING_CURVE,
-        scan.tol,
-    ));
+    // Wider than the disk, so that no side is tangent to it (as in `union.rs`).
+    let half = disk.a * (1.0 + COVERED_BOX_MARGIN);
+    let q = disk.center;
+    cell.set_rectangle(
+        Coord {
+            x: q.x - half,
+            y: q.y - half,
+        },
+        Coord {
+            x: q.x + half,
+            y: q.y + half,
+        },
+    );
     clipped_cell(
         i,
         scan,
@@ -472,8 +483,15 @@ fn covered_of(
         clip,
         outside,
     );
+    if !cell.is_empty() {
+        clip_convex_in_place(cell, &disk, crate::SENSING_CURVE, scan.tol, clip);
+    }
     finished(cell)
 }
+
+/// How much wider than its guaranteed disk, relatively, the box is that a covered cell starts
+/// from.
+const COVERED_BOX_MARGIN: f64 = 1e-3;
 
 /// How many nearest agents [`cell_of`] fetches at once; the scan goes on in the index past them
 /// when the pruning bound asks for more.
@@ -481,9 +499,10 @@ const NEAR: usize = 16;
 
 /// Clips `cell` in place by the GV half-planes of agent `i`'s neighbours, nearest first, with the safe
 /// pruning bound of the module docs. `near` holds the first neighbours by distance (with their
-/// distances), as [`Scan::near`] gives them. `disk` (centre, radius), when given, holds `cell`: a
-/// half-plane whose level bound shows it holds the disk is skipped without looking at the
-/// vertices (it cannot cut).
+/// distances), as [`Scan::near`] gives them. `disk` (centre, radius), when given, is all of
+/// `cell` that matters: a half-plane whose level bound shows it holds the disk is skipped without
+/// looking at the vertices (for the covered cell, which is clipped by the disk afterwards, it
+/// cannot change the result).
 fn clipped_cell(
     i: usize,
     scan: &Scan<'_>,
