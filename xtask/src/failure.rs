@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use anyhow::{Result, anyhow};
-use gvcover_plot::{Series, Style, line_chart, partition_pair};
+use gvcover_plot::{Series, Style, line_chart, partition_pair_with_ids};
 use gvcover_runner::failure::subset;
 use gvcover_runner::{Scenario, Swarm, evaluate};
 
@@ -43,26 +43,22 @@ pub(crate) fn failure_figure(root: &Path) -> Result<()> {
     let dir = root.join("docs/figures");
     let style = Style::default();
     let t_fail = o.series.get(k).map_or(event.at_s, |r| r[0]);
-    partition_pair(
+    let all: Vec<usize> = (0..s.swarm().len()).collect();
+    partition_pair_with_ids(
         &dir.join("failure-square-partition.png"),
         [
             &format!("t = {t_fail:.0} s: agents {} fail", failed.join(" and ")),
             &format!(
-                "t = {} s: survivors {} drawn as 0-{} ({} failed)",
+                "t = {} s: the survivors ({} failed)",
                 o.summary.t_s,
-                alive
-                    .iter()
-                    .map(usize::to_string)
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                alive.len().saturating_sub(1),
-                failed.join(", ")
+                failed.join(" and ")
             ),
         ],
         [
             (s.region(), &before, &e_before),
             (s.region(), &after, &e_after),
         ],
+        [&all, &alive],
         &Style {
             width: 2 * style.width,
             ..style

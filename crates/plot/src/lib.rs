@@ -24,7 +24,10 @@ pub mod palette;
 
 // Figures.
 pub mod partition;
-pub use partition::{DegreeAxes, partition_figure, partition_figure_geo, partition_pair};
+pub use partition::{
+    DegreeAxes, partition_figure, partition_figure_geo, partition_figure_with_ids, partition_pair,
+    partition_pair_with_ids,
+};
 pub mod hyperbola;
 pub use hyperbola::hyperbola_panels;
 pub mod chart;

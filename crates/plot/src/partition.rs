@@ -277,6 +277,8 @@ pub(crate) struct Scene<'a> {
     pub(crate) window: Window,
     /// Second axes in degrees (top: longitude, right: latitude), for geographic scenarios.
     pub(crate) degrees: Option<DegreeAxes>,
+    /// The index shown for (and colouring) the swarm's agent `i`: `ids[i]`; `i` itself without.
+    pub(crate) ids: Option<&'a [usize]>,
 }
 
 /// The linear map from the local frame's metres to degrees near its origin, for the second axes
@@ -292,6 +294,44 @@ pub struct DegreeAxes {
     pub deg_per_m_east: f64,
     /// Degrees of latitude per metre north at the origin.
     pub deg_per_m_north: f64,
+}
+
+/// [`partition_figure`] with the agents shown (labelled and coloured) as `ids[i]` instead of
+/// their index `i` in `swarm`: a swarm that is part of a larger one, such as the survivors of a
+/// run with failures, keeps its agents' numbers and colours.
+#[allow(clippy::too_many_arguments)]
+pub fn partition_figure_with_ids(
+    path: &Path,
+    title: &str,
+    region: &Region,
+    swarm: &Swarm,
+    evaluation: &Evaluation,
+    paths: Option<&[Vec<Coord<f64>>]>,
+    ids: &[usize],
+    style: &Style,
+) -> Result<(), PlotError> {
+    let mut scene = Scene::new(title, region, swarm, evaluation, paths);
+    scene.ids = Some(ids);
+    save(path, style, &scene)
+}
+
+/// [`partition_pair`] with each panel's agents shown as `ids[panel][i]`
+/// ([`partition_figure_with_ids`]).
+pub fn partition_pair_with_ids(
+    path: &Path,
+    titles: [&str; 2],
+    panels: [(&Region, &Swarm, &Evaluation); 2],
+    ids: [&[usize]; 2],
+    style: &Style,
+) -> Result<(), PlotError> {
+    let [(r0, s0, e0), (r1, s1, e1)] = panels;
+    let mut pair = Pair([
+        Scene::new(titles[0], r0, s0, e0, None),
+        Scene::new(titles[1], r1, s1, e1, None),
+    ]);
+    pair.0[0].ids = Some(ids[0]);
+    pair.0[1].ids = Some(ids[1]);
+    save(path, style, &pair)
 }
 
 /// [`partition_figure`] with second axes in degrees (longitude on top, latitude on the right).
@@ -324,6 +364,11 @@ const Y_LABEL_PX: u32 = 56;
 const TITLE_PX: f64 = 20.0;
 
 impl<'a> Scene<'a> {
+    /// The index shown for the swarm's agent `i` ([`Scene::ids`]).
+    fn id(&self, i: usize) -> usize {
+        self.ids.and_then(|ids| ids.get(i).copied()).unwrap_or(i)
+    }
+
     pub(crate) fn new(
         title: &str,
         region: &'a Region,
@@ -345,6 +390,7 @@ impl<'a> Scene<'a> {
             paths,
             window: window(region, agents.chain(travelled)),
             degrees: None,
+            ids: None,
         }
     }
 
@@ -442,7 +488,7 @@ impl<'a> Scene<'a> {
         for (i, report) in reports.iter().enumerate() {
             let rings = rings_of(&report.cell, view);
             edges.extend(rings.iter().cloned());
-            let fill = RingFill::new(rings, palette::agent_fill(i));
+            let fill = RingFill::new(rings, palette::agent_fill(self.id(i)));
             if !fill.is_empty() {
                 plot.draw(&fill)?;
             }
@@ -463,7 +509,7 @@ impl<'a> Scene<'a> {
                     tie.agents
                         .get(k.rem_euclid(tie.agents.len() as i64) as usize)
                 };
-                let colour = who.map_or(CELL_EDGE, |&j| palette::agent(j));
+                let colour = who.map_or(CELL_EDGE, |&j| palette::agent(self.id(j)));
                 plot.draw(&PathElement::new(vec![a, b], stroke(colour, 1)))?;
             }
         }
@@ -476,7 +522,7 @@ impl<'a> Scene<'a> {
         }
         // Footprints: nominal dashed, guaranteed solid.
         for (i, report) in reports.iter().enumerate() {
-            let colour = palette::agent(i);
+            let colour = palette::agent(self.id(i));
             let tol = &self.evaluation.tolerance;
             for piece in clip_polyline(&closed(&report.footprint.ring(tol)), view) {
                 for dash in dashes(&piece, 6.0 * m_per_px, 4.0 * m_per_px) {
@@ -492,7 +538,10 @@ impl<'a> Scene<'a> {
             for (i, p) in paths.iter().enumerate() {
                 let pts = decimate(p.iter().map(|c| (c.x, c.y)), 4.0 * m_per_px);
                 for piece in clip_polyline(&pts, view) {
-                    plot.draw(&PathElement::new(piece, stroke(palette::agent(i), 2)))?;
+                    plot.draw(&PathElement::new(
+                        piece,
+                        stroke(palette::agent(self.id(i)), 2),
+                    ))?;
                 }
             }
         }
@@ -508,7 +557,7 @@ impl<'a> Scene<'a> {
             if !view.contains(m.q) {
                 continue;
             }
-            let colour = palette::agent(i);
+            let colour = palette::agent(self.id(i));
             if m.radius_m > 0.0 && m.radius_m.is_finite() {
                 let ring = decimate(circle(m.q, m.radius_m), 2.0 * m_per_px);
                 for piece in clip_polyline(&ring, view) {
@@ -517,9 +566,9 @@ impl<'a> Scene<'a> {
             }
             plot.draw(
                 &(EmptyElement::at(m.q)
-                    + Polygon::new(marker_outline(i), colour.filled())
-                    + PathElement::new(closed_outline(i), stroke(INK, 1))
-                    + Text::new(i.to_string(), (7, -18), label.clone())),
+                    + Polygon::new(marker_outline(self.id(i)), colour.filled())
+                    + PathElement::new(closed_outline(self.id(i)), stroke(INK, 1))
+                    + Text::new(self.id(i).to_string(), (7, -18), label.clone())),
             )?;
         }
         Ok(())

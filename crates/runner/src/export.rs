@@ -240,27 +240,67 @@ pub fn export(input_path: &Path, options: &ExportOptions) -> Result<Vec<PathBuf>
             "exports PTZ swarms (sensor.kind = \"ptz\"); disk sensors have no altitude or camera",
         ));
     };
-    let paths = match options.trajectory_every {
-        None => agents
-            .iter()
-            .map(|a| {
-                let focal = scenario.optics().map(|o| o.focal_mm(a.pose.half_fov_rad));
-                vec![station(a, focal)]
-            })
-            .collect(),
-        Some(k) => {
-            let csv_path = input_path.join("trajectory.csv");
-            let csv = std::fs::read_to_string(&csv_path)
-                .map_err(|e| input(&csv_path, format!("cannot read: {e}")))?;
-            let mut paths = trajectory_stations(&csv, &csv_path, agents.len(), k)?;
-            if let Some(o) = scenario.optics() {
-                for s in paths.iter_mut().flatten() {
-                    s.focal_mm = Some(o.focal_mm(s.half_fov_rad));
-                }
-            }
-            paths
-        }
+    // A run's planned path per agent of final.toml: trajectory.csv's rows of every k-th step
+    // (with --trajectory) or of its first and last step only. A run with failures has rows for
+    // its failed agents too (summary.json names them); final.toml holds the survivors.
+    // The files are named by the agents' indices in the run's scenario (`uav-<i>`), failed
+    // agents skipped.
+    let failed = if is_run {
+        crate::rundir::read_failed(input_path).map_err(|e| input(input_path, e.to_string()))?
+    } else {
+        Vec::new()
     };
+    let ids = crate::rundir::survivors(agents.len() + failed.len(), &failed);
+    let run_paths = if is_run {
+        let csv_path = input_path.join("trajectory.csv");
+        match std::fs::read_to_string(&csv_path) {
+            Ok(csv) => {
+                let every = options.trajectory_every.unwrap_or(u64::MAX);
+                let mut all =
+                    trajectory_stations(&csv, &csv_path, ids.len() + failed.len(), every)?;
+                Some(
+                    ids.iter()
+                        .map(|&i| std::mem::take(&mut all[i]))
+                        .collect::<Vec<_>>(),
+                )
+            }
+            // Without --trajectory a directory holding only a final.toml is exported like a
+            // scenario: each UAV takes off below its station.
+            Err(e)
+                if e.kind() == std::io::ErrorKind::NotFound
+                    && options.trajectory_every.is_none() =>
+            {
+                None
+            }
+            Err(e) => return Err(input(&csv_path, format!("cannot read: {e}"))),
+        }
+    } else {
+        None
+    };
+    let focal = |half_fov_rad: f64| scenario.optics().map(|o| o.focal_mm(half_fov_rad));
+    // Each UAV takes off below where the run started (the launch grid of a launched run), or
+    // below its first station for a scenario.
+    let (paths, launches): (Vec<Vec<Station>>, Vec<Option<Coord<f64>>>) =
+        match (options.trajectory_every, run_paths) {
+            (Some(_), Some(mut paths)) => {
+                for s in paths.iter_mut().flatten() {
+                    s.focal_mm = focal(s.half_fov_rad);
+                }
+                let launches = paths.iter().map(|p| p.first().map(|s| s.q)).collect();
+                (paths, launches)
+            }
+            (_, run_paths) => {
+                let stations = agents
+                    .iter()
+                    .map(|a| vec![station(a, focal(a.pose.half_fov_rad))])
+                    .collect();
+                let launches = match run_paths {
+                    Some(p) => p.iter().map(|p| p.first().map(|s| s.q)).collect(),
+                    None => vec![None; agents.len()],
+                };
+                (stations, launches)
+            }
+        };
     let limits = scenario.control().map(crate::ControlSpec::limits);
     let speed = limits
         .map(|l| l.horizontal_speed_m_s)
@@ -282,11 +322,11 @@ pub fn export(input_path: &Path, options: &ExportOptions) -> Result<Vec<PathBuf>
             .collect(),
         agents: agents
             .iter()
-            .zip(paths)
-            .enumerate()
-            .map(|(i, (a, stations))| AgentMission {
+            .zip(paths.into_iter().zip(launches))
+            .zip(&ids)
+            .map(|((a, (stations, launch)), &i)| AgentMission {
                 agent: i,
-                launch: stations.first().map_or(a.pose.q, |s| s.q),
+                launch: launch.unwrap_or(a.pose.q),
                 stations,
                 horizontal_m: a.uncertainty.horizontal_m,
                 vertical_m: a.uncertainty.vertical_m,
@@ -329,7 +369,7 @@ pub fn export(input_path: &Path, options: &ExportOptions) -> Result<Vec<PathBuf>
                 file: file.clone(),
                 message: e.to_string(),
             })?;
-            let features = map_features(&scenario, &evaluation);
+            let features = map_features(&scenario, &evaluation, &ids);
             if options.format == ExportFormat::GeoJson {
                 let mut props = Map::new();
                 props.insert("scenario".into(), json!(scenario.name()));
@@ -369,8 +409,14 @@ pub fn export(input_path: &Path, options: &ExportOptions) -> Result<Vec<PathBuf>
 }
 
 /// The features of `coverage.geojson` and `coverage.kml`: region, holes, per agent its cell,
-/// footprint, guaranteed footprint and position, the ties and the neutral zone.
-fn map_features(scenario: &Scenario, e: &gvcover_partition::Evaluation) -> Vec<MapFeature> {
+/// footprint, guaranteed footprint and position, the ties and the neutral zone. The scenario's
+/// agent `i` is numbered `ids[i]` (its index in the run, which failed agents leave out).
+fn map_features(
+    scenario: &Scenario,
+    e: &gvcover_partition::Evaluation,
+    ids: &[usize],
+) -> Vec<MapFeature> {
+    let id = |i: usize| ids.get(i).copied().unwrap_or(i);
     let region = scenario.region();
     let tol = &e.tolerance;
     let area = |mp: &MultiPolygon<f64>| boolean::multi_area(mp);
@@ -413,7 +459,7 @@ fn map_features(scenario: &Scenario, e: &gvcover_partition::Evaluation) -> Vec<M
     for (i, (a, r)) in agents.iter().zip(&e.agents).enumerate() {
         out.push(feature(
             "cell",
-            Some(i),
+            Some(id(i)),
             Shape::Polygons(r.cell.clone()),
             vec![
                 ("area_m2", json!(area(&r.cell))),
@@ -425,21 +471,21 @@ fn map_features(scenario: &Scenario, e: &gvcover_partition::Evaluation) -> Vec<M
         let fp = ring_polygon(r.footprint.ring(tol));
         out.push(feature(
             "footprint",
-            Some(i),
+            Some(id(i)),
             Shape::Polygons(fp.clone()),
             vec![("area_m2", json!(area(&fp)))],
         ));
         let gf = ring_polygon(r.guaranteed_footprint.ring(tol));
         out.push(feature(
             "guaranteed_footprint",
-            Some(i),
+            Some(id(i)),
             Shape::Polygons(gf.clone()),
             vec![("area_m2", json!(area(&gf)))],
         ));
         let p = &a.pose;
         out.push(feature(
             "position",
-            Some(i),
+            Some(id(i)),
             Shape::Point { q: p.q, z_m: p.z_m },
             vec![
                 ("x_m", json!(p.q.x)),
@@ -468,7 +514,10 @@ fn map_features(scenario: &Scenario, e: &gvcover_partition::Evaluation) -> Vec<M
             Shape::Polygons(t.region.clone()),
             vec![
                 ("tie", json!(k)),
-                ("agents", json!(t.agents)),
+                (
+                    "agents",
+                    json!(t.agents.iter().map(|&a| id(a)).collect::<Vec<_>>()),
+                ),
                 ("quality", json!(t.quality)),
                 ("area_m2", json!(area(&t.region))),
                 ("measure", json!(t.measure)),

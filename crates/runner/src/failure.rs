@@ -18,7 +18,7 @@
 
 use std::ops::Range;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
 use crate::format::RawEvent;
@@ -36,13 +36,68 @@ pub struct FailureEvent {
     pub agents: Vec<usize>,
 }
 
-/// A failed agent in the outputs.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// A failed agent in the outputs (`summary.json` and `final.json`: `failed`).
+///
+/// Besides the index and the time it carries the agent's own parameters, which `final.toml` (the
+/// survivors) no longer holds: with its states in `trajectory.csv` they are what a reader of the
+/// run directory ([`RunData`](crate::RunData): `gvcover replay`, the figures, `gvcover export
+/// --trajectory`) needs to rebuild the swarm before the failure.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FailedAgent {
     /// Its index in the scenario.
     pub agent: usize,
-    /// The time it stopped, seconds (a step time).
+    /// The time it stopped, seconds (a step time). `trajectory.csv`'s row at this time is the
+    /// last state planned with it; from the next row on it is out of the partition.
     pub at_s: f64,
+    /// Its sensing radius `r^s` (disk sensors), metres; absent for PTZ cameras.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// Its position uncertainty, named as in the scenario's `[agents.uncertainty]`.
+    pub uncertainty: FailedUncertainty,
+}
+
+/// The uncertainty of a [`FailedAgent`], metres.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FailedUncertainty {
+    /// `r^q` (PTZ cameras) or `r^u` (disk sensors).
+    pub horizontal: f64,
+    /// `r^z` (PTZ cameras); absent for disk sensors.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical: Option<f64>,
+}
+
+impl FailedAgent {
+    /// Agent `agent` of `swarm`, failed at `at_s` (`None` if there is no such agent).
+    fn of(swarm: &Swarm, agent: usize, at_s: f64) -> Option<Self> {
+        let (radius, uncertainty) = match swarm {
+            Swarm::Ptz { agents, .. } => {
+                let u = agents.get(agent)?.uncertainty;
+                (
+                    None,
+                    FailedUncertainty {
+                        horizontal: u.horizontal_m,
+                        vertical: Some(u.vertical_m),
+                    },
+                )
+            }
+            Swarm::Disk { agents, .. } => {
+                let a = agents.get(agent)?;
+                (
+                    Some(a.radius_m),
+                    FailedUncertainty {
+                        horizontal: a.uncertainty_m,
+                        vertical: None,
+                    },
+                )
+            }
+        };
+        Some(Self {
+            agent,
+            at_s,
+            radius,
+            uncertainty,
+        })
+    }
 }
 
 /// The agents of `swarm` at `indices`, in that order (the survivors' swarm); indices outside the
@@ -122,10 +177,11 @@ impl Survivors {
         self.alive.retain(|i| !failing.contains(i));
         let mut failing = failing;
         failing.sort_unstable();
+        let all = &self.all;
         self.failed.extend(
             failing
                 .into_iter()
-                .map(|agent| FailedAgent { agent, at_s: t_s }),
+                .filter_map(|agent| FailedAgent::of(all, agent, t_s)),
         );
         Some(subset(&self.all, &self.alive))
     }

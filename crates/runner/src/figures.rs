@@ -14,7 +14,9 @@
 use std::path::{Path, PathBuf};
 
 use gvcover_geometry::Coord;
-use gvcover_plot::{Series, Style, line_chart, partition_figure, partition_pair, view_3d};
+use gvcover_plot::{
+    Series, Style, line_chart, partition_figure_with_ids, partition_pair_with_ids, view_3d,
+};
 use thiserror::Error;
 
 use crate::replay::Ends;
@@ -62,6 +64,21 @@ fn thin(n: usize) -> impl Iterator<Item = usize> {
         .chain((n > 0 && !(n - 1).is_multiple_of(step)).then(|| n - 1))
 }
 
+/// `", agents 1, 4 failed"` for the agents out of the partition at step `k`; empty
+/// without failures.
+fn failed_note(run: &RunData, k: usize) -> String {
+    let alive = run.alive_at(k);
+    let failed: Vec<String> = (0..run.scenario.swarm().len())
+        .filter(|i| !alive.contains(i))
+        .map(|i| i.to_string())
+        .collect();
+    match failed.len() {
+        0 => String::new(),
+        1 => format!(", agent {} failed", failed[0]),
+        _ => format!(", agents {} failed", failed.join(", ")),
+    }
+}
+
 /// Draws the figures of `run` into `dir` (created if missing); returns the files written.
 pub fn write_figures(run: &RunData, ends: &Ends, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     std::fs::create_dir_all(dir).map_err(|source| FigureError::Io {
@@ -77,6 +94,8 @@ pub fn write_figures(run: &RunData, ends: &Ends, dir: &Path) -> Result<Vec<PathB
         run.states.get(last).map_or(0.0, |x| x.0),
     );
     let (start_swarm, end_swarm) = (run.swarm_at(0), run.swarm_at(last));
+    // The agents keep their scenario numbers and colours when some have failed.
+    let (start_ids, end_ids) = (run.alive_at(0), run.alive_at(last));
     let style = Style::default();
     let mut written = Vec::new();
     let mut save = |file: &str, draw: &dyn Fn(&Path) -> Result<(), gvcover_plot::PlotError>| {
@@ -89,15 +108,20 @@ pub fn write_figures(run: &RunData, ends: &Ends, dir: &Path) -> Result<Vec<PathB
         Ok::<(), FigureError>(())
     };
     let start_title = format!("{name} start: {}", when(t0, ends.start.coverage));
-    let end_title = format!("{name} end: {}", when(t1, ends.end.coverage));
+    let end_title = format!(
+        "{name} end: {}{}",
+        when(t1, ends.end.coverage),
+        failed_note(run, last)
+    );
     save("partition.png", &|p| {
-        partition_pair(
+        partition_pair_with_ids(
             p,
             [&start_title, &end_title],
             [
                 (region, &start_swarm, &ends.start),
                 (region, &end_swarm, &ends.end),
             ],
+            [&start_ids, &end_ids],
             &Style {
                 width: 2 * style.width,
                 ..style
@@ -153,8 +177,10 @@ pub fn write_figures(run: &RunData, ends: &Ends, dir: &Path) -> Result<Vec<PathB
     })?;
     if s.swarm().len() <= FULL_FIGURES_AGENTS {
         let steps: Vec<usize> = thin(run.states.len()).collect();
-        let paths: Vec<Vec<Coord<f64>>> = (0..s.swarm().len())
-            .map(|i| {
+        // The end figure's agents are those still in the partition (`end_swarm`).
+        let paths: Vec<Vec<Coord<f64>>> = end_ids
+            .iter()
+            .map(|&i| {
                 steps
                     .iter()
                     .filter_map(|&k| run.states[k].1.get(i))
@@ -166,13 +192,14 @@ pub fn write_figures(run: &RunData, ends: &Ends, dir: &Path) -> Result<Vec<PathB
             })
             .collect();
         save("paths.png", &|p| {
-            partition_figure(
+            partition_figure_with_ids(
                 p,
                 &format!("{name}: paths travelled ({})", when(t1, ends.end.coverage)),
                 region,
                 &end_swarm,
                 &ends.end,
                 Some(&paths),
+                &end_ids,
                 &style,
             )
         })?;

@@ -251,8 +251,19 @@ impl Encoder {
         out.push(']');
     }
 
-    /// One frame: the states as read, and the evaluation's geometry and figures.
-    fn frame(&self, out: &mut String, states: &[Vec<f64>], e: &Evaluation) {
+    /// One frame: the states as read (every agent of the run), and the evaluation's geometry and
+    /// figures. The evaluation's agent `j` is the run's agent `alive[j]`; the others have failed
+    /// (`"failed"`: their indices): empty cells and footprints, quality `null`, measure 0, so that
+    /// every list of the frame is indexed by the run's agents.
+    fn frame(&self, out: &mut String, states: &[Vec<f64>], e: &Evaluation, alive: &[usize]) {
+        // slot[i]: the evaluation's index of the run's agent i, if it is in the partition.
+        let mut slot = vec![None; states.len()];
+        for (j, &i) in alive.iter().enumerate() {
+            if let Some(s) = slot.get_mut(i) {
+                *s = Some(j);
+            }
+        }
+        let agent = |i: usize| slot[i].and_then(|j| e.agents.get(j));
         out.push_str("{\"agents\":[");
         for (k, s) in states.iter().enumerate() {
             if k > 0 {
@@ -261,18 +272,25 @@ impl Encoder {
             nums(out, s.iter().copied());
         }
         out.push_str("],\"cells\":[");
-        for (k, a) in e.agents.iter().enumerate() {
-            if k > 0 {
+        for i in 0..states.len() {
+            if i > 0 {
                 out.push(',');
             }
-            self.rings(out, &a.cell);
+            match agent(i) {
+                Some(a) => self.rings(out, &a.cell),
+                None => out.push_str("[]"),
+            }
         }
         for (key, guaranteed) in [("fp", false), ("gfp", true)] {
             let _ = write!(out, "],\"{key}\":[");
-            for (k, a) in e.agents.iter().enumerate() {
-                if k > 0 {
+            for i in 0..states.len() {
+                if i > 0 {
                     out.push(',');
                 }
+                let Some(a) = agent(i) else {
+                    out.push_str("[]");
+                    continue;
+                };
                 let f = if guaranteed {
                     &a.guaranteed_footprint
                 } else {
@@ -282,16 +300,34 @@ impl Encoder {
             }
         }
         out.push_str("],\"q\":");
-        nums(out, e.agents.iter().map(|a| a.quality.unwrap_or(f64::NAN)));
+        nums(
+            out,
+            (0..states.len()).map(|i| agent(i).and_then(|a| a.quality).unwrap_or(f64::NAN)),
+        );
         out.push_str(",\"m\":");
-        nums(out, e.agents.iter().map(|a| a.cell_measure));
+        nums(
+            out,
+            (0..states.len()).map(|i| agent(i).map_or(0.0, |a| a.cell_measure)),
+        );
+        if alive.len() < states.len() {
+            let failed: Vec<String> = (0..states.len())
+                .filter(|&i| slot[i].is_none())
+                .map(|i| i.to_string())
+                .collect();
+            let _ = write!(out, ",\"failed\":[{}]", failed.join(","));
+        }
         out.push_str(",\"ties\":[");
         for (k, t) in e.ties.iter().enumerate() {
             if k > 0 {
                 out.push(',');
             }
             out.push_str("{\"a\":");
-            nums(out, t.agents.iter().map(|&a| a as f64));
+            nums(
+                out,
+                t.agents
+                    .iter()
+                    .map(|&a| alive.get(a).copied().unwrap_or(a) as f64),
+            );
             out.push_str(",\"r\":");
             self.rings(out, &t.region);
             out.push('}');
@@ -442,7 +478,7 @@ pub fn replay_html(run: &RunData, ends: &Ends) -> Result<(String, ReplayInfo), R
     let total = run.states.len();
     let encode = |k: usize, e: &Evaluation| {
         let mut s = String::new();
-        encoder.frame(&mut s, &run.states[k].1, e);
+        encoder.frame(&mut s, &run.states[k].1, e, &run.alive_at(k));
         s
     };
     // The size of one frame, from the first and the last, chooses the frames.

@@ -11,7 +11,11 @@ use std::path::{Path, PathBuf};
 use gvcover_geometry::Coord;
 use thiserror::Error;
 
-use crate::{Scenario, ScenarioError, Swarm};
+use gvcover_partition::PtzAgent;
+use gvcover_sensing::{DiskAgent, PtzPose, Uncertainty};
+use serde::Deserialize;
+
+use crate::{FailedAgent, Scenario, ScenarioError, Swarm};
 
 /// Why a run directory cannot be read.
 #[derive(Debug, Error)]
@@ -58,13 +62,112 @@ pub struct SeriesRow {
 /// A run read back from its directory.
 #[derive(Debug, Clone)]
 pub struct RunData {
-    /// The scenario of `final.toml` (its agents are the final state).
+    /// The scenario of `final.toml` with every agent of the run, in the scenario's order: the
+    /// survivors of `final.toml` at their final state and, for a run with failures
+    /// (`[[events]]`), the failed agents where they stopped (their parameters from
+    /// `summary.json`'s `failed`).
     pub scenario: Scenario,
     /// `timeseries.csv`, one row per step and the start.
     pub series: Vec<SeriesRow>,
     /// `trajectory.csv`: per step (and the start), its time and each agent's state as the file
     /// writes it: `[x, y, z, pan_deg, tilt_deg, half_fov_deg]` for PTZ cameras, `[x, y]` for disks.
+    /// Every agent of [`scenario`](Self::scenario), failed ones included.
     pub states: Vec<(f64, Vec<Vec<f64>>)>,
+    /// The agents that failed, in time order (`summary.json`); empty without failures.
+    pub failed: Vec<FailedAgent>,
+}
+
+/// `summary.json`'s part that a reader of the run needs.
+#[derive(Debug, Default, Deserialize)]
+struct SummaryPart {
+    #[serde(default)]
+    failed: Vec<FailedAgent>,
+}
+
+/// The failures of the run in `dir` (`summary.json`'s `failed`; none if the run wrote no summary
+/// or had no failures).
+pub(crate) fn read_failed(dir: &Path) -> Result<Vec<FailedAgent>, RunDirError> {
+    let path = dir.join("summary.json");
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(source) => return Err(RunDirError::Read { path, source }),
+    };
+    let part: SummaryPart = serde_json::from_str(&text).map_err(|e| RunDirError::Csv {
+        path: path.clone(),
+        line: e.line(),
+        message: format!("not the summary `gvcover run` writes: {e}"),
+    })?;
+    Ok(part.failed)
+}
+
+/// The indices, in the whole swarm of `total` agents, of the agents not in `failed`: those of
+/// `final.toml`, in order.
+pub(crate) fn survivors(total: usize, failed: &[FailedAgent]) -> Vec<usize> {
+    (0..total)
+        .filter(|i| failed.iter().all(|f| f.agent != *i))
+        .collect()
+}
+
+/// The swarm of `survivors` (`final.toml`'s agents) with `failed` put back at their indices;
+/// a failed agent's state is `state(agent)` (`trajectory.csv`'s, which [`RunData::swarm_at`]
+/// sets anyway). `None` if the indices do not fit together.
+fn whole_swarm(
+    survivors: &Swarm,
+    failed: &[FailedAgent],
+    state: impl Fn(usize) -> Option<Vec<f64>>,
+) -> Option<Swarm> {
+    let total = survivors.len() + failed.len();
+    let alive = self::survivors(total, failed);
+    if alive.len() != survivors.len() {
+        return None;
+    }
+    let failed_at = |i: usize| failed.iter().find(|f| f.agent == i);
+    Some(match survivors {
+        Swarm::Ptz { camera, agents } => {
+            let mut live = agents.iter();
+            let mut all = Vec::with_capacity(total);
+            for i in 0..total {
+                match failed_at(i) {
+                    None => all.push(*live.next()?),
+                    Some(f) => {
+                        let s = state(i)?;
+                        let [x, y, z, pan, tilt, fov] = s[..] else {
+                            return None;
+                        };
+                        let pose = PtzPose::from_degrees([x, y, z], pan, tilt, fov);
+                        let u = Uncertainty::new(f.uncertainty.horizontal, f.uncertainty.vertical?);
+                        all.push(PtzAgent::new(pose, u));
+                    }
+                }
+            }
+            Swarm::Ptz {
+                camera: *camera,
+                agents: all,
+            }
+        }
+        Swarm::Disk { partition, agents } => {
+            let mut live = agents.iter();
+            let mut all = Vec::with_capacity(total);
+            for i in 0..total {
+                match failed_at(i) {
+                    None => all.push(*live.next()?),
+                    Some(f) => {
+                        let s = state(i)?;
+                        all.push(DiskAgent::new(
+                            [s[0], s[1]],
+                            f.radius?,
+                            f.uncertainty.horizontal,
+                        ));
+                    }
+                }
+            }
+            Swarm::Disk {
+                partition: *partition,
+                agents: all,
+            }
+        }
+    })
 }
 
 fn read(path: &Path) -> Result<String, RunDirError> {
@@ -121,7 +224,8 @@ impl RunData {
                 quality_ratio: n(3, "quality_ratio")?,
             });
         }
-        let agents = scenario.swarm().len();
+        let failed = read_failed(dir)?;
+        let agents = scenario.swarm().len() + failed.len();
         let ptz = matches!(scenario.swarm(), Swarm::Ptz { .. });
         let path = dir.join("trajectory.csv");
         let mut states: Vec<(f64, Vec<Vec<f64>>)> = Vec::new();
@@ -183,15 +287,58 @@ impl RunData {
                 ),
             });
         }
+        let scenario = if failed.is_empty() {
+            scenario
+        } else {
+            let last = states.last().map(|(_, s)| s);
+            let swarm = whole_swarm(scenario.swarm(), &failed, |i| {
+                last.and_then(|s| s.get(i)).cloned()
+            })
+            .ok_or_else(|| RunDirError::Csv {
+                path: dir.join("summary.json"),
+                line: 1,
+                message: format!(
+                    "its failed agents do not fit final.toml's {} agents and trajectory.csv's {agents}",
+                    scenario.swarm().len()
+                ),
+            })?;
+            scenario.with_swarm(swarm)
+        };
         Ok(Self {
             scenario,
             series,
             states,
+            failed,
         })
     }
 
-    /// The swarm of the scenario with the states of step `k` (0 is the start).
+    /// The indices of the agents in the partition at step `k`: all but those failed by then
+    /// (a failed agent's last planned row is the one at its `at_s`).
+    pub fn alive_at(&self, k: usize) -> Vec<usize> {
+        let t = self.states.get(k).map_or(0.0, |s| s.0);
+        (0..self.scenario.swarm().len())
+            .filter(|&i| {
+                self.failed
+                    .iter()
+                    .all(|f| f.agent != i || t <= f.at_s + 1e-9 * f.at_s.abs().max(1.0))
+            })
+            .collect()
+    }
+
+    /// The swarm of the agents in the partition at step `k` (0 is the start; [`alive_at`]), with
+    /// their states of that step.
+    ///
+    /// [`alive_at`]: Self::alive_at
     pub fn swarm_at(&self, k: usize) -> Swarm {
+        let whole = self.whole_swarm_at(k);
+        if self.failed.is_empty() {
+            return whole;
+        }
+        crate::failure::subset(&whole, &self.alive_at(k))
+    }
+
+    /// Every agent of the run (failed ones included) with its state of step `k`.
+    pub fn whole_swarm_at(&self, k: usize) -> Swarm {
         let mut swarm = self.scenario.swarm().clone();
         let Some((_, states)) = self.states.get(k) else {
             return swarm;

@@ -250,3 +250,75 @@ fn gvcover_run_rejects_bad_events_with_exit_2() {
     assert!(!dir.join("out").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The run directory of a run with failures reads back whole (`gvcover run` writes its replay
+/// and figures from it; `final.toml` holds the survivors, `trajectory.csv` every agent): the
+/// swarm of each step is the one the run evaluated then, failed agents out of it from the step
+/// after their `at_s`, and the replay marks them.
+#[test]
+fn a_failure_run_directory_reads_back_with_the_swarm_of_each_step() {
+    let dir = scratch("failure-rundir");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(scenarios().join("failure-square.toml"))
+        .unwrap()
+        .replace("duration = 150.0", "duration = 1.6")
+        .replace("at_s = 60.0", "at_s = 0.6");
+    let file = dir.join("failure.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("run");
+    let o = crate::common::gvcover(
+        &["run", file.to_str().unwrap(), "--quiet", "--out"]
+            .into_iter()
+            .chain([out.to_str().unwrap()])
+            .collect::<Vec<_>>(),
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for f in ["replay.html", "figures/partition.png", "figures/paths.png"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let run = gvcover_runner::rundir::RunData::read(&out).unwrap();
+    assert_eq!(run.scenario.swarm().len(), 6);
+    assert_eq!(
+        run.failed.iter().map(|f| f.agent).collect::<Vec<_>>(),
+        [1, 4]
+    );
+    // Their parameters come back from summary.json: the scenario's uncertainty.
+    let Swarm::Ptz { agents, .. } = run.scenario.swarm() else {
+        panic!("a PTZ run")
+    };
+    let Swarm::Ptz { agents: given, .. } = failure_square(1.6, 0.6).swarm().clone() else {
+        panic!("a PTZ scenario")
+    };
+    for i in [1, 4] {
+        assert_eq!(agents[i].uncertainty, given[i].uncertainty);
+    }
+    assert_eq!(run.states.len(), 9);
+    for k in 0..run.states.len() {
+        let alive = run.alive_at(k);
+        // Step 3 starts at 0.6 s: its row is the last planned with all six.
+        let expected: &[usize] = if k <= 3 {
+            &[0, 1, 2, 3, 4, 5]
+        } else {
+            &[0, 2, 3, 5]
+        };
+        assert_eq!(alive, expected, "step {k}");
+        // The swarm of each step is the one the run evaluated: its H is the time series'.
+        let h = evaluate(&run.scenario_at(k)).unwrap().h;
+        let written = run.series[k].h;
+        assert!(
+            (h - written).abs() <= 1e-9 * written.abs(),
+            "step {k}: H {h} from the states read back, {written} in timeseries.csv"
+        );
+    }
+    let page = std::fs::read_to_string(out.join("replay.html")).unwrap();
+    assert!(
+        page.contains("\"failed\":[1,4]"),
+        "the replay marks the failed agents"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -120,6 +120,112 @@ fn launch_places_the_agents_on_a_grid_and_the_run_spreads_them_out() {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(plans.join("uav-7.plan").exists());
+    // Without --trajectory each plan holds the end station only, and still takes off where the
+    // run started, on the launch grid (not below the station): the checks cover that leg.
+    let ends = p.parent().unwrap().join("ends");
+    let o = gvcover(&[
+        "export",
+        run_dir.to_str().unwrap(),
+        "--format",
+        "qgc-plan",
+        "--out",
+        ends.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let frame = s.geo_frame().unwrap();
+    for (i, (q, _)) in start.iter().enumerate() {
+        let (take_off, station) = take_off_and_first_station(&ends.join(format!("uav-{i}.plan")));
+        let t = frame.to_local(take_off[0], take_off[1]);
+        assert!(
+            (t.x - q.x).hypot(t.y - q.y) < 1e-6,
+            "uav-{i} takes off at {t:?}, the run started at {q:?}"
+        );
+        let end = ptz_positions(&fin)[i].0;
+        let e = frame.to_local(station[0], station[1]);
+        assert!(
+            (e.x - end.x).hypot(e.y - end.y) < 1e-6,
+            "uav-{i}: station {e:?}, end {end:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(p.parent().unwrap());
+}
+
+/// `[lon, lat]` of the take-off item and of the first waypoint of a `.plan` file.
+fn take_off_and_first_station(plan: &Path) -> ([f64; 2], [f64; 2]) {
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(plan).unwrap()).unwrap();
+    let items = v["mission"]["items"].as_array().unwrap();
+    let at = |command: u64| {
+        let it = items
+            .iter()
+            .find(|it| it["command"] == command)
+            .unwrap_or_else(|| panic!("no command {command} in {}", plan.display()));
+        let p = it["params"].as_array().unwrap();
+        [p[5].as_f64().unwrap(), p[4].as_f64().unwrap()]
+    };
+    (at(22), at(16))
+}
+
+/// A launched run in which a UAV fails: its plans are those of the survivors, named by their
+/// scenario indices, each taking off at its own place of the launch grid.
+#[test]
+fn a_launched_run_with_a_failure_exports_the_survivors_plans() {
+    let p = field_with_launch("launch-failure", "launch = [-150.0, -100.0]", true, |t| {
+        t.replace("duration = 150.0", "duration = 6.0") + "\n[[events]]\nat_s = 3.0\nfail = [3]\n"
+    });
+    let s = Scenario::load(&p).unwrap();
+    let start = ptz_positions(&s);
+    let run_dir = p.parent().unwrap().join("run");
+    let o = gvcover(&[
+        "run",
+        p.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        run_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let frame = s.geo_frame().unwrap();
+    for extra in [&[][..], &["--trajectory", "5"][..]] {
+        let plans = p.parent().unwrap().join(format!("plans-{}", extra.len()));
+        let mut args = vec![
+            "export",
+            run_dir.to_str().unwrap(),
+            "--format",
+            "qgc-plan",
+            "--out",
+            plans.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = gvcover(&args);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            !plans.join("uav-3.plan").exists(),
+            "{args:?}: the failed UAV gets no plan"
+        );
+        for i in [0, 1, 2, 4, 5, 6, 7] {
+            let (take_off, _) = take_off_and_first_station(&plans.join(format!("uav-{i}.plan")));
+            let t = frame.to_local(take_off[0], take_off[1]);
+            let q = start[i].0;
+            assert!(
+                (t.x - q.x).hypot(t.y - q.y) < 1e-6,
+                "{args:?}: uav-{i} takes off at {t:?}, its grid place is {q:?}"
+            );
+        }
+    }
     let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
 
