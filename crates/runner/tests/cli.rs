@@ -236,3 +236,62 @@ fn missing_file_and_bad_usage_are_input_errors() {
     let out = gvcover(&["--help"]);
     assert_eq!(out.status.code(), Some(0));
 }
+
+/// `gvcover run` of every shipped scenario, shortened to six steps (an event moved to the third),
+/// ends with exit 0 and a run directory that reads back whole, with its replay and figures: a
+/// feature whose outputs the readers of a run cannot take (the failure case's did not) fails here.
+#[test]
+fn run_of_every_shipped_scenario_writes_a_run_directory_that_reads_back() {
+    let mut files = scenarios();
+    files.extend(crate::common::shipped_scenarios_in("missions"));
+    for file in files {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let dt: f64 = text
+            .lines()
+            .find_map(|l| l.trim().strip_prefix("dt = "))
+            .map_or(0.2, |v| v.trim().parse().unwrap());
+        let short: Vec<String> = text
+            .lines()
+            .map(|l| match l.trim() {
+                t if t.starts_with("duration = ") => format!("duration = {}", 6.0 * dt),
+                t if t.starts_with("at_s = ") => format!("at_s = {}", 2.0 * dt),
+                _ => l.to_string(),
+            })
+            .collect();
+        let name = file.file_stem().unwrap().to_str().unwrap();
+        let dir = crate::common::scratch(&format!("shipped-run-{name}"));
+        std::fs::create_dir_all(&dir).unwrap();
+        // With the other files of its directory, so that those it names (GeoJSON, rasters,
+        // CSV) resolve.
+        for e in std::fs::read_dir(file.parent().unwrap()).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_file() {
+                std::fs::copy(&p, dir.join(p.file_name().unwrap())).unwrap();
+            }
+        }
+        let copy = dir.join(file.file_name().unwrap());
+        std::fs::write(&copy, short.join("\n")).unwrap();
+        let out = dir.join("run");
+        let o = gvcover(&[
+            "run",
+            copy.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{}: {stderr}", file.display());
+        for f in [
+            "summary.json",
+            "final.toml",
+            "replay.html",
+            "figures/partition.png",
+        ] {
+            assert!(out.join(f).exists(), "{}: no {f}", file.display());
+        }
+        let run = gvcover_runner::RunData::read(&out)
+            .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        assert_eq!(run.states.len(), 7, "{}", file.display());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -45,6 +45,17 @@ pub fn shipped_scenarios() -> Vec<PathBuf> {
     files
 }
 
+/// The scenario files shipped in `scenarios/SUB/`, sorted.
+pub fn shipped_scenarios_in(sub: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios().join(sub))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
 /// Runs the `gvcover` command with `args` and returns its output.
 pub fn gvcover(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_gvcover"))
