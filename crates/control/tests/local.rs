@@ -15,6 +15,24 @@ fn disk_directions(v: &Velocities) -> Vec<[f64; 2]> {
     }
 }
 
+/// A disk swarm's directions, as bits.
+fn bits(v: &Velocities) -> Vec<[u64; 2]> {
+    disk_directions(v)
+        .iter()
+        .map(|g| [g[0].to_bits(), g[1].to_bits()])
+        .collect()
+}
+
+/// The state of every agent of a disk swarm, as bits.
+fn disk_state_bits(swarm: &Swarm) -> Vec<[u64; 2]> {
+    swarm
+        .disk_agents()
+        .unwrap()
+        .iter()
+        .map(|a| [a.q.x.to_bits(), a.q.y.to_bits()])
+        .collect()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
 
@@ -57,28 +75,6 @@ proptest! {
         prop_assert_eq!(alone.fewest_neighbours, 1);
         prop_assert!(alone.h_local >= h - 1e-3 * h.max(1.0));
     }
-}
-
-/// A disk swarm's directions, as bits.
-fn bits(v: &Velocities) -> Vec<[u64; 2]> {
-    disk_directions(v)
-        .iter()
-        .map(|g| [g[0].to_bits(), g[1].to_bits()])
-        .collect()
-}
-
-/// The state of every agent of a disk swarm, as bits.
-fn disk_state_bits(swarm: &Swarm) -> Vec<[u64; 2]> {
-    swarm
-        .disk_agents()
-        .unwrap()
-        .iter()
-        .map(|a| [a.q.x.to_bits(), a.q.y.to_bits()])
-        .collect()
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(16))]
 
     /// GV and Voronoi disks: with a range at least the safe range, every agent's direction from
     /// its own neighbourhood is its full-information gradient bit for bit (its covered cell and
