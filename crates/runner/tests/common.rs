@@ -45,7 +45,7 @@ pub fn shipped_scenarios() -> Vec<PathBuf> {
     files
 }
 
-/// The scenario files shipped in `scenarios/SUB/`, sorted.
+/// The scenario files shipped in the subdirectory `sub` of the scenarios directory, sorted.
 pub fn shipped_scenarios_in(sub: &str) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios().join(sub))
         .unwrap()
