@@ -5,7 +5,9 @@
 //! of a move onto an agent's buffered cell, the convex set of positions that keeps its disk on
 //! its side of every neighbour ([`BufferedCell`], a parry2d `ConvexPolygon`), the rule that limits
 //! a whole swarm's step with it ([`limit_moves`]) and the moves that separate disks that already
-//! overlap ([`separation_moves`]); the distance from a straight leg to a no-fly polygon
+//! overlap ([`separation_moves`]), and the same rules among agents known only up to an error
+//! (noisy localisation) and fixed obstacles (failed agents) ([`limit_moves_among`],
+//! [`separation_moves_among`]); the distance from a straight leg to a no-fly polygon
 //! ([`segment_ring_distance`], a parry2d `Polyline`); and the first time two UAVs' uncertainty
 //! cylinders (the disk × the altitude interval) touch while both fly straight legs
 //! ([`first_contact`], parry3d's time of impact).
@@ -38,6 +40,9 @@ pub use cell::{BufferedCell, HalfPlane};
 pub mod step;
 #[doc(inline)]
 pub use step::{SEPARATION_MARGIN, limit_moves, overlapping_pairs, separation_moves};
+pub mod among;
+#[doc(inline)]
+pub use among::{Estimated, limit_moves_among, separation_moves_among, worst_case_gap};
 pub mod zone;
 #[doc(inline)]
 pub use zone::segment_ring_distance;

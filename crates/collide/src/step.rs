@@ -26,13 +26,13 @@
 
 use gvcover_geometry::Coord;
 
-use crate::{BufferedCell, Disk, HalfPlane, disk_gap};
+use crate::{Disk, Estimated, disk_gap, limit_moves_among, separation_moves_among};
 
 /// The gap separating disks aim for, as a fraction of the sum of the two radii.
 pub const SEPARATION_MARGIN: f64 = 0.1;
 
 /// The unit vector from `a` to `b` and their distance; `(1, 0)` for coincident points.
-fn direction(a: Coord<f64>, b: Coord<f64>) -> (Coord<f64>, f64) {
+pub(crate) fn direction(a: Coord<f64>, b: Coord<f64>) -> (Coord<f64>, f64) {
     let (dx, dy) = (b.x - a.x, b.y - a.y);
     let d = dx.hypot(dy);
     if d > 0.0 {
@@ -80,62 +80,18 @@ pub fn overlapping_pairs(disks: &[Disk], within_m: f64) -> Vec<(usize, usize, f6
 
 /// Where each agent ends its step: `targets[i]`, or its projection onto the agent's buffered cell
 /// (module docs), with the slack `slack_m` kept on every gap. `targets` has one entry per disk
-/// (missing entries do not move).
+/// (missing entries do not move). The agents' centres are known exactly: this is
+/// [`limit_moves_among`] without errors or obstacles.
 pub fn limit_moves(disks: &[Disk], targets: &[Coord<f64>], slack_m: f64) -> Vec<Coord<f64>> {
-    let target = |i: usize| targets.get(i).copied().unwrap_or(disks[i].centre);
-    let reach: Vec<f64> = (0..disks.len())
-        .map(|i| {
-            let t = target(i);
-            (t.x - disks[i].centre.x).hypot(t.y - disks[i].centre.y)
-        })
-        .collect();
-    let max_reach = reach.iter().copied().fold(0.0, f64::max);
-    let mut constraints: Vec<Vec<HalfPlane>> = vec![Vec::new(); disks.len()];
-    if max_reach > 0.0 {
-        for (i, j, gap) in overlapping_pairs(disks, 2.0 * max_reach + 2.0 * slack_m) {
-            let (u, _) = direction(disks[i].centre, disks[j].centre);
-            let offset_m = (0.5 * gap - slack_m).max(0.0);
-            if reach[i] > offset_m {
-                constraints[i].push(HalfPlane {
-                    normal: u,
-                    offset_m,
-                });
-            }
-            if reach[j] > offset_m {
-                constraints[j].push(HalfPlane {
-                    normal: Coord { x: -u.x, y: -u.y },
-                    offset_m,
-                });
-            }
-        }
-    }
-    constraints
-        .into_iter()
-        .enumerate()
-        .map(|(i, c)| {
-            if c.is_empty() {
-                return target(i);
-            }
-            BufferedCell::new(disks[i].centre, c, 2.0 * reach[i] + slack_m).project(target(i))
-        })
-        .collect()
+    let agents: Vec<Estimated> = disks.iter().copied().map(Estimated::exact).collect();
+    limit_moves_among(&agents, targets, &[], slack_m)
 }
 
 /// The displacement that separates each agent from the disks it overlaps (module docs), `None`
-/// for an agent that overlaps none. Disks that only touch (`g = 0`) do not overlap.
+/// for an agent that overlaps none. Disks that only touch (`g = 0`) do not overlap. This is
+/// [`separation_moves_among`] without obstacles.
 pub fn separation_moves(disks: &[Disk]) -> Vec<Option<Coord<f64>>> {
-    let mut moves: Vec<Option<Coord<f64>>> = vec![None; disks.len()];
-    for (i, j, gap) in overlapping_pairs(disks, 0.0) {
-        let (u, _) = direction(disks[i].centre, disks[j].centre);
-        let aim = SEPARATION_MARGIN * (disks[i].radius_m + disks[j].radius_m);
-        let half = 0.5 * (aim - gap);
-        for (k, sign) in [(i, -1.0), (j, 1.0)] {
-            let m = moves[k].get_or_insert(Coord { x: 0.0, y: 0.0 });
-            m.x += sign * half * u.x;
-            m.y += sign * half * u.y;
-        }
-    }
-    moves
+    separation_moves_among(disks, &[])
 }
 
 #[cfg(test)]

@@ -6,7 +6,12 @@ use proptest::prelude::*;
 
 /// The smallest distance between two points moving uniformly from `a0` to `a1` and from `b0` to
 /// `b1` over the same interval (the time of closest approach, clamped).
-fn closest_approach(a0: Coord<f64>, a1: Coord<f64>, b0: Coord<f64>, b1: Coord<f64>) -> f64 {
+pub(crate) fn closest_approach(
+    a0: Coord<f64>,
+    a1: Coord<f64>,
+    b0: Coord<f64>,
+    b1: Coord<f64>,
+) -> f64 {
     let (d0x, d0y) = (b0.x - a0.x, b0.y - a0.y);
     let (vx, vy) = (b1.x - a1.x - d0x, b1.y - a1.y - d0y);
     let vv = vx * vx + vy * vy;
