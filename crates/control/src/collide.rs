@@ -18,11 +18,24 @@
 //!   over. With the default `overlap = "paper"` overlapping agents follow the law as the paper's
 //!   do (a GV cell of an overlapping agent is empty, so the law gives nothing).
 //!
+//! - **Failed agents** ([`Stepper::fail`](crate::Stepper::fail)) stop where they are and stay
+//!   obstacles: a live agent may use the whole gap to a failed agent's disk (the obstacle does not
+//!   move), separating moves push only the live agent, and failed agents are never moved.
+//! - **Noisy localisation** ([`Stepper::with_localisation`](crate::Stepper::with_localisation)).
+//!   The rules are the planner's: they see the estimates, each within its `r^q` of the truth
+//!   ([`gvcover_collide::limit_moves_among`] with errors `r^q`), and limit the estimate's move,
+//!   which the truth then makes. What is guaranteed is about the truth: if the true disks (radius
+//!   `r^q` about the true positions) are apart at the start of a step, they are apart along it
+//!   and at its end. The separating moves of `overlap = "separate"` are decided on the estimates
+//!   (the planner's GV cells are empty where the estimated disks overlap).
+//!
 //! A stepper that avoids collisions from a start with overlapping disks and the `paper` policy is
 //! refused ([`ControlError::OverlappingStart`]): the rule keeps disks apart, it cannot part them.
 //! Every comparison keeps the slack of the tolerance's `merge_m`.
 
-use gvcover_collide::{Disk, limit_moves, overlapping_pairs, separation_moves};
+use gvcover_collide::{
+    Disk, Estimated, limit_moves, limit_moves_among, overlapping_pairs, separation_moves_among,
+};
 use gvcover_geometry::{Coord, Tolerance};
 
 use crate::{ControlError, KeepIn, MotionLimits, Swarm};
@@ -89,11 +102,14 @@ impl Collisions {
         }
     }
 
-    /// Replaces the ground move of every agent that overlaps another at the start of the step
-    /// (`prev`) by its separating move, capped by `limits` over `dt_s` (module docs).
+    /// Replaces the ground move of every agent that overlaps another or an obstacle at the start
+    /// of the step by its separating move, capped by `limits` over `dt_s` (module docs). `seen` is
+    /// the swarm the planner sees at the start of the step (the estimate of `truth`, or `truth`
+    /// itself), `obstacles` the failed agents' disks as the planner saw them; the move is added to
+    /// the true position.
     pub(crate) fn separate(
         &self,
-        prev: &Swarm,
+        step: Step<'_>,
         next: &mut Swarm,
         limits: &MotionLimits,
         dt_s: f64,
@@ -101,35 +117,79 @@ impl Collisions {
         if self.overlap != OverlapPolicy::Separate {
             return;
         }
-        let disks = disks(prev);
-        let moves = separation_moves(&disks);
+        let disks = disks(step.seen);
+        let fixed: Vec<Disk> = step.obstacles.iter().map(|o| o.disk).collect();
+        let moves = separation_moves_among(&disks, &fixed);
         if moves.iter().all(Option::is_none) {
             return;
         }
+        let start = positions(step.truth);
         let mut q = positions(next);
         for (k, m) in moves.iter().enumerate() {
-            if let (Some(m), Some(q)) = (m, q.get_mut(k)) {
+            if let (Some(m), Some(q), Some(p)) = (m, q.get_mut(k), start.get(k)) {
                 let d = limits.horizontal(*m, dt_s);
                 *q = Coord {
-                    x: disks[k].centre.x + d.x,
-                    y: disks[k].centre.y + d.y,
+                    x: p.x + d.x,
+                    y: p.y + d.y,
                 };
             }
         }
         set_positions(next, &q);
     }
 
-    /// Projects every agent's ground move from `prev` to `next` onto its buffered cell, then
-    /// shortens it by `keep_in`'s path check if there is one (module docs).
-    pub(crate) fn avoid(&self, prev: &Swarm, next: &mut Swarm, keep_in: Option<&KeepIn>) {
+    /// Projects every agent's ground move from `step.truth` to `next` onto its buffered cell
+    /// among the others and the obstacles, as the planner sees them (`step.seen`, each known within
+    /// its `r^q` of the truth when `step.noisy`), then shortens it by `keep_in`'s path check if
+    /// there is one (module docs).
+    pub(crate) fn avoid(&self, step: Step<'_>, next: &mut Swarm, keep_in: Option<&KeepIn>) {
         if !self.avoid {
             return;
         }
-        let disks = disks(prev);
+        let truth = disks(step.truth);
         let targets = positions(next);
-        let mut moved = limit_moves(&disks, &targets, self.slack_m);
+        let mut moved = if step.noisy {
+            // The planner's rule on the estimates (module docs): the move of each estimate,
+            // limited, is the move of the truth.
+            let seen: Vec<Estimated> = disks(step.seen)
+                .into_iter()
+                .map(|disk| Estimated {
+                    disk,
+                    error_m: disk.radius_m,
+                })
+                .collect();
+            let seen_targets: Vec<Coord<f64>> = seen
+                .iter()
+                .zip(&truth)
+                .zip(&targets)
+                .map(|((s, t), x)| Coord {
+                    x: s.disk.centre.x + (x.x - t.centre.x),
+                    y: s.disk.centre.y + (x.y - t.centre.y),
+                })
+                .collect();
+            let limited = limit_moves_among(&seen, &seen_targets, step.obstacles, self.slack_m);
+            limited
+                .iter()
+                .zip(&seen_targets)
+                .zip(seen.iter().zip(&truth).zip(&targets))
+                .map(|((l, st), ((s, t), x))| {
+                    if l == st {
+                        *x
+                    } else {
+                        Coord {
+                            x: t.centre.x + (l.x - s.disk.centre.x),
+                            y: t.centre.y + (l.y - s.disk.centre.y),
+                        }
+                    }
+                })
+                .collect()
+        } else if step.obstacles.is_empty() {
+            limit_moves(&truth, &targets, self.slack_m)
+        } else {
+            let exact: Vec<Estimated> = truth.iter().copied().map(Estimated::exact).collect();
+            limit_moves_among(&exact, &targets, step.obstacles, self.slack_m)
+        };
         if let Some(k) = keep_in {
-            for ((m, t), d) in moved.iter_mut().zip(&targets).zip(&disks) {
+            for ((m, t), d) in moved.iter_mut().zip(&targets).zip(&truth) {
                 if m != t {
                     *m = k.shorten(d.centre, *m, d.radius_m);
                 }
@@ -137,6 +197,21 @@ impl Collisions {
         }
         set_positions(next, &moved);
     }
+}
+
+/// What the collision rules of one step know: the true state at its start, the swarm the planner
+/// sees there, whether that is an estimate, and the obstacles (failed agents) as the planner saw
+/// them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Step<'a> {
+    /// The true state at the start of the step.
+    pub(crate) truth: &'a Swarm,
+    /// The planner's view of it (`truth` itself without noisy localisation).
+    pub(crate) seen: &'a Swarm,
+    /// Whether `seen` is an estimate, each centre within its `r^q` of the truth.
+    pub(crate) noisy: bool,
+    /// The failed agents' disks as the planner saw them, with their errors.
+    pub(crate) obstacles: &'a [Estimated],
 }
 
 /// The first pair of agents (in index order) whose uncertainty disks overlap, with the distance

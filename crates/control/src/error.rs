@@ -94,6 +94,22 @@ pub enum ControlError {
         /// The sum of their horizontal uncertainty radii, metres.
         needed_m: f64,
     },
+    /// An agent index names no agent of the swarm ([`Stepper::fail`](crate::Stepper::fail)).
+    /// Remedy: use indices from 0 to the number of agents − 1.
+    #[error("agent {index} is not in the swarm of {agents} agents")]
+    UnknownAgent {
+        /// The index given.
+        index: usize,
+        /// The number of agents.
+        agents: usize,
+    },
+    /// Every agent would fail ([`Stepper::fail`](crate::Stepper::fail)). Remedy: keep at least
+    /// one agent alive.
+    #[error("all {agents} agents would fail: at least one must remain")]
+    NoAgentLeft {
+        /// The number of agents.
+        agents: usize,
+    },
 }
 
 impl From<PartitionError> for ControlError {

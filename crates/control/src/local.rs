@@ -50,20 +50,6 @@ fn positions(swarm: &Swarm) -> Vec<Coord<f64>> {
     }
 }
 
-/// The agents of `swarm` at `indices` (increasing), in that order.
-fn subset(swarm: &Swarm, indices: &[usize]) -> Swarm {
-    match swarm {
-        Swarm::Ptz { camera, agents } => Swarm::Ptz {
-            camera: *camera,
-            agents: indices.iter().map(|&j| agents[j]).collect(),
-        },
-        Swarm::Disk { partition, agents } => Swarm::Disk {
-            partition: *partition,
-            agents: indices.iter().map(|&j| agents[j]).collect(),
-        },
-    }
-}
-
 /// The provably safe communication range of `swarm` in its current state (`docs/model.md` §13):
 ///
 /// - disk sensors: `2 max r^s + 2 max r^u`. Agent `k` changes agent `i`'s term of `H` or its
@@ -149,7 +135,7 @@ pub fn local_views(
         let near = neighbours(swarm, i, range_m);
         fewest = fewest.min(near.len());
         let k = near.iter().position(|&j| j == i).unwrap_or_default();
-        let view = subset(swarm, &near);
+        let view = swarm.subset(&near);
         let e = evaluate_swarm(region, density, &view, tol)?;
         h_local += own_term(&e, k);
         match law.velocities_evaluated(region, density, &view, &e, tol)? {

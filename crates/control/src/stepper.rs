@@ -19,8 +19,10 @@
 //! default, set with [`Stepper::with_limits`]), and with [`Stepper::with_keep_in_region`] each
 //! agent's uncertainty disk is kept in the region and out of its holes ([`KeepIn`]). With
 //! [`Stepper::with_collisions`] overlapping agents first separate and no two uncertainty disks
-//! overlap along or at the end of a step ([`crate::collide`]); [`Stepper::step_with`] applies
-//! neither these rules nor `keep_in_region`.
+//! overlap along or at the end of a step ([`crate::collide`]), failed agents ([`Stepper::fail`])
+//! included, as obstacles that no longer move. [`Stepper::step_with`] applies these rules and
+//! `keep_in_region` to the caller's velocities too: the velocities are the caller's, the safety
+//! rules the scenario's.
 //!
 //! Disk sensors move in `x, y` only. The limits apply after every step whatever the gains, so a
 //! state that starts outside them is brought inside by the first step.
@@ -35,16 +37,20 @@
 //! **Noisy localisation.** With [`Stepper::with_localisation`] the state is the truth and the
 //! law, the monotone test and [`Stepper::evaluation`] see the estimate
 //! ([`crate::localisation`]); the displacement computed at the estimate moves the truth, with the
-//! limits above acting on the truth.
+//! limits above acting on the truth. The collision rules are the planner's: they see the
+//! estimate, each centre known within its `r^q` of the truth, and limit its move so that the
+//! *true* uncertainty disks never overlap ([`crate::collide`]).
 //!
 //! Everything is deterministic: the same inputs give the same states bit for bit.
 
 use std::f64::consts::FRAC_PI_2;
 
+use gvcover_collide::Estimated;
 use gvcover_geometry::{Coord, Density, Region, Tolerance};
 use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
+use crate::collide::Step;
 use crate::{
     Collisions, ControlError, ControlLaw, Gains, KeepIn, Localisation, MotionLimits, OverlapPolicy,
     PtzGradient, Swarm, Velocities,
@@ -112,6 +118,8 @@ pub struct Stepper {
     /// Noisy localisation ([`crate::localisation`]): the source of the estimates and the current
     /// estimate, which `evaluation` and `velocities` are of.
     localisation: Option<(Box<dyn Localisation>, Swarm)>,
+    /// The failed agents ([`Stepper::fail`]): obstacles of the collision rules.
+    obstacles: Vec<Estimated>,
 }
 
 impl std::fmt::Debug for Stepper {
@@ -174,6 +182,7 @@ impl Stepper {
             evaluation,
             velocities,
             localisation: None,
+            obstacles: Vec::new(),
         })
     }
 
@@ -321,15 +330,7 @@ impl Stepper {
                 dt,
                 &self.limits,
             );
-            if let Some(c) = &self.collisions {
-                c.separate(&self.swarm, &mut candidate, &self.limits, self.config.dt_s);
-            }
-            if let Some(k) = &self.keep_in {
-                keep_in(k, &self.swarm, &mut candidate);
-            }
-            if let Some(c) = &self.collisions {
-                c.avoid(&self.swarm, &mut candidate, self.keep_in.as_ref());
-            }
+            self.apply_rules(&mut candidate);
             let (seen, e) = self.planned(&candidate, self.steps + 1, self.localisation())?;
             if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {
                 dt *= 0.5;
@@ -393,8 +394,11 @@ impl Stepper {
     /// `dt · v` (no gains, no halving in monotone mode), then the state limits apply as in
     /// [`step`](Self::step) (module docs). Velocities of the other kind of sensor move nothing,
     /// agents beyond the end of `velocities` do not move. The motion limits
-    /// ([`with_limits`](Self::with_limits)) and `keep_in_region` do not apply either: the
-    /// velocities are the caller's. On error the state is unchanged.
+    /// ([`with_limits`](Self::with_limits)) do not apply: the velocities are the caller's. The
+    /// safety rules do, as in [`step`](Self::step): `overlap = "separate"`, `keep_in_region` and
+    /// `avoid_collisions` ([`with_keep_in_region`](Self::with_keep_in_region),
+    /// [`with_collisions`](Self::with_collisions)) limit the move. On error the state is
+    /// unchanged.
     ///
     /// ```
     /// use gvcover_control::prelude::*;
@@ -417,7 +421,8 @@ impl Stepper {
             tilt: 1.0,
             zoom: 1.0,
         };
-        let candidate = advance(&self.swarm, velocities, &unit, self.config.dt_s);
+        let mut candidate = advance(&self.swarm, velocities, &unit, self.config.dt_s);
+        self.apply_rules(&mut candidate);
         self.set_swarm_at(candidate, self.steps + 1)?;
         self.steps += 1;
         Ok(StepReport {
@@ -428,6 +433,84 @@ impl Stepper {
             h_change: self.evaluation.h - h_before,
             halvings: 0,
         })
+    }
+
+    /// The scenario's rules on the state after a move from the current state to `candidate`:
+    /// `overlap = "separate"`, `keep_in_region`, `avoid_collisions`, in that order (module docs).
+    fn apply_rules(&self, candidate: &mut Swarm) {
+        let step = Step {
+            truth: &self.swarm,
+            seen: self.estimate(),
+            noisy: self.localisation.is_some(),
+            obstacles: &self.obstacles,
+        };
+        if let Some(c) = &self.collisions {
+            c.separate(step, candidate, &self.limits, self.config.dt_s);
+        }
+        if let Some(k) = &self.keep_in {
+            keep_in(k, &self.swarm, candidate);
+        }
+        if let Some(c) = &self.collisions {
+            c.avoid(step, candidate, self.keep_in.as_ref());
+        }
+    }
+
+    /// The agents at `agents` (indices into the current swarm) fail: they leave the swarm, which
+    /// goes on without them from where it is (evaluated as [`set_swarm`](Self::set_swarm) does),
+    /// and stay where they stopped as obstacles of the collision rules
+    /// ([`with_collisions`](Self::with_collisions)): their uncertainty disks as the planner last
+    /// saw them ([`estimate`](Self::estimate)), known within `r^q` of the truth with noisy
+    /// localisation. Errors for an index outside the swarm or the failure of every agent; on
+    /// error the stepper is unchanged.
+    ///
+    /// ```
+    /// use gvcover_control::OverlapPolicy;
+    /// use gvcover_control::prelude::*;
+    /// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+    /// let tol = Tolerance::for_region(&region);
+    /// let agents = vec![DiskAgent::new([1.0, 2.0], 0.5, 0.2), DiskAgent::new([1.5, 2.0], 0.5, 0.2)];
+    /// let swarm = Swarm::disk(DiskPartitionKind::Gv, agents);
+    /// let gains = Gains { xy: 10.0, ..Gains::default() };
+    /// let config = StepperConfig { dt_s: 1.0, gains, ..StepperConfig::default() };
+    /// let mut s = Stepper::new(region, Density::Uniform, swarm, Box::new(CentroidLaw), config, tol)
+    ///     .unwrap()
+    ///     .with_collisions(true, OverlapPolicy::Paper)
+    ///     .unwrap();
+    /// s.fail(&[1]).unwrap();
+    /// assert_eq!(s.swarm().len(), 1);
+    /// // Alone, agent 0 heads for the square's centre (2, 2), through the failed agent at
+    /// // (1.5, 2): it uses the whole gap of 0.1 m between their disks, and no more.
+    /// s.step().unwrap();
+    /// let q = s.swarm().disk_agents().unwrap()[0].q;
+    /// assert!((q.x - 1.1).abs() < 1e-9 && (q.y - 2.0).abs() < 1e-9, "{q:?}");
+    /// ```
+    pub fn fail(&mut self, agents: &[usize]) -> Result<(), ControlError> {
+        let n = self.swarm.len();
+        if let Some(&index) = agents.iter().find(|&&i| i >= n) {
+            return Err(ControlError::UnknownAgent { index, agents: n });
+        }
+        let keep: Vec<usize> = (0..n).filter(|k| !agents.contains(k)).collect();
+        if keep.is_empty() {
+            return Err(ControlError::NoAgentLeft { agents: n });
+        }
+        let noisy = self.localisation.is_some();
+        let seen = crate::collide::disks(self.estimate());
+        let failed: Vec<Estimated> = (0..n)
+            .filter(|k| agents.contains(k))
+            .map(|k| Estimated {
+                disk: seen[k],
+                error_m: if noisy { seen[k].radius_m } else { 0.0 },
+            })
+            .collect();
+        self.set_swarm(self.swarm.subset(&keep))?;
+        self.obstacles.extend(failed);
+        Ok(())
+    }
+
+    /// The failed agents' uncertainty disks as the planner saw them when they failed, with the
+    /// bound on their distance to the truth ([`fail`](Self::fail)), in failure order.
+    pub fn obstacles(&self) -> &[Estimated] {
+        &self.obstacles
     }
 
     /// The current state.

@@ -70,6 +70,26 @@ impl Swarm {
         self.len() == 0
     }
 
+    /// The agents at `indices`, in that order (indices outside the swarm are skipped).
+    pub fn subset(&self, indices: &[usize]) -> Swarm {
+        match self {
+            Swarm::Ptz { camera, agents } => Swarm::Ptz {
+                camera: *camera,
+                agents: indices
+                    .iter()
+                    .filter_map(|&i| agents.get(i).copied())
+                    .collect(),
+            },
+            Swarm::Disk { partition, agents } => Swarm::Disk {
+                partition: *partition,
+                agents: indices
+                    .iter()
+                    .filter_map(|&i| agents.get(i).copied())
+                    .collect(),
+            },
+        }
+    }
+
     /// `"PTZ"` or `"disk"`, for messages.
     pub fn sensor_name(&self) -> &'static str {
         match self {

@@ -3,7 +3,8 @@
 //! monotone mode, and that the swarm still covers more.
 
 use gvcover_control::{
-    ControlError, Gains, OverlapPolicy, Stepper, StepperConfig, Swarm, law_by_name,
+    ControlError, Gains, Localisation, OverlapPolicy, Stepper, StepperConfig, Swarm, Velocities,
+    law_by_name,
 };
 use gvcover_geometry::{Coord, Density, Gaussian, Tolerance};
 use gvcover_partition::DiskPartitionKind;
@@ -26,7 +27,11 @@ fn disks(s: &Swarm) -> Vec<(Coord<f64>, f64)> {
 /// The smallest distance between two points in uniform motion over one step, minus the radius
 /// sum, over every pair: negative when two disks overlap at some instant of the step.
 fn worst_clearance(before: &Swarm, after: &Swarm) -> (f64, usize, usize) {
-    let (b, a) = (disks(before), disks(after));
+    worst_clearance_of(&disks(before), &disks(after))
+}
+
+/// [`worst_clearance`] of disks given as (centre, radius), before and after a step.
+fn worst_clearance_of(b: &[(Coord<f64>, f64)], a: &[(Coord<f64>, f64)]) -> (f64, usize, usize) {
     let mut worst = (f64::INFINITY, 0, 0);
     for i in 0..b.len() {
         for j in i + 1..b.len() {
@@ -244,5 +249,189 @@ fn the_far_start_separates_then_covers_and_the_paper_policy_stays_at_zero() {
             "{}",
             s.evaluation().quality_ratio
         );
+    }
+}
+
+/// Estimates drawn uniformly in each agent's uncertainty disk about the truth (SplitMix64 on the
+/// seed, the step and the agent): what the runner's `[noise]` does, without the runner.
+struct UniformNoise(u64);
+
+fn splitmix(mut x: u64) -> u64 {
+    x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = x;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn unit(x: u64) -> f64 {
+    (x >> 11) as f64 / (1u64 << 53) as f64
+}
+
+impl Localisation for UniformNoise {
+    fn estimate(&self, step: u64, truth: &Swarm) -> Swarm {
+        let mut out = truth.clone();
+        if let Swarm::Disk { agents, .. } = &mut out {
+            for (k, a) in agents.iter_mut().enumerate() {
+                let h = splitmix(self.0 ^ splitmix(step ^ splitmix(k as u64)));
+                let rho = a.uncertainty_m * unit(h).sqrt();
+                let theta = std::f64::consts::TAU * unit(splitmix(h));
+                a.q = c(a.q.x + rho * theta.cos(), a.q.y + rho * theta.sin());
+            }
+        }
+        out
+    }
+}
+
+/// How a crowded run loses agents: `Stepper::fail` (obstacles), or the swarm replaced by the
+/// survivors (the failed agents vanish for the rule, as before issue 17's obstacles).
+#[derive(Clone, Copy, PartialEq)]
+enum Failing {
+    Obstacles,
+    Vanish,
+}
+
+/// The crowded 16 disk sensors gathering on the peak, avoiding collisions, optionally with noisy
+/// estimates; the four agents nearest the peak (10, 11, 14, 15) fail at step 8. Every pair of the
+/// 16 true disks (live–live and live–failed, the failed where they stopped) is checked along every
+/// step. Returns the worst clearance over the run, the coverage just after the failure and at the
+/// end.
+fn crowded_run_with_failures(noise: Option<u64>, failing: Failing) -> (f64, f64, f64) {
+    let gains = Gains {
+        xy: 1.0,
+        ..Gains::default()
+    };
+    let mut s = stepper_with(
+        crowded_disks(),
+        peak(),
+        "centroid",
+        config(0.2, gains, false),
+    )
+    .with_collisions(true, OverlapPolicy::Paper)
+    .unwrap();
+    if let Some(seed) = noise {
+        s = s.with_localisation(Box::new(UniformNoise(seed))).unwrap();
+    }
+    let tol = s.tolerance().merge_m;
+    let mut all = disks(s.swarm());
+    let mut alive: Vec<usize> = (0..16).collect();
+    let mut worst = f64::INFINITY;
+    let mut after_failure = 0.0;
+    for k in 0..40 {
+        if k == 8 {
+            let fail = [10, 11, 14, 15];
+            match failing {
+                Failing::Obstacles => s.fail(&fail).unwrap(),
+                Failing::Vanish => {
+                    let keep: Vec<usize> = (0..16).filter(|i| !fail.contains(i)).collect();
+                    s.set_swarm(s.swarm().subset(&keep)).unwrap();
+                }
+            }
+            alive.retain(|i| !fail.contains(i));
+            after_failure = s.evaluation().coverage;
+            if failing == Failing::Obstacles {
+                assert_eq!(s.obstacles().len(), 4);
+            }
+        }
+        s.step().unwrap();
+        let mut next = all.clone();
+        for (&i, d) in alive.iter().zip(disks(s.swarm())) {
+            next[i] = d;
+        }
+        if let Some(seed) = noise {
+            let seen = disks(s.estimate());
+            let truth = disks(s.swarm());
+            assert!(
+                seen.iter()
+                    .zip(&truth)
+                    .all(|(e, t)| { (e.0.x - t.0.x).hypot(e.0.y - t.0.y) <= t.1 * (1.0 + 1e-12) }),
+                "seed {seed}: an estimate left its uncertainty set"
+            );
+        }
+        let (d, i, j) = worst_clearance_of(&all, &next);
+        worst = worst.min(d);
+        if failing == Failing::Obstacles {
+            assert!(
+                d >= -tol,
+                "step {k}: true disks {i} and {j} overlap by {}",
+                -d
+            );
+        }
+        all = next;
+    }
+    (worst, after_failure, s.evaluation().coverage)
+}
+
+#[test]
+fn failed_agents_are_obstacles_and_the_others_re_cover() {
+    let (worst, after, end) = crowded_run_with_failures(None, Failing::Obstacles);
+    assert!(worst >= -1e-11, "{worst}");
+    assert!(end > 1.2 * after, "no re-cover: coverage {after} → {end}");
+    // Where the failed agents vanish for the rule, the survivors fly into them: the check bites.
+    let (vanish, _, _) = crowded_run_with_failures(None, Failing::Vanish);
+    assert!(
+        vanish < -1e-3,
+        "the survivors never met a failed disk ({vanish}): a weak test"
+    );
+}
+
+#[test]
+fn true_disks_never_overlap_with_noisy_estimates_and_failures() {
+    for seed in [1, 7] {
+        let (worst, after, end) = crowded_run_with_failures(Some(seed), Failing::Obstacles);
+        assert!(worst >= -1e-11, "seed {seed}: {worst}");
+        assert!(
+            end > 1.2 * after,
+            "seed {seed}: no re-cover: coverage {after} → {end}"
+        );
+    }
+}
+
+#[test]
+fn noisy_crowd_overlaps_without_the_rule() {
+    // The same noisy gathering without avoid_collisions: the true disks do overlap, so the check
+    // of the test above bites.
+    let gains = Gains {
+        xy: 1.0,
+        ..Gains::default()
+    };
+    let mut s = stepper_with(
+        crowded_disks(),
+        peak(),
+        "centroid",
+        config(0.2, gains, false),
+    )
+    .with_localisation(Box::new(UniformNoise(7)))
+    .unwrap();
+    let (worst, _, _) = run(&mut s, 40);
+    assert!(worst < -1e-3, "{worst}");
+}
+
+#[test]
+fn step_with_keeps_the_scenarios_collision_rule() {
+    // The caller drives agents 0 and 1 (neighbours on the grid, disks 1 mm apart) head on.
+    let cfg = config(0.2, Gains::default(), false);
+    for avoid in [false, true] {
+        let mut s = stepper(crowded_disks(), "centroid", cfg)
+            .with_collisions(avoid, OverlapPolicy::Paper)
+            .unwrap();
+        let mut v = vec![c(0.0, 0.0); 16];
+        v[0] = c(1.0, 0.0);
+        v[1] = c(-1.0, 0.0);
+        let before = s.swarm().clone();
+        s.step_with(&Velocities::Disk(v)).unwrap();
+        let (d, i, j) = worst_clearance(&before, s.swarm());
+        if avoid {
+            assert!(
+                d >= -s.tolerance().merge_m,
+                "agents {i} and {j} overlap by {}",
+                -d
+            );
+            // Each used its half of the 1 mm gap.
+            let q = disks(s.swarm());
+            assert!((q[0].0.x - 0.5 - 0.0005).abs() < 1e-9, "{:?}", q[0]);
+        } else {
+            assert!(d < -0.1, "{d}");
+        }
     }
 }

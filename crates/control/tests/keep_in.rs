@@ -150,3 +150,24 @@ fn a_step_across_a_hole_corner_is_cut_short() {
     let back = k.constrain(c(9.0, 9.0), c(11.0, 9.0), R);
     assert!((back.x - (10.0 - R)).abs() < 1e-6, "{back:?}");
 }
+
+#[test]
+fn step_with_keeps_the_caller_out_of_the_hole_and_in_the_region() {
+    // The caller flies agent 0 north into the hole at 5 m/s and agent 1 north out of the square.
+    let v = gvcover_control::Velocities::Disk(vec![c(0.0, 5.0), c(0.0, 5.0)]);
+    for keep_in in [false, true] {
+        let mut s = stepper(keep_in);
+        for _ in 0..5 {
+            s.step_with(&v).unwrap();
+        }
+        let q = positions(&s);
+        if keep_in {
+            assert!(to_hole(q[0]) >= R - 1e-9, "{:?}", q[0]);
+            assert!(q[1].y <= 10.0 - R + 1e-9, "{:?}", q[1]);
+            // Stopped at the hole's side, not before it.
+            assert!((q[0].y - (2.0 - R)).abs() < 1e-6, "{:?}", q[0]);
+        } else {
+            assert!(to_hole(q[0]) < R && q[1].y > 10.0, "{q:?}");
+        }
+    }
+}

@@ -48,22 +48,7 @@ pub struct FailedAgent {
 /// The agents of `swarm` at `indices`, in that order (the survivors' swarm); indices outside the
 /// swarm are skipped.
 pub fn subset(swarm: &Swarm, indices: &[usize]) -> Swarm {
-    match swarm {
-        Swarm::Ptz { camera, agents } => Swarm::Ptz {
-            camera: *camera,
-            agents: indices
-                .iter()
-                .filter_map(|&i| agents.get(i).copied())
-                .collect(),
-        },
-        Swarm::Disk { partition, agents } => Swarm::Disk {
-            partition: *partition,
-            agents: indices
-                .iter()
-                .filter_map(|&i| agents.get(i).copied())
-                .collect(),
-        },
-    }
+    swarm.subset(indices)
 }
 
 /// The whole swarm of a run with failures: the survivors move, the failed agents keep their last
@@ -106,9 +91,9 @@ impl Survivors {
         }
     }
 
-    /// If agents fail at the start of step `step` (time `t_s`), the survivors' swarm after
-    /// `live`; `None` when nothing happens then.
-    pub(crate) fn fail_at(&mut self, step: u64, t_s: f64, live: &Swarm) -> Option<Swarm> {
+    /// If agents fail at the start of step `step` (time `t_s`), their indices in the stepper's
+    /// swarm `live` (the survivors until then), increasing; `None` when nothing happens then.
+    pub(crate) fn fail_at(&mut self, step: u64, t_s: f64, live: &Swarm) -> Option<Vec<usize>> {
         let failing: Vec<usize> = self
             .events
             .iter()
@@ -119,6 +104,9 @@ impl Survivors {
             return None;
         }
         self.update(live);
+        let local: Vec<usize> = (0..self.alive.len())
+            .filter(|&k| failing.contains(&self.alive[k]))
+            .collect();
         self.alive.retain(|i| !failing.contains(i));
         let mut failing = failing;
         failing.sort_unstable();
@@ -127,7 +115,7 @@ impl Survivors {
                 .into_iter()
                 .map(|agent| FailedAgent { agent, at_s: t_s }),
         );
-        Some(subset(&self.all, &self.alive))
+        Some(local)
     }
 
     /// Every agent's latest state with the stepper's state `live`, without recording it:

@@ -540,11 +540,12 @@ impl Simulation {
     /// step for a failure due then. Returns whether agents failed.
     pub fn apply_failures(&mut self) -> Result<bool, RunError> {
         let (step, t_s) = (self.stepper.steps(), self.stepper.time_s());
-        let Some(swarm) = self.survivors.fail_at(step, t_s, self.stepper.swarm()) else {
+        let Some(failing) = self.survivors.fail_at(step, t_s, self.stepper.swarm()) else {
             return Ok(false);
         };
+        // The failed agents stay where they stopped, obstacles of the collision rules.
         self.stepper
-            .set_swarm(swarm)
+            .fail(&failing)
             .map_err(|source| RunError::Control { t_s, source })?;
         if self.fleet.is_none() {
             self.h_previous = self.stepper.evaluation().h;
