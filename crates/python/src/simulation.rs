@@ -212,7 +212,8 @@ impl PySimulation {
 
     /// One step of dt. Without `velocity`: the scenario's law, exactly as `gvcover run` steps.
     /// With `velocity` (shape as `state`, per second): every agent moves by dt · velocity, then
-    /// the limits apply (altitude, tilt and zoom are clamped); a velocity that is not finite or
+    /// the limits apply (altitude, tilt and zoom are clamped) and the scenario's keep_in_region,
+    /// avoid_collisions and overlap rules limit the ground move as in the law's steps; a velocity that is not finite or
     /// would take an agent beyond 10^6 m is a ValueError and nothing moves. Returns a dict
     /// {"t", "H", "coverage", "quality_ratio", "H_change", "halvings"}. Releases the GIL.
     #[pyo3(signature = (velocity = None))]

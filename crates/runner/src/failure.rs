@@ -8,7 +8,9 @@
 //!
 //! A failed agent stops where it is and drops out of the partition and of the objective: from the
 //! first step at or after `at_s` the swarm that the control law and the evaluation see holds only
-//! the agents still alive, and the others re-cover. The outputs keep every agent in the
+//! the agents still alive, and the others re-cover. It does not vanish physically: with
+//! `avoid_collisions` (or `overlap = "separate"`) it stays an obstacle of the collision rules
+//! where it stopped (`gvcover_control::Stepper::fail`). The outputs keep every agent in the
 //! scenario's order (`trajectory.csv` repeats a failed agent's last state) and say which failed
 //! and when (`summary.json` and `final.json`: `failed`). `final.toml` holds the survivors.
 //!

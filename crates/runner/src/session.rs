@@ -580,7 +580,9 @@ impl Simulation {
 
     /// One step of `dt` with the caller's `velocities` ([`state`] layout, per second, for the
     /// agents alive after [`apply_failures`](Self::apply_failures)) instead of the law's: every agent moves by `dt · v`, without gains or halvings, then the limits of
-    /// the scenario apply as after every step (altitude, tilt and zoom are clamped). Velocities
+    /// the scenario apply as after every step (altitude, tilt and zoom are clamped), and so do its
+    /// safety rules (`keep_in_region`, `avoid_collisions`, `overlap = "separate"`:
+    /// `gvcover_control::Stepper::step_with`). Velocities
     /// that are not finite, or would take a ground position beyond [`MAX_LENGTH_M`], are refused
     /// with the state unchanged.
     pub fn step_with_velocities(&mut self, velocities: &[f64]) -> Result<StepReport, RunError> {
