@@ -35,24 +35,16 @@ fn trajectory(dir: &std::path::Path) -> Vec<(f64, usize, f64, f64)> {
         .collect()
 }
 
-#[test]
-fn the_shipped_crowded_run_never_overlaps_and_covers_more() {
-    let scenario = Scenario::parse(&crowded_text(), "crowded-avoid.toml".as_ref()).unwrap();
-    let spec = scenario.control().unwrap();
-    assert!(spec.avoid_collisions());
-    let r = 0.25;
-    let dir = scratch("collide-crowded");
-    let summary = run_to(&scenario, &dir);
-    let rows = trajectory(&dir);
-    let n = 16;
+/// The smallest clearance between two disks of radius `r` over every pair of the `n` agents of
+/// `rows` (`trajectory.csv`) and every step, each agent moving uniformly over the step (closed-form
+/// closest approach): negative when two disks overlap at some instant.
+fn worst_clearance(rows: &[(f64, usize, f64, f64)], n: usize, r: f64) -> f64 {
     let steps: Vec<&[(f64, usize, f64, f64)]> = rows.chunks(n).collect();
-    assert_eq!(steps.len() as u64, summary.steps + 1);
     let mut worst = f64::INFINITY;
     for w in steps.windows(2) {
         let (a, b) = (w[0], w[1]);
         for i in 0..n {
             for j in i + 1..n {
-                // Closest approach of two points in uniform motion over the step (closed form).
                 let d0 = (a[j].2 - a[i].2, a[j].3 - a[i].3);
                 let d1 = (b[j].2 - b[i].2, b[j].3 - b[i].3);
                 let v = (d1.0 - d0.0, d1.1 - d0.1);
@@ -66,6 +58,58 @@ fn the_shipped_crowded_run_never_overlaps_and_covers_more() {
             }
         }
     }
+    worst
+}
+
+/// The shipped crowded run with uniform noise and the four agents nearest the peak failing at
+/// 2 s: `trajectory.csv` holds the true positions of all 16 (the failed where they stopped), and no
+/// two true disks, live or failed, overlap at any instant; the survivors re-cover.
+#[test]
+fn a_noisy_crowded_run_with_failures_keeps_every_true_disk_apart() {
+    let text = format!(
+        "{}\n[noise]\nlocalisation = {{ kind = \"uniform\", seed = 7 }}\n\n[[events]]\nat_s = 2.0\nfail = [10, 11, 14, 15]\n",
+        crowded_text()
+    );
+    let scenario = Scenario::parse(&text, "crowded-fail-noise.toml".as_ref()).unwrap();
+    let dir = scratch("collide-crowded-fail-noise");
+    let summary = run_to(&scenario, &dir);
+    assert_eq!(summary.failed.len(), 4);
+    let rows = trajectory(&dir);
+    let n = 16;
+    assert_eq!(rows.len() as u64, n as u64 * (summary.steps + 1));
+    // The failed agents did stop.
+    let last = &rows[rows.len() - n..];
+    let at_failure = &rows[10 * n..11 * n];
+    for i in [10, 11, 14, 15] {
+        assert_eq!((last[i].2, last[i].3), (at_failure[i].2, at_failure[i].3));
+    }
+    let worst = worst_clearance(&rows, n, 0.25);
+    assert!(worst >= -1e-9, "two true disks overlap by {}", -worst);
+    let series = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let coverage: Vec<f64> = series
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        .collect();
+    // Row 11 is the first after the failure at 2 s (t = 2.2 s).
+    assert!(
+        coverage[coverage.len() - 1] > 1.2 * coverage[11],
+        "no re-cover: {coverage:?}"
+    );
+}
+
+#[test]
+fn the_shipped_crowded_run_never_overlaps_and_covers_more() {
+    let scenario = Scenario::parse(&crowded_text(), "crowded-avoid.toml".as_ref()).unwrap();
+    let spec = scenario.control().unwrap();
+    assert!(spec.avoid_collisions());
+    let r = 0.25;
+    let dir = scratch("collide-crowded");
+    let summary = run_to(&scenario, &dir);
+    let rows = trajectory(&dir);
+    let n = 16;
+    assert_eq!(rows.len() as u64, n as u64 * (summary.steps + 1));
+    let worst = worst_clearance(&rows, n, r);
     // trajectory.csv rounds nothing away that matters: the slack is 1e-12 of the extent.
     assert!(worst >= -1e-9, "two disks overlap by {}", -worst);
     let series = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
