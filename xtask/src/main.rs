@@ -12,7 +12,10 @@
 //! - `noise-figures`: draw `docs/figures/noise-coverage.png` (true against guaranteed coverage
 //!   over `scenarios/noise-square.toml`) and the communication-range study
 //!   (`communication-range.csv`, `communication-range.png`).
+//! - `collide-figure`: draw `docs/figures/crowded-fail-noise-clearance.png`, the smallest gaps
+//!   between uncertainty disks over `scenarios/crowded-fail-noise.toml`.
 
+mod collide;
 mod failure;
 mod figures;
 mod noise;
@@ -28,7 +31,8 @@ use anyhow::{Result, bail};
 const USAGE: &str = "usage: cargo xtask reproduce [--check] [--no-figures]
        cargo xtask perf-plot [--criterion DIR] [--out FILE] [--table] [--no-plot]
        cargo xtask failure-figure
-       cargo xtask noise-figures";
+       cargo xtask noise-figures
+       cargo xtask collide-figure";
 
 /// The workspace root: the parent of this crate's directory.
 fn root() -> PathBuf {
@@ -74,6 +78,7 @@ fn main() -> Result<()> {
         }
         Some("failure-figure") => failure::failure_figure(&root()),
         Some("noise-figures") => noise::noise_figures(&root()),
+        Some("collide-figure") => collide::collide_figure(&root()),
         Some("-h" | "--help") => {
             eprintln!("{USAGE}");
             Ok(())

@@ -62,15 +62,12 @@ fn worst_clearance(rows: &[(f64, usize, f64, f64)], n: usize, r: f64) -> f64 {
 }
 
 /// The shipped crowded run with uniform noise and the four agents nearest the peak failing at
-/// 2 s: `trajectory.csv` holds the true positions of all 16 (the failed where they stopped), and no
+/// 2 s (`scenarios/crowded-fail-noise.toml`): `trajectory.csv` holds the true positions of all 16 (the failed where they stopped), and no
 /// two true disks, live or failed, overlap at any instant; the survivors re-cover.
 #[test]
 fn a_noisy_crowded_run_with_failures_keeps_every_true_disk_apart() {
-    let text = format!(
-        "{}\n[noise]\nlocalisation = {{ kind = \"uniform\", seed = 7 }}\n\n[[events]]\nat_s = 2.0\nfail = [10, 11, 14, 15]\n",
-        crowded_text()
-    );
-    let scenario = Scenario::parse(&text, "crowded-fail-noise.toml".as_ref()).unwrap();
+    let scenario = Scenario::load(&scenarios().join("crowded-fail-noise.toml")).unwrap();
+    assert!(scenario.noise().is_some() && scenario.control().unwrap().avoid_collisions());
     let dir = scratch("collide-crowded-fail-noise");
     let summary = run_to(&scenario, &dir);
     assert_eq!(summary.failed.len(), 4);
