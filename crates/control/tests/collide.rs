@@ -252,6 +252,20 @@ fn the_far_start_separates_then_covers_and_the_paper_policy_stays_at_zero() {
     }
 }
 
+/// The crowded disk sensors gathering on the peak with the centroidal law, `K_xy = 1`.
+fn gathering() -> Stepper {
+    let gains = Gains {
+        xy: 1.0,
+        ..Gains::default()
+    };
+    stepper_with(
+        crowded_disks(),
+        peak(),
+        "centroid",
+        config(0.2, gains, false),
+    )
+}
+
 /// Estimates drawn uniformly in each agent's uncertainty disk about the truth (SplitMix64 on the
 /// seed, the step and the agent): what the runner's `[noise]` does, without the runner.
 struct UniformNoise(u64);
@@ -297,18 +311,9 @@ enum Failing {
 /// step. Returns the worst clearance over the run, the coverage just after the failure and at the
 /// end.
 fn crowded_run_with_failures(noise: Option<u64>, failing: Failing) -> (f64, f64, f64) {
-    let gains = Gains {
-        xy: 1.0,
-        ..Gains::default()
-    };
-    let mut s = stepper_with(
-        crowded_disks(),
-        peak(),
-        "centroid",
-        config(0.2, gains, false),
-    )
-    .with_collisions(true, OverlapPolicy::Paper)
-    .unwrap();
+    let mut s = gathering()
+        .with_collisions(true, OverlapPolicy::Paper)
+        .unwrap();
     if let Some(seed) = noise {
         s = s.with_localisation(Box::new(UniformNoise(seed))).unwrap();
     }
@@ -391,18 +396,9 @@ fn true_disks_never_overlap_with_noisy_estimates_and_failures() {
 fn noisy_crowd_overlaps_without_the_rule() {
     // The same noisy gathering without avoid_collisions: the true disks do overlap, so the check
     // of the test above bites.
-    let gains = Gains {
-        xy: 1.0,
-        ..Gains::default()
-    };
-    let mut s = stepper_with(
-        crowded_disks(),
-        peak(),
-        "centroid",
-        config(0.2, gains, false),
-    )
-    .with_localisation(Box::new(UniformNoise(7)))
-    .unwrap();
+    let mut s = gathering()
+        .with_localisation(Box::new(UniformNoise(7)))
+        .unwrap();
     let (worst, _, _) = run(&mut s, 40);
     assert!(worst < -1e-3, "{worst}");
 }

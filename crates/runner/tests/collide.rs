@@ -35,6 +35,16 @@ fn trajectory(dir: &std::path::Path) -> Vec<(f64, usize, f64, f64)> {
         .collect()
 }
 
+/// The `coverage` column of `timeseries.csv`.
+fn coverage_series(dir: &std::path::Path) -> Vec<f64> {
+    std::fs::read_to_string(dir.join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        .collect()
+}
+
 /// The smallest clearance between two disks of radius `r` over every pair of the `n` agents of
 /// `rows` (`trajectory.csv`) and every step, each agent moving uniformly over the step (closed-form
 /// closest approach): negative when two disks overlap at some instant.
@@ -82,12 +92,7 @@ fn a_noisy_crowded_run_with_failures_keeps_every_true_disk_apart() {
     }
     let worst = worst_clearance(&rows, n, 0.25);
     assert!(worst >= -1e-9, "two true disks overlap by {}", -worst);
-    let series = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
-    let coverage: Vec<f64> = series
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
-        .collect();
+    let coverage = coverage_series(&dir);
     // Row 11 is the first after the failure at 2 s (t = 2.2 s).
     assert!(
         coverage[coverage.len() - 1] > 1.2 * coverage[11],
@@ -109,12 +114,7 @@ fn the_shipped_crowded_run_never_overlaps_and_covers_more() {
     let worst = worst_clearance(&rows, n, r);
     // trajectory.csv rounds nothing away that matters: the slack is 1e-12 of the extent.
     assert!(worst >= -1e-9, "two disks overlap by {}", -worst);
-    let series = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
-    let coverage: Vec<f64> = series
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
-        .collect();
+    let coverage = coverage_series(&dir);
     assert!(
         coverage[coverage.len() - 1] > 2.0 * coverage[0],
         "the swarm froze: {coverage:?}"
