@@ -9,7 +9,7 @@
 //! positions of the two within their half-planes, so the disks cannot overlap. Each agent's
 //! half-planes, one per neighbour, form its buffered cell (the Voronoi cell shrunk by the
 //! uncertainties, as the reference code of the GV method does), which is convex and holds `p_i`;
-//! the agent's target is replaced by its projection onto the cell ([`BufferedCell`]). As both
+//! the agent's target is replaced by its projection onto the cell ([`BufferedCell`](crate::BufferedCell)). As both
 //! ends of the move lie in the convex cell, so does every point between them: the disks stay
 //! apart at every instant of a step in which every agent moves straight and uniformly, not just
 //! at its end. Only neighbours that a move of the step could reach (`g < 2 max |Δ|`) give
