@@ -119,7 +119,7 @@ pub mod stepper;
 #[doc(inline)]
 pub use stepper::{
     HORIZON_MARGIN_RAD, StepReport, Stepper, StepperConfig, advance, advance_disk, advance_limited,
-    advance_ptz, evaluate, evaluate_swarm,
+    advance_ptz, evaluate, evaluate_swarm, evaluate_swarm_reusing,
 };
 
 #[doc(no_inline)]

@@ -42,7 +42,11 @@
 use std::f64::consts::FRAC_PI_2;
 
 use gvcover_geometry::{Coord, Density, Region, Tolerance};
-use gvcover_partition::{Evaluation, PtzAgent, evaluate_disk, evaluate_ptz};
+use std::sync::Mutex;
+
+use gvcover_partition::{
+    Evaluation, PtzAgent, PtzReuse, evaluate_disk, evaluate_ptz, evaluate_ptz_reusing,
+};
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
 use crate::{
@@ -112,6 +116,9 @@ pub struct Stepper {
     /// Noisy localisation ([`crate::localisation`]): the source of the estimates and the current
     /// estimate, which `evaluation` and `velocities` are of.
     localisation: Option<(Box<dyn Localisation>, Swarm)>,
+    /// What one PTZ evaluation leaves for the next ([`gvcover_partition::reuse`]); it changes no
+    /// result. In a mutex so that the evaluations stay `&self`.
+    reuse: Mutex<PtzReuse>,
 }
 
 impl std::fmt::Debug for Stepper {
@@ -158,7 +165,8 @@ impl Stepper {
                 }
             }
         }
-        let evaluation = evaluate_swarm(&region, &density, &swarm, &tol)?;
+        let mut reuse = PtzReuse::default();
+        let evaluation = evaluate_swarm_reusing(&region, &density, &swarm, &tol, &mut reuse)?;
         let velocities = law.velocities_evaluated(&region, &density, &swarm, &evaluation, &tol)?;
         Ok(Self {
             region,
@@ -174,6 +182,7 @@ impl Stepper {
             evaluation,
             velocities,
             localisation: None,
+            reuse: Mutex::new(reuse),
         })
     }
 
@@ -208,7 +217,11 @@ impl Stepper {
     ) -> Result<(Option<Swarm>, Evaluation), ControlError> {
         let estimate = localisation.map(|l| l.estimate(step, truth));
         let seen = estimate.as_ref().unwrap_or(truth);
-        let e = evaluate_swarm(&self.region, &self.density, seen, &self.tol)?;
+        let mut reuse = self
+            .reuse
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let e = evaluate_swarm_reusing(&self.region, &self.density, seen, &self.tol, &mut reuse)?;
         Ok((estimate, e))
     }
 
@@ -476,6 +489,17 @@ impl Stepper {
         &self.density
     }
 
+    /// How many of the stepper's PTZ evaluations so far rebuilt the candidate pairs of
+    /// overlapping footprints, and how many reused those of an earlier evaluation
+    /// ([`gvcover_partition::reuse`]); `(0, 0)` for disk swarms.
+    pub fn reuse_counts(&self) -> (u64, u64) {
+        let reuse = self
+            .reuse
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        (reuse.rebuilds(), reuse.reuses())
+    }
+
     /// The tolerance every evaluation uses.
     pub fn tolerance(&self) -> &Tolerance {
         &self.tol
@@ -502,6 +526,23 @@ pub fn evaluate_swarm(
         Swarm::Disk { partition, agents } => {
             evaluate_disk(region, density, agents, *partition, tol)?
         }
+    })
+}
+
+/// [`evaluate_swarm`] with the state `reuse` carried from earlier evaluations: the same result
+/// bit for bit ([`gvcover_partition::reuse`]); disk swarms do not use it.
+pub fn evaluate_swarm_reusing(
+    region: &Region,
+    density: &Density,
+    swarm: &Swarm,
+    tol: &Tolerance,
+    reuse: &mut PtzReuse,
+) -> Result<Evaluation, ControlError> {
+    Ok(match swarm {
+        Swarm::Ptz { camera, agents } => {
+            evaluate_ptz_reusing(region, density, camera, agents, tol, reuse)?
+        }
+        Swarm::Disk { .. } => evaluate_swarm(region, density, swarm, tol)?,
     })
 }
 

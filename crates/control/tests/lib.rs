@@ -16,4 +16,5 @@ mod props;
 mod ptz;
 mod random_states;
 mod readme;
+mod reuse;
 mod stepper;

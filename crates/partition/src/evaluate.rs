@@ -146,6 +146,20 @@ pub fn evaluate_ptz(
     agents: &[PtzAgent],
     tol: &Tolerance,
 ) -> Result<Evaluation, PartitionError> {
+    let pairs = &mut crate::reuse::PairCache::one_shot();
+    evaluate_ptz_with_pairs(region, density, camera, agents, tol, pairs)
+}
+
+/// [`evaluate_ptz`] with the candidate pairs of overlapping footprints from `pairs`, which
+/// changes no result ([`crate::reuse`]).
+pub(crate) fn evaluate_ptz_with_pairs(
+    region: &Region,
+    density: &Density,
+    camera: &PtzCamera,
+    agents: &[PtzAgent],
+    tol: &Tolerance,
+    pairs: &mut crate::reuse::PairCache,
+) -> Result<Evaluation, PartitionError> {
     // Per agent and independent: in parallel, collected in index order; the first error in index
     // order is the one reported, whatever the number of threads.
     let per_agent: Vec<Result<PtzFootprints, PartitionError>> = agents
@@ -170,7 +184,7 @@ pub fn evaluate_ptz(
         qualities.push(f);
     }
     let partition =
-        crate::quality::partition_checked(region, density, &guaranteed, &qualities, tol);
+        crate::quality::partition_checked(region, density, &guaranteed, &qualities, tol, pairs);
 
     let region_measure = density.integrate_polygon(region.polygon());
     let h = partition.h;

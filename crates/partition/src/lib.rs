@@ -99,6 +99,10 @@ pub use evaluate::{
     AgentReport, Evaluation, PartitionError, PtzAgent, SENSING_CURVE, evaluate_disk, evaluate_ptz,
 };
 
+pub mod reuse;
+#[doc(inline)]
+pub use reuse::{PtzReuse, evaluate_ptz_reusing};
+
 pub mod footprint;
 #[doc(inline)]
 pub use footprint::Footprint;

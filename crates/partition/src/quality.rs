@@ -30,10 +30,10 @@ use gvcover_geometry::{
     signed_area, union_measure_convex,
 };
 use rayon::prelude::*;
-use rstar::primitives::{GeomWithData, Rectangle};
-use rstar::{AABB, RTree};
+use rstar::AABB;
 
 use crate::PartitionError;
+use crate::reuse::PairCache;
 
 /// A tie region: points covered by several agents of equal best quality.
 #[derive(Debug, Clone, PartialEq)]
@@ -147,7 +147,14 @@ pub fn quality_partition<F: ConvexFootprint>(
     let rings: Vec<Cow<'_, CurvedPolygon>> =
         footprints.par_iter().map(|f| f.convex_ring()).collect();
     let rings: Vec<&CurvedPolygon> = rings.iter().map(|c| c.as_ref()).collect();
-    Ok(partition_checked(region, density, &rings, qualities, tol))
+    Ok(partition_checked(
+        region,
+        density,
+        &rings,
+        qualities,
+        tol,
+        &mut PairCache::one_shot(),
+    ))
 }
 
 /// The former name of [`quality_partition`] for [`CurvedPolygon`] rings, which it now accepts.
@@ -165,13 +172,15 @@ pub fn quality_partition_convex(
     quality_partition(region, density, footprints, qualities, tol)
 }
 
-/// [`quality_partition`] of checked input: one quality in `[0, 1]` per ring.
+/// [`quality_partition`] of checked input: one quality in `[0, 1]` per ring, with the candidate
+/// pairs of overlapping footprints from `pairs` (which changes no result, [`crate::reuse`]).
 pub(crate) fn partition_checked<R: std::borrow::Borrow<CurvedPolygon> + Sync>(
     region: &Region,
     density: &Density,
     footprints: &[R],
     qualities: &[f64],
     tol: &Tolerance,
+    pairs: &mut PairCache,
 ) -> QualityPartition {
     // Clipped to a frame around Ω first (exactly; every result lies in Ω): a footprint much larger
     // than Ω would otherwise coarsen the boolean operations' snapping grid.
@@ -195,7 +204,7 @@ pub(crate) fn partition_checked<R: std::borrow::Borrow<CurvedPolygon> + Sync>(
         .collect();
     let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
-    let overlaps = overlapping_pairs(&convex, &bounds, tol);
+    let overlaps = overlapping_pairs(&convex, &bounds, tol, pairs);
     // For a convex Ω, `C_i ∩ Ω` is convex and kept as a ring for the exact differences below.
     let in_region: Vec<InRegion> = convex
         .par_iter()
@@ -420,33 +429,31 @@ struct Overlap {
 }
 
 /// For every agent, the agents whose footprints overlap its own, increasing, with the lens:
-/// candidates from an R-tree of bounding boxes, confirmed by exact convex intersection (each pair
-/// once).
+/// candidates whose bounding boxes meet (from `pairs`, [`crate::reuse`]), confirmed by exact
+/// convex intersection (each pair once) unless an axis proves them apart ([`separated`]).
 fn overlapping_pairs(
     convex: &[&CurvedPolygon],
     bounds: &[Bounds],
     tol: &Tolerance,
+    pairs: &mut PairCache,
 ) -> Vec<Vec<Overlap>> {
     let n = convex.len();
     let boxes: Vec<Option<AABB<[f64; 2]>>> = bounds.iter().map(|&b| bounding_box(b)).collect();
-    let tree = RTree::bulk_load(
-        boxes
-            .iter()
-            .enumerate()
-            .filter_map(|(i, b)| b.map(|b| GeomWithData::new(Rectangle::from_aabb(b), i)))
-            .collect(),
-    );
-    let later: Vec<Vec<Overlap>> = (0..n)
+    let candidates = pairs.pairs(&boxes);
+    let later: Vec<Vec<Overlap>> = candidates
         .into_par_iter()
-        .map(|i| {
-            let Some(b) = boxes[i] else { return vec![] };
-            let mut js: Vec<usize> = tree
-                .locate_in_envelope_intersecting(b)
-                .map(|e| e.data)
-                .filter(|&j| j > i)
-                .collect();
-            js.sort_unstable();
+        .enumerate()
+        .map(|(i, js)| {
             js.into_iter()
+                .filter(|&j| {
+                    !separated(
+                        &convex[i].points,
+                        &convex[j].points,
+                        bounds[i],
+                        bounds[j],
+                        tol,
+                    )
+                })
                 .filter_map(|j| {
                     let lens = convex_piece(&convex[i].points, &convex[j].points, tol)?;
                     Some(Overlap {
@@ -473,6 +480,31 @@ fn overlapping_pairs(
         all[i].extend(list);
     }
     all
+}
+
+/// Whether the convex rings `p` and `q` (with bounding boxes `bp`, `bq`) are proven apart along
+/// the axis joining their boxes' centres: every vertex of `q` lies beyond every vertex of `p` by
+/// more than [`Tolerance::merge_m`]. Then their intersection is empty, and [`convex_piece`] would
+/// find no piece (every vertex it kept would lie within rounding of both rings); the test costs a
+/// pass over `p` and, for rings that are not apart, usually a few vertices of `q`.
+fn separated(p: &[Coord<f64>], q: &[Coord<f64>], bp: Bounds, bq: Bounds, tol: &Tolerance) -> bool {
+    let (Some((p0, p1)), Some((q0, q1))) = (bp, bq) else {
+        return false;
+    };
+    let d = Coord {
+        x: 0.5 * ((q0.x + q1.x) - (p0.x + p1.x)),
+        y: 0.5 * ((q0.y + q1.y) - (p0.y + p1.y)),
+    };
+    let len = d.x.hypot(d.y);
+    if !(len > 0.0 && len.is_finite()) {
+        return false;
+    }
+    let reach = p
+        .iter()
+        .map(|v| d.x * v.x + d.y * v.y)
+        .fold(f64::NEG_INFINITY, |a, b| if b > a { b } else { a });
+    let gap = reach + tol.merge_m * len;
+    !q.is_empty() && q.iter().all(|v| d.x * v.x + d.y * v.y > gap)
 }
 
 /// Quality classes: sorted by decreasing quality, a new class wherever the gap to the previous
