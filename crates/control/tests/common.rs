@@ -1,5 +1,6 @@
 //! Shared fixtures and finite-difference helpers.
 
+use gvcover_control::{Gains, Stepper, StepperConfig, Swarm, law_by_name};
 use gvcover_geometry::{Coord, Density, Region, Tolerance};
 use gvcover_partition::{DiskPartitionKind, PtzAgent, evaluate_disk, evaluate_ptz};
 use gvcover_sensing::{
@@ -147,4 +148,45 @@ pub fn disk_fd(
         (h(e, 0.0) - h(-e, 0.0)) / (2.0 * e),
         (h(0.0, e) - h(0.0, -e)) / (2.0 * e),
     )
+}
+
+/// A gradient-law stepper of PTZ cameras (the paper's camera), `dt = 0.2 s`, at most 10 halvings.
+pub fn gradient_ptz_stepper(
+    region: Region,
+    density: Density,
+    agents: Vec<PtzAgent>,
+    gains: Gains,
+    monotone: bool,
+) -> Stepper {
+    let tol = Tolerance::for_extent(region.extent());
+    let swarm = Swarm::Ptz {
+        camera: paper_camera(),
+        agents,
+    };
+    let config = StepperConfig {
+        dt_s: 0.2,
+        gains,
+        monotone,
+        max_halvings: 10,
+    };
+    Stepper::new(
+        region,
+        density,
+        swarm,
+        law_by_name("gradient").unwrap(),
+        config,
+        tol,
+    )
+    .unwrap()
+}
+
+/// The gains of Section 5.2.
+pub fn paper_gains() -> Gains {
+    Gains {
+        xy: 0.25,
+        z: 0.25,
+        pan: 0.0005,
+        tilt: 0.0005,
+        zoom: 0.0005,
+    }
 }

@@ -2,22 +2,22 @@
 //! footprints from step to step (`gvcover_partition::reuse`); every step's evaluation and
 //! velocities must be, bit for bit, those of a fresh evaluation of the same state.
 
-use gvcover_control::{
-    Gains, Stepper, StepperConfig, Swarm, evaluate_swarm, evaluate_swarm_reusing, law_by_name,
-};
+use gvcover_control::{Gains, Stepper, Swarm, evaluate_swarm, evaluate_swarm_reusing};
 use gvcover_geometry::{Density, Gaussian, Tolerance};
 use gvcover_partition::{PtzAgent, PtzReuse};
 
-use crate::common::{c, paper_camera, ptz, square};
+use crate::common::{c, gradient_ptz_stepper, paper_camera, paper_gains, ptz, square};
 
 /// `n × n` cameras on a jittered grid 0.45 m apart, footprints overlapping a few neighbours'.
 fn grid_swarm(n: usize, seed: u64) -> Vec<PtzAgent> {
+    // SplitMix64, as the benchmarks' swarms.
     let mut state = seed;
     let mut u = |lo: f64, hi: f64| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        lo + (hi - lo) * (state >> 11) as f64 / (1u64 << 53) as f64
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        lo + (hi - lo) * ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     };
     (0..n * n)
         .map(|k| {
@@ -35,27 +35,7 @@ fn grid_swarm(n: usize, seed: u64) -> Vec<PtzAgent> {
 }
 
 fn stepper(agents: Vec<PtzAgent>, density: Density, gains: Gains, monotone: bool) -> Stepper {
-    let region = square(4.0);
-    let tol = Tolerance::for_extent(region.extent());
-    let swarm = Swarm::Ptz {
-        camera: paper_camera(),
-        agents,
-    };
-    let config = StepperConfig {
-        dt_s: 0.2,
-        gains,
-        monotone,
-        max_halvings: 10,
-    };
-    Stepper::new(
-        region,
-        density,
-        swarm,
-        law_by_name("gradient").unwrap(),
-        config,
-        tol,
-    )
-    .unwrap()
+    gradient_ptz_stepper(square(4.0), density, agents, gains, monotone)
 }
 
 /// Every step's evaluation and velocities against a fresh evaluation and gradient of the state
@@ -87,15 +67,8 @@ fn steps_match_fresh_evaluations(mut s: Stepper, steps: usize) -> (u64, u64) {
 
 #[test]
 fn reused_steps_are_fresh_evaluations_bit_for_bit() {
-    let gains = Gains {
-        xy: 0.25,
-        z: 0.25,
-        pan: 0.0005,
-        tilt: 0.0005,
-        zoom: 0.0005,
-    };
-    let (rebuilds, reuses) =
-        steps_match_fresh_evaluations(stepper(grid_swarm(7, 7), Density::Uniform, gains, false), 6);
+    let s = stepper(grid_swarm(7, 7), Density::Uniform, paper_gains(), false);
+    let (rebuilds, reuses) = steps_match_fresh_evaluations(s, 6);
     // The first evaluation builds the pairs; small steps reuse them.
     assert!(
         rebuilds >= 1 && reuses >= 4,

@@ -8,30 +8,10 @@ use gvcover_geometry::{Density, Tolerance};
 use gvcover_partition::{DiskPartitionKind, PtzAgent};
 use gvcover_sensing::DiskAgent;
 
-use crate::common::{disk, paper_camera, square, table2};
+use crate::common::{disk, gradient_ptz_stepper, paper_camera, paper_gains, square, table2};
 
 fn ptz_stepper(agents: Vec<PtzAgent>, gains: Gains, monotone: bool) -> Stepper {
-    let region = square(6.0);
-    let tol = Tolerance::for_extent(region.extent());
-    let swarm = Swarm::Ptz {
-        camera: paper_camera(),
-        agents,
-    };
-    let config = StepperConfig {
-        dt_s: 0.2,
-        gains,
-        monotone,
-        max_halvings: 10,
-    };
-    Stepper::new(
-        region,
-        Density::Uniform,
-        swarm,
-        law_by_name("gradient").unwrap(),
-        config,
-        tol,
-    )
-    .unwrap()
+    gradient_ptz_stepper(square(6.0), Density::Uniform, agents, gains, monotone)
 }
 
 fn ptz_agents(s: &Stepper) -> Vec<PtzAgent> {
@@ -49,17 +29,6 @@ fn bits(agents: &[PtzAgent]) -> Vec<[u64; 6]> {
             [p.q.x, p.q.y, p.z_m, p.pan_rad, p.tilt_rad, p.half_fov_rad].map(f64::to_bits)
         })
         .collect()
-}
-
-/// The gains of Section 5.2.
-fn paper_gains() -> Gains {
-    Gains {
-        xy: 0.25,
-        z: 0.25,
-        pan: 0.0005,
-        tilt: 0.0005,
-        zoom: 0.0005,
-    }
 }
 
 fn tilted_start() -> Vec<PtzAgent> {

@@ -114,6 +114,7 @@ fn intersect_labelled(
         || qmax.x < pmin.x
         || pmax.y < qmin.y
         || qmax.y < pmin.y
+        || apart(p, q, (pmin, pmax), (qmin, qmax), tol)
     {
         return None;
     }
@@ -271,6 +272,34 @@ fn intersect_labelled(
         return None;
     }
     Some((ring, side))
+}
+
+/// Whether the convex rings `p` and `q` (with their bounding boxes) are proven apart along
+/// the axis joining their boxes' centres: every vertex of `q` lies beyond every vertex of `p` by
+/// more than [`Tolerance::merge_m`]. Then `p ∩ q` is empty and the clipping would keep no vertex
+/// (each would lie within rounding of both rings); the test costs a pass over `p` and, for rings
+/// that are not apart, usually a few vertices of `q`, against a clip by every edge of `q`.
+fn apart(
+    p: &[Coord<f64>],
+    q: &[Coord<f64>],
+    (p0, p1): (Coord<f64>, Coord<f64>),
+    (q0, q1): (Coord<f64>, Coord<f64>),
+    tol: &Tolerance,
+) -> bool {
+    let d = Coord {
+        x: 0.5 * ((q0.x + q1.x) - (p0.x + p1.x)),
+        y: 0.5 * ((q0.y + q1.y) - (p0.y + p1.y)),
+    };
+    let len = d.x.hypot(d.y);
+    if !(len > 0.0 && len.is_finite()) {
+        return false;
+    }
+    let reach = p
+        .iter()
+        .map(|v| d.x * v.x + d.y * v.y)
+        .fold(f64::NEG_INFINITY, |a, b| if b > a { b } else { a });
+    let gap = reach + tol.merge_m * len;
+    gap.is_finite() && q.iter().all(|v| d.x * v.x + d.y * v.y > gap)
 }
 
 /// A cyclic sequence stored as `buf[head..]`, for [`intersect_labelled`]: removing a run of
@@ -1092,19 +1121,39 @@ pub fn union_measure_convex(
     max_terms: usize,
     tol: &Tolerance,
 ) -> Option<f64> {
-    struct Search<'a, F> {
+    union_measure_convex_among(pieces, &|_, _| true, measure, max_terms, tol)
+}
+
+/// [`union_measure_convex`] where the caller knows pairs of pieces that do not overlap:
+/// `may_meet(a, b)` (for `a < b`) false says that `pieces[a] ∩ pieces[b]` is empty or a sliver
+/// (as where the two are parts of footprints found not to overlap), and no intersection of a
+/// set holding both is computed. With `may_meet` always true it is [`union_measure_convex`].
+pub fn union_measure_convex_among(
+    pieces: &[&CurvedPolygon],
+    may_meet: &impl Fn(usize, usize) -> bool,
+    measure: &impl Fn(&CurvedPolygon) -> f64,
+    max_terms: usize,
+    tol: &Tolerance,
+) -> Option<f64> {
+    struct Search<'a, F, M> {
         pieces: &'a [&'a CurvedPolygon],
+        may_meet: &'a M,
         measure: &'a F,
         tol: &'a Tolerance,
         terms: usize,
         max_terms: usize,
+        /// The pieces whose intersection is the current one, increasing.
+        chain: Vec<usize>,
     }
-    impl<F: Fn(&CurvedPolygon) -> f64> Search<'_, F> {
+    impl<F: Fn(&CurvedPolygon) -> f64, M: Fn(usize, usize) -> bool> Search<'_, F, M> {
         /// `Σ` over the non-empty intersections of `current` with subsets of `pieces[start..]`
         /// (at least one), each with the sign `sign` times `(−1)^(size − 1)`.
         fn below(&mut self, current: &CurvedPolygon, start: usize, sign: f64) -> Option<f64> {
             let mut total = 0.0;
             for k in start..self.pieces.len() {
+                if !self.chain.iter().all(|&c| (self.may_meet)(c, k)) {
+                    continue;
+                }
                 let next = convex_intersection(&current.points, &self.pieces[k].points, self.tol);
                 if next.is_empty() {
                     continue;
@@ -1114,17 +1163,22 @@ pub fn union_measure_convex(
                     return None;
                 }
                 total += sign * (self.measure)(&next);
-                total += self.below(&next, k + 1, -sign)?;
+                self.chain.push(k);
+                let deeper = self.below(&next, k + 1, -sign);
+                self.chain.pop();
+                total += deeper?;
             }
             Some(total)
         }
     }
     let mut search = Search {
         pieces,
+        may_meet,
         measure,
         tol,
         terms: 0,
         max_terms,
+        chain: Vec::new(),
     };
     let mut total = 0.0;
     for (k, p) in pieces.iter().enumerate() {
@@ -1136,7 +1190,10 @@ pub fn union_measure_convex(
             return None;
         }
         total += measure(p);
-        total += search.below(p, k + 1, -1.0)?;
+        search.chain.push(k);
+        let deeper = search.below(p, k + 1, -1.0);
+        search.chain.pop();
+        total += deeper?;
     }
     Some(total)
 }
@@ -1865,5 +1922,31 @@ mod tests {
             union_measure_convex(&refs, &|p: &CurvedPolygon| p.area(), 5, &tol),
             None
         );
+    }
+
+    /// Told which pieces do not overlap, inclusion–exclusion skips their sets and gives the same
+    /// measure bit for bit; told wrongly, it leaves out real overlaps (so the hint is used).
+    #[test]
+    fn union_measure_among_skips_pairs_known_apart() {
+        let tol = Tolerance::for_extent(4.0);
+        let pieces = [
+            ellipse(0.0, 0.0, 1.0, 0.6, 0.3, &tol),
+            ellipse(0.8, 0.2, 0.7, 0.5, 1.2, &tol),
+            ellipse(-1.4, 0.0, 0.6, 0.6, 0.0, &tol),
+            ellipse(3.0, 3.0, 0.5, 0.2, 0.0, &tol),
+        ];
+        let refs: Vec<&CurvedPolygon> = pieces.iter().collect();
+        let area = |p: &CurvedPolygon| p.area();
+        let meets = |a: usize, b: usize| {
+            intersect_labelled(&pieces[a].points, &pieces[b].points, false, &tol).is_some()
+        };
+        assert!(meets(0, 1) && meets(0, 2) && !meets(1, 2) && !meets(0, 3));
+        let all = union_measure_convex(&refs, &area, 1000, &tol);
+        let among = union_measure_convex_among(&refs, &meets, &area, 1000, &tol);
+        assert!(all.is_some());
+        assert_eq!(among.map(f64::to_bits), all.map(f64::to_bits));
+        let wrong = union_measure_convex_among(&refs, &|a, b| (a, b) != (0, 1), &area, 1000, &tol);
+        let (all, wrong) = (all.unwrap_or(f64::NAN), wrong.unwrap_or(f64::NAN));
+        assert!(wrong > all + 0.01, "{wrong} vs {all}");
     }
 }

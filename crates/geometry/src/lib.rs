@@ -105,7 +105,7 @@ pub mod convex;
 #[doc(inline)]
 pub use convex::{
     ConvexPiece, PieceOwner, convex_difference, convex_intersection, convex_piece,
-    difference_by_pieces, union_measure_convex,
+    difference_by_pieces, union_measure_convex, union_measure_convex_among,
 };
 
 // Predicates.

@@ -27,7 +27,7 @@ use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
     ConvexPiece, Coord, CurvedPolygon, Density, HalfPlane, MultiPolygon, PieceOwner, Polygon,
     Region, Tolerance, closed_polygon, convex_difference, convex_piece, difference_by_pieces,
-    signed_area, union_measure_convex,
+    signed_area, union_measure_convex_among,
 };
 use rayon::prelude::*;
 use rstar::AABB;
@@ -312,25 +312,33 @@ pub(crate) fn partition_checked<R: std::borrow::Borrow<CurvedPolygon> + Sync>(
             if matches!(in_region[i], InRegion::Empty) {
                 return 0.0;
             }
-            let earlier: Vec<&CurvedPolygon> = overlaps[i]
-                .iter()
-                .filter(|o| o.other < i)
-                .map(|o| o.lens.polygon())
-                .collect();
+            let earlier: Vec<&Overlap> = overlaps[i].iter().filter(|o| o.other < i).collect();
             let own = own_measure(i);
             if earlier.is_empty() {
                 return own;
             }
-            let taken = union_measure_convex(&earlier, &measure_in_region, MAX_UNION_TERMS, tol)
-                .unwrap_or_else(|| {
-                    let lenses: Vec<Polygon<f64>> =
-                        earlier.iter().map(|l| l.to_polygon()).collect();
-                    let union = union_all(lenses.iter());
-                    density.integrate(&gvcover_geometry::boolean::intersection(
-                        region.multi_polygon(),
-                        &union,
-                    ))
-                });
+            // Two lenses `C_i ∩ C_a`, `C_i ∩ C_b` meet only within `C_a ∩ C_b`: not where `a` and
+            // `b` were found not to overlap.
+            let may_meet = |x: usize, y: usize| {
+                let (a, b) = (earlier[x].other, earlier[y].other);
+                overlaps[a].binary_search_by(|o| o.other.cmp(&b)).is_ok()
+            };
+            let earlier: Vec<&CurvedPolygon> = earlier.iter().map(|o| o.lens.polygon()).collect();
+            let taken = union_measure_convex_among(
+                &earlier,
+                &may_meet,
+                &measure_in_region,
+                MAX_UNION_TERMS,
+                tol,
+            )
+            .unwrap_or_else(|| {
+                let lenses: Vec<Polygon<f64>> = earlier.iter().map(|l| l.to_polygon()).collect();
+                let union = union_all(lenses.iter());
+                density.integrate(&gvcover_geometry::boolean::intersection(
+                    region.multi_polygon(),
+                    &union,
+                ))
+            });
             (own - taken).max(0.0)
         })
         .collect();
@@ -430,7 +438,7 @@ struct Overlap {
 
 /// For every agent, the agents whose footprints overlap its own, increasing, with the lens:
 /// candidates whose bounding boxes meet (from `pairs`, [`crate::reuse`]), confirmed by exact
-/// convex intersection (each pair once) unless an axis proves them apart ([`separated`]).
+/// convex intersection (each pair once).
 fn overlapping_pairs(
     convex: &[&CurvedPolygon],
     bounds: &[Bounds],
@@ -445,15 +453,6 @@ fn overlapping_pairs(
         .enumerate()
         .map(|(i, js)| {
             js.into_iter()
-                .filter(|&j| {
-                    !separated(
-                        &convex[i].points,
-                        &convex[j].points,
-                        bounds[i],
-                        bounds[j],
-                        tol,
-                    )
-                })
                 .filter_map(|j| {
                     let lens = convex_piece(&convex[i].points, &convex[j].points, tol)?;
                     Some(Overlap {
@@ -480,31 +479,6 @@ fn overlapping_pairs(
         all[i].extend(list);
     }
     all
-}
-
-/// Whether the convex rings `p` and `q` (with bounding boxes `bp`, `bq`) are proven apart along
-/// the axis joining their boxes' centres: every vertex of `q` lies beyond every vertex of `p` by
-/// more than [`Tolerance::merge_m`]. Then their intersection is empty, and [`convex_piece`] would
-/// find no piece (every vertex it kept would lie within rounding of both rings); the test costs a
-/// pass over `p` and, for rings that are not apart, usually a few vertices of `q`.
-fn separated(p: &[Coord<f64>], q: &[Coord<f64>], bp: Bounds, bq: Bounds, tol: &Tolerance) -> bool {
-    let (Some((p0, p1)), Some((q0, q1))) = (bp, bq) else {
-        return false;
-    };
-    let d = Coord {
-        x: 0.5 * ((q0.x + q1.x) - (p0.x + p1.x)),
-        y: 0.5 * ((q0.y + q1.y) - (p0.y + p1.y)),
-    };
-    let len = d.x.hypot(d.y);
-    if !(len > 0.0 && len.is_finite()) {
-        return false;
-    }
-    let reach = p
-        .iter()
-        .map(|v| d.x * v.x + d.y * v.y)
-        .fold(f64::NEG_INFINITY, |a, b| if b > a { b } else { a });
-    let gap = reach + tol.merge_m * len;
-    !q.is_empty() && q.iter().all(|v| d.x * v.x + d.y * v.y > gap)
 }
 
 /// Quality classes: sorted by decreasing quality, a new class wherever the gap to the previous
