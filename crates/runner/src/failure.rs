@@ -8,7 +8,9 @@
 //!
 //! A failed agent stops where it is and drops out of the partition and of the objective: from the
 //! first step at or after `at_s` the swarm that the control law and the evaluation see holds only
-//! the agents still alive, and the others re-cover. The outputs keep every agent in the
+//! the agents still alive, and the others re-cover. It does not vanish physically: with
+//! `avoid_collisions` (or `overlap = "separate"`) it stays an obstacle of the collision rules
+//! where it stopped (`gvcover_control::Stepper::fail`). The outputs keep every agent in the
 //! scenario's order (`trajectory.csv` repeats a failed agent's last state) and say which failed
 //! and when (`summary.json` and `final.json`: `failed`). `final.toml` holds the survivors.
 //!
@@ -103,22 +105,7 @@ impl FailedAgent {
 /// The agents of `swarm` at `indices`, in that order (the survivors' swarm); indices outside the
 /// swarm are skipped.
 pub fn subset(swarm: &Swarm, indices: &[usize]) -> Swarm {
-    match swarm {
-        Swarm::Ptz { camera, agents } => Swarm::Ptz {
-            camera: *camera,
-            agents: indices
-                .iter()
-                .filter_map(|&i| agents.get(i).copied())
-                .collect(),
-        },
-        Swarm::Disk { partition, agents } => Swarm::Disk {
-            partition: *partition,
-            agents: indices
-                .iter()
-                .filter_map(|&i| agents.get(i).copied())
-                .collect(),
-        },
-    }
+    swarm.subset(indices)
 }
 
 /// The whole swarm of a run with failures: the survivors move, the failed agents keep their last
@@ -161,9 +148,9 @@ impl Survivors {
         }
     }
 
-    /// If agents fail at the start of step `step` (time `t_s`), the survivors' swarm after
-    /// `live`; `None` when nothing happens then.
-    pub(crate) fn fail_at(&mut self, step: u64, t_s: f64, live: &Swarm) -> Option<Swarm> {
+    /// If agents fail at the start of step `step` (time `t_s`), their indices in the stepper's
+    /// swarm `live` (the survivors until then), increasing; `None` when nothing happens then.
+    pub(crate) fn fail_at(&mut self, step: u64, t_s: f64, live: &Swarm) -> Option<Vec<usize>> {
         let failing: Vec<usize> = self
             .events
             .iter()
@@ -174,6 +161,9 @@ impl Survivors {
             return None;
         }
         self.update(live);
+        let local: Vec<usize> = (0..self.alive.len())
+            .filter(|&k| failing.contains(&self.alive[k]))
+            .collect();
         self.alive.retain(|i| !failing.contains(i));
         let mut failing = failing;
         failing.sort_unstable();
@@ -183,7 +173,7 @@ impl Survivors {
                 .into_iter()
                 .filter_map(|agent| FailedAgent::of(all, agent, t_s)),
         );
-        Some(subset(&self.all, &self.alive))
+        Some(local)
     }
 
     /// Every agent's latest state with the stepper's state `live`, without recording it:
