@@ -27,13 +27,13 @@ use gvcover_geometry::boolean::{difference, union_all};
 use gvcover_geometry::{
     ConvexPiece, Coord, CurvedPolygon, Density, HalfPlane, MultiPolygon, PieceOwner, Polygon,
     Region, Tolerance, closed_polygon, convex_difference, convex_piece, difference_by_pieces,
-    signed_area, union_measure_convex,
+    signed_area, union_measure_convex_among,
 };
 use rayon::prelude::*;
-use rstar::primitives::{GeomWithData, Rectangle};
-use rstar::{AABB, RTree};
+use rstar::AABB;
 
 use crate::PartitionError;
+use crate::reuse::PairCache;
 
 /// A tie region: points covered by several agents of equal best quality.
 #[derive(Debug, Clone, PartialEq)]
@@ -147,7 +147,14 @@ pub fn quality_partition<F: ConvexFootprint>(
     let rings: Vec<Cow<'_, CurvedPolygon>> =
         footprints.par_iter().map(|f| f.convex_ring()).collect();
     let rings: Vec<&CurvedPolygon> = rings.iter().map(|c| c.as_ref()).collect();
-    Ok(partition_checked(region, density, &rings, qualities, tol))
+    Ok(partition_checked(
+        region,
+        density,
+        &rings,
+        qualities,
+        tol,
+        &mut PairCache::one_shot(),
+    ))
 }
 
 /// The former name of [`quality_partition`] for [`CurvedPolygon`] rings, which it now accepts.
@@ -165,13 +172,15 @@ pub fn quality_partition_convex(
     quality_partition(region, density, footprints, qualities, tol)
 }
 
-/// [`quality_partition`] of checked input: one quality in `[0, 1]` per ring.
+/// [`quality_partition`] of checked input: one quality in `[0, 1]` per ring, with the candidate
+/// pairs of overlapping footprints from `pairs` (which changes no result, [`crate::reuse`]).
 pub(crate) fn partition_checked<R: std::borrow::Borrow<CurvedPolygon> + Sync>(
     region: &Region,
     density: &Density,
     footprints: &[R],
     qualities: &[f64],
     tol: &Tolerance,
+    pairs: &mut PairCache,
 ) -> QualityPartition {
     // Clipped to a frame around Ω first (exactly; every result lies in Ω): a footprint much larger
     // than Ω would otherwise coarsen the boolean operations' snapping grid.
@@ -195,7 +204,7 @@ pub(crate) fn partition_checked<R: std::borrow::Borrow<CurvedPolygon> + Sync>(
         .collect();
     let n = convex.len();
     let class = quality_classes(qualities, tol.quality);
-    let overlaps = overlapping_pairs(&convex, &bounds, tol);
+    let overlaps = overlapping_pairs(&convex, &bounds, tol, pairs);
     // For a convex Ω, `C_i ∩ Ω` is convex and kept as a ring for the exact differences below.
     let in_region: Vec<InRegion> = convex
         .par_iter()
@@ -303,25 +312,33 @@ pub(crate) fn partition_checked<R: std::borrow::Borrow<CurvedPolygon> + Sync>(
             if matches!(in_region[i], InRegion::Empty) {
                 return 0.0;
             }
-            let earlier: Vec<&CurvedPolygon> = overlaps[i]
-                .iter()
-                .filter(|o| o.other < i)
-                .map(|o| o.lens.polygon())
-                .collect();
+            let earlier: Vec<&Overlap> = overlaps[i].iter().filter(|o| o.other < i).collect();
             let own = own_measure(i);
             if earlier.is_empty() {
                 return own;
             }
-            let taken = union_measure_convex(&earlier, &measure_in_region, MAX_UNION_TERMS, tol)
-                .unwrap_or_else(|| {
-                    let lenses: Vec<Polygon<f64>> =
-                        earlier.iter().map(|l| l.to_polygon()).collect();
-                    let union = union_all(lenses.iter());
-                    density.integrate(&gvcover_geometry::boolean::intersection(
-                        region.multi_polygon(),
-                        &union,
-                    ))
-                });
+            // Two lenses `C_i ∩ C_a`, `C_i ∩ C_b` meet only within `C_a ∩ C_b`: not where `a` and
+            // `b` were found not to overlap.
+            let may_meet = |x: usize, y: usize| {
+                let (a, b) = (earlier[x].other, earlier[y].other);
+                overlaps[a].binary_search_by(|o| o.other.cmp(&b)).is_ok()
+            };
+            let earlier: Vec<&CurvedPolygon> = earlier.iter().map(|o| o.lens.polygon()).collect();
+            let taken = union_measure_convex_among(
+                &earlier,
+                &may_meet,
+                &measure_in_region,
+                MAX_UNION_TERMS,
+                tol,
+            )
+            .unwrap_or_else(|| {
+                let lenses: Vec<Polygon<f64>> = earlier.iter().map(|l| l.to_polygon()).collect();
+                let union = union_all(lenses.iter());
+                density.integrate(&gvcover_geometry::boolean::intersection(
+                    region.multi_polygon(),
+                    &union,
+                ))
+            });
             (own - taken).max(0.0)
         })
         .collect();
@@ -420,32 +437,21 @@ struct Overlap {
 }
 
 /// For every agent, the agents whose footprints overlap its own, increasing, with the lens:
-/// candidates from an R-tree of bounding boxes, confirmed by exact convex intersection (each pair
-/// once).
+/// candidates whose bounding boxes meet (from `pairs`, [`crate::reuse`]), confirmed by exact
+/// convex intersection (each pair once).
 fn overlapping_pairs(
     convex: &[&CurvedPolygon],
     bounds: &[Bounds],
     tol: &Tolerance,
+    pairs: &mut PairCache,
 ) -> Vec<Vec<Overlap>> {
     let n = convex.len();
     let boxes: Vec<Option<AABB<[f64; 2]>>> = bounds.iter().map(|&b| bounding_box(b)).collect();
-    let tree = RTree::bulk_load(
-        boxes
-            .iter()
-            .enumerate()
-            .filter_map(|(i, b)| b.map(|b| GeomWithData::new(Rectangle::from_aabb(b), i)))
-            .collect(),
-    );
-    let later: Vec<Vec<Overlap>> = (0..n)
+    let candidates = pairs.pairs(&boxes);
+    let later: Vec<Vec<Overlap>> = candidates
         .into_par_iter()
-        .map(|i| {
-            let Some(b) = boxes[i] else { return vec![] };
-            let mut js: Vec<usize> = tree
-                .locate_in_envelope_intersecting(b)
-                .map(|e| e.data)
-                .filter(|&j| j > i)
-                .collect();
-            js.sort_unstable();
+        .enumerate()
+        .map(|(i, js)| {
             js.into_iter()
                 .filter_map(|j| {
                     let lens = convex_piece(&convex[i].points, &convex[j].points, tol)?;
