@@ -122,52 +122,42 @@ fn whole_swarm(
     if alive.len() != survivors.len() {
         return None;
     }
-    let failed_at = |i: usize| failed.iter().find(|f| f.agent == i);
     Some(match survivors {
-        Swarm::Ptz { camera, agents } => {
-            let mut live = agents.iter();
-            let mut all = Vec::with_capacity(total);
-            for i in 0..total {
-                match failed_at(i) {
-                    None => all.push(*live.next()?),
-                    Some(f) => {
-                        let s = state(i)?;
-                        let [x, y, z, pan, tilt, fov] = s[..] else {
-                            return None;
-                        };
-                        let pose = PtzPose::from_degrees([x, y, z], pan, tilt, fov);
-                        let u = Uncertainty::new(f.uncertainty.horizontal, f.uncertainty.vertical?);
-                        all.push(PtzAgent::new(pose, u));
-                    }
-                }
-            }
-            Swarm::Ptz {
-                camera: *camera,
-                agents: all,
-            }
-        }
-        Swarm::Disk { partition, agents } => {
-            let mut live = agents.iter();
-            let mut all = Vec::with_capacity(total);
-            for i in 0..total {
-                match failed_at(i) {
-                    None => all.push(*live.next()?),
-                    Some(f) => {
-                        let s = state(i)?;
-                        all.push(DiskAgent::new(
-                            [s[0], s[1]],
-                            f.radius?,
-                            f.uncertainty.horizontal,
-                        ));
-                    }
-                }
-            }
-            Swarm::Disk {
-                partition: *partition,
-                agents: all,
-            }
-        }
+        Swarm::Ptz { camera, agents } => Swarm::Ptz {
+            camera: *camera,
+            agents: interleave(agents, failed, |f| {
+                let [x, y, z, pan, tilt, fov] = state(f.agent)?[..] else {
+                    return None;
+                };
+                let pose = PtzPose::from_degrees([x, y, z], pan, tilt, fov);
+                let u = Uncertainty::new(f.uncertainty.horizontal, f.uncertainty.vertical?);
+                Some(PtzAgent::new(pose, u))
+            })?,
+        },
+        Swarm::Disk { partition, agents } => Swarm::Disk {
+            partition: *partition,
+            agents: interleave(agents, failed, |f| {
+                let s = state(f.agent)?;
+                let (x, y) = (*s.first()?, *s.get(1)?);
+                Some(DiskAgent::new([x, y], f.radius?, f.uncertainty.horizontal))
+            })?,
+        },
     })
+}
+
+/// `live` (in order) with `make(f)` put in at each failed agent's index.
+fn interleave<T: Copy>(
+    live: &[T],
+    failed: &[FailedAgent],
+    make: impl Fn(&FailedAgent) -> Option<T>,
+) -> Option<Vec<T>> {
+    let mut live = live.iter();
+    (0..live.len() + failed.len())
+        .map(|i| match failed.iter().find(|f| f.agent == i) {
+            None => live.next().copied(),
+            Some(f) => make(f),
+        })
+        .collect()
 }
 
 fn read(path: &Path) -> Result<String, RunDirError> {

@@ -73,8 +73,16 @@ fn eval_json_on_every_shipped_scenario_has_the_documented_keys_and_balances() {
                     assert_eq!(ring[0].as_array().unwrap().len(), 2);
                 }
             }
+            // The covered part of a cell lies in it. For disk sensors the two are flattened
+            // independently (the covered cell from a box around the guaranteed disk, so that far
+            // agents take no part in it: docs/model.md §13), so they agree to the flattening's
+            // accuracy: a chord turning by θ = max_turn_rad = 0.015 loses at most θ²/6 = 3.75e-5
+            // of an area (Tolerance); measured up to 1.05e-5 (communication-square, agent 4).
+            let (covered, cell) = (number(a, "covered_measure"), number(a, "cell_measure"));
             assert!(
-                number(a, "covered_measure") <= number(a, "cell_measure") * (1.0 + 1e-9) + 1e-12
+                covered <= cell * (1.0 + 3.75e-5) + 1e-12,
+                "{}: agents[{i}] covers {covered} of a cell of {cell}",
+                file.display()
             );
             cells += number(a, "cell_measure");
         }

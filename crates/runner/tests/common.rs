@@ -36,18 +36,17 @@ pub fn run_to(scenario: &Scenario, dir: &Path) -> RunSummary {
 
 /// The scenario files shipped in `scenarios/`, sorted.
 pub fn shipped_scenarios() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios())
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
+    toml_files(&scenarios())
 }
 
 /// The scenario files shipped in the subdirectory `sub` of the scenarios directory, sorted.
 pub fn shipped_scenarios_in(sub: &str) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios().join(sub))
+    toml_files(&scenarios().join(sub))
+}
+
+/// The `.toml` files of `dir`, sorted.
+fn toml_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
@@ -62,4 +61,43 @@ pub fn gvcover(args: &[&str]) -> std::process::Output {
         .args(args)
         .output()
         .unwrap()
+}
+
+/// Runs the `gvcover` command with `args`, which must succeed (exit 0; else its stderr is the
+/// message).
+pub fn gvcover_ok(args: &[&str]) -> std::process::Output {
+    let o = gvcover(args);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "gvcover {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+/// `gvcover export INPUT --format FORMAT --out OUT EXTRA…`.
+pub fn export(input: &Path, format: &str, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "export",
+        input.to_str().unwrap(),
+        "--format",
+        format,
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    gvcover(&args)
+}
+
+/// [`export`], which must succeed.
+pub fn export_ok(input: &Path, format: &str, out: &Path, extra: &[&str]) {
+    let o = export(input, format, out, extra);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use gvcover_geometry::Coord;
 use gvcover_runner::{Scenario, Swarm};
 
-use crate::common::{gvcover, scratch};
+use crate::common::{export_ok, gvcover, gvcover_ok, scratch};
 
 fn field_dir() -> PathBuf {
     crate::common::scenarios().join("missions")
@@ -75,19 +75,13 @@ fn launch_places_the_agents_on_a_grid_and_the_run_spreads_them_out() {
         }
     }
     let run_dir = p.parent().unwrap().join("run");
-    let o = gvcover(&[
+    gvcover_ok(&[
         "run",
         p.to_str().unwrap(),
         "--quiet",
         "--out",
         run_dir.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
     let fin = Scenario::load(&run_dir.join("final.toml")).unwrap();
     let spread = |ps: &[(Coord<f64>, f64)]| {
         ps.iter()
@@ -103,40 +97,12 @@ fn launch_places_the_agents_on_a_grid_and_the_run_spreads_them_out() {
     // The plans take off on the launch grid and fly the trajectory: the export's separation,
     // leg and no-fly checks pass.
     let plans = p.parent().unwrap().join("plans");
-    let o = gvcover(&[
-        "export",
-        run_dir.to_str().unwrap(),
-        "--format",
-        "qgc-plan",
-        "--out",
-        plans.to_str().unwrap(),
-        "--trajectory",
-        "5",
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    export_ok(&run_dir, "qgc-plan", &plans, &["--trajectory", "5"]);
     assert!(plans.join("uav-7.plan").exists());
     // Without --trajectory each plan holds the end station only, and still takes off where the
     // run started, on the launch grid (not below the station): the checks cover that leg.
     let ends = p.parent().unwrap().join("ends");
-    let o = gvcover(&[
-        "export",
-        run_dir.to_str().unwrap(),
-        "--format",
-        "qgc-plan",
-        "--out",
-        ends.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    export_ok(&run_dir, "qgc-plan", &ends, &[]);
     let frame = s.geo_frame().unwrap();
     for (i, (q, _)) in start.iter().enumerate() {
         let (take_off, station) = take_off_and_first_station(&ends.join(format!("uav-{i}.plan")));
@@ -180,41 +146,20 @@ fn a_launched_run_with_a_failure_exports_the_survivors_plans() {
     let s = Scenario::load(&p).unwrap();
     let start = ptz_positions(&s);
     let run_dir = p.parent().unwrap().join("run");
-    let o = gvcover(&[
+    gvcover_ok(&[
         "run",
         p.to_str().unwrap(),
         "--quiet",
         "--out",
         run_dir.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
     let frame = s.geo_frame().unwrap();
     for extra in [&[][..], &["--trajectory", "5"][..]] {
         let plans = p.parent().unwrap().join(format!("plans-{}", extra.len()));
-        let mut args = vec![
-            "export",
-            run_dir.to_str().unwrap(),
-            "--format",
-            "qgc-plan",
-            "--out",
-            plans.to_str().unwrap(),
-        ];
-        args.extend_from_slice(extra);
-        let o = gvcover(&args);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        export_ok(&run_dir, "qgc-plan", &plans, extra);
         assert!(
             !plans.join("uav-3.plan").exists(),
-            "{args:?}: the failed UAV gets no plan"
+            "{extra:?}: the failed UAV gets no plan"
         );
         for i in [0, 1, 2, 4, 5, 6, 7] {
             let (take_off, _) = take_off_and_first_station(&plans.join(format!("uav-{i}.plan")));
@@ -222,7 +167,7 @@ fn a_launched_run_with_a_failure_exports_the_survivors_plans() {
             let q = start[i].0;
             assert!(
                 (t.x - q.x).hypot(t.y - q.y) < 1e-6,
-                "{args:?}: uav-{i} takes off at {t:?}, its grid place is {q:?}"
+                "{extra:?}: uav-{i} takes off at {t:?}, its grid place is {q:?}"
             );
         }
     }

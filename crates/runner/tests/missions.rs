@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::common::{run_to, scenarios, scratch};
+use crate::common::{export, export_ok, run_to, scenarios, scratch};
 use gvcover_runner::{GainScale, Scenario};
 
 fn case1() -> String {
@@ -376,30 +376,6 @@ fn position_lonlat_places_an_agent_in_the_frame() {
         "{e}"
     );
     let _ = std::fs::remove_dir_all(p.parent().unwrap());
-}
-
-fn export(input: &Path, format: &str, out: &Path, extra: &[&str]) -> std::process::Output {
-    let mut args = vec![
-        "export",
-        input.to_str().unwrap(),
-        "--format",
-        format,
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    args.extend_from_slice(extra);
-    gvcover(&args)
-}
-
-/// `gvcover export`, which must succeed.
-fn export_ok(input: &Path, format: &str, out: &Path, extra: &[&str]) {
-    let o = export(input, format, out, extra);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
 }
 
 #[test]
