@@ -67,11 +67,7 @@ fn thin(n: usize) -> impl Iterator<Item = usize> {
 /// `", agents 1, 4 failed"` for the agents out of the partition at step `k`; empty
 /// without failures.
 fn failed_note(run: &RunData, k: usize) -> String {
-    let alive = run.alive_at(k);
-    let failed: Vec<String> = (0..run.scenario.swarm().len())
-        .filter(|i| !alive.contains(i))
-        .map(|i| i.to_string())
-        .collect();
+    let failed: Vec<String> = run.failed_by(k).iter().map(usize::to_string).collect();
     match failed.len() {
         0 => String::new(),
         1 => format!(", agent {} failed", failed[0]),

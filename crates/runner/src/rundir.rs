@@ -302,16 +302,27 @@ impl RunData {
         })
     }
 
-    /// The indices of the agents in the partition at step `k`: all but those failed by then
-    /// (a failed agent's last planned row is the one at its `at_s`).
-    pub fn alive_at(&self, k: usize) -> Vec<usize> {
+    /// The agents out of the partition at step `k`, increasing: those failed by then (a failed
+    /// agent's last planned row is the one at its `at_s`).
+    pub fn failed_by(&self, k: usize) -> Vec<usize> {
         let t = self.states.get(k).map_or(0.0, |s| s.0);
+        let mut out: Vec<usize> = self
+            .failed
+            .iter()
+            .filter(|f| t > f.at_s + 1e-9 * f.at_s.abs().max(1.0))
+            .map(|f| f.agent)
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    /// The indices of the agents in the partition at step `k`: all but [`failed_by`].
+    ///
+    /// [`failed_by`]: Self::failed_by
+    pub fn alive_at(&self, k: usize) -> Vec<usize> {
+        let out = self.failed_by(k);
         (0..self.scenario.swarm().len())
-            .filter(|&i| {
-                self.failed
-                    .iter()
-                    .all(|f| f.agent != i || t <= f.at_s + 1e-9 * f.at_s.abs().max(1.0))
-            })
+            .filter(|i| out.binary_search(i).is_err())
             .collect()
     }
 

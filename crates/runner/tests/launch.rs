@@ -43,6 +43,17 @@ fn field_with_launch(
     path
 }
 
+/// `gvcover run SCENARIO --quiet --out RUN_DIR`, which must succeed.
+fn run_into(scenario: &Path, run_dir: &Path) {
+    gvcover_ok(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        run_dir.to_str().unwrap(),
+    ]);
+}
+
 fn ptz_positions(s: &Scenario) -> Vec<(Coord<f64>, f64)> {
     let Swarm::Ptz { agents, .. } = s.swarm() else {
         panic!()
@@ -75,13 +86,7 @@ fn launch_places_the_agents_on_a_grid_and_the_run_spreads_them_out() {
         }
     }
     let run_dir = p.parent().unwrap().join("run");
-    gvcover_ok(&[
-        "run",
-        p.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        run_dir.to_str().unwrap(),
-    ]);
+    run_into(&p, &run_dir);
     let fin = Scenario::load(&run_dir.join("final.toml")).unwrap();
     let spread = |ps: &[(Coord<f64>, f64)]| {
         ps.iter()
@@ -146,13 +151,7 @@ fn a_launched_run_with_a_failure_exports_the_survivors_plans() {
     let s = Scenario::load(&p).unwrap();
     let start = ptz_positions(&s);
     let run_dir = p.parent().unwrap().join("run");
-    gvcover_ok(&[
-        "run",
-        p.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        run_dir.to_str().unwrap(),
-    ]);
+    run_into(&p, &run_dir);
     let frame = s.geo_frame().unwrap();
     for extra in [&[][..], &["--trajectory", "5"][..]] {
         let plans = p.parent().unwrap().join(format!("plans-{}", extra.len()));
