@@ -52,6 +52,32 @@ impl Ellipse {
         Self::new(center, r, r, 0.0)
     }
 
+    /// How many chords of equal parameter steps [`flatten_arc`](ConvexRegion::flatten_arc) cuts
+    /// an arc of parameter span `span` into (see there for the bound), `None` for an empty span
+    /// or ellipse, or a tolerance that allows no step. Shared with the closed-form area of a
+    /// flattened circle's pieces ([`crate::flattened_disk_area_in`]), which must count the chords
+    /// the flattening draws.
+    pub fn arc_chords(&self, span: f64, tol: &Tolerance) -> Option<usize> {
+        if !(span > 0.0 && span.is_finite()) || self.is_empty() {
+            return None;
+        }
+        let (big, small) = (self.a.max(self.b), self.a.min(self.b));
+        let by_chord = if tol.chord_m < big {
+            2.0 * (1.0 - tol.chord_m / big).acos()
+        } else {
+            PI
+        };
+        let by_turn = tol.max_turn_rad * small / big;
+        let step = by_chord.min(by_turn);
+        if !(step > 0.0) {
+            return None;
+        }
+        // At most 2^24 chords per arc, as for the bisection default.
+        let n = (span / step).ceil().min(16_777_216.0);
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        Some(n as usize)
+    }
+
     /// The area `π a b` (zero for an empty ellipse).
     pub fn area(&self) -> f64 {
         if self.is_empty() {
@@ -250,24 +276,9 @@ impl ConvexRegion for Ellipse {
     /// would round the number of chords up to a power of two and evaluate every knot twice.)
     fn flatten_arc(&self, t0: f64, t1: f64, tol: &Tolerance, out: &mut Vec<(Coord<f64>, f64)>) {
         let span = t1 - t0;
-        if !(span > 0.0 && span.is_finite()) || self.is_empty() {
+        let Some(n) = self.arc_chords(span, tol) else {
             return;
-        }
-        let (big, small) = (self.a.max(self.b), self.a.min(self.b));
-        let by_chord = if tol.chord_m < big {
-            2.0 * (1.0 - tol.chord_m / big).acos()
-        } else {
-            PI
         };
-        let by_turn = tol.max_turn_rad * small / big;
-        let step = by_chord.min(by_turn);
-        if !(step > 0.0) {
-            return;
-        }
-        // At most 2^24 chords per arc, as for the bisection default.
-        let n = (span / step).ceil().min(16_777_216.0);
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let n = n as usize;
         let dt = span / n as f64;
         out.reserve(n.saturating_sub(1));
         // `(cos t, sin t)` by rotation through `dt`, four multiplications a knot, restarted from
@@ -310,6 +321,116 @@ impl ConvexRegion for Ellipse {
             quadratic_roots(qa, qb, qc),
         )
     }
+}
+
+/// The area of `ring ∩ D` for a convex, counter-clockwise `ring` of straight edges and the
+/// circle `disk` flattened as clipping flattens it ([`crate::clip_convex`]: each arc between two
+/// crossings cut into [`Ellipse::arc_chords`] equal chords, or one straight edge when its ends
+/// are within `tol.merge_m`; the whole circle as its four quarters), in closed form: the edges'
+/// parts inside the circle by the shoelace formula about the centre, each arc by its fan of `n`
+/// triangles, `n r² sin(span/n) / 2`. It is the area of the clipped polygon to rounding, without
+/// building it (a flattened circle has hundreds of vertices; the union of the disks measured
+/// each one's piece this way, `gvcover_partition::disk_union_measure`).
+///
+/// `None` for an ellipse that is not a circle, or when rounding at a tangency leaves the
+/// circle's crossings unpaired (an exit not followed by an entry): the caller clips instead.
+///
+/// ```
+/// use gvcover_geometry::{Coord, CurveId, Ellipse, Tolerance, clip_convex, CurvedPolygon, flattened_disk_area_in};
+/// let tol = Tolerance::for_extent(2.0);
+/// let disk = Ellipse::circle(Coord { x: 0.0, y: 0.0 }, 0.5);
+/// let square = CurvedPolygon::rectangle(Coord { x: -0.3, y: -0.8 }, Coord { x: 0.8, y: 0.8 });
+/// let clipped = clip_convex(&square, &disk, CurveId(0), &tol).area();
+/// let closed = flattened_disk_area_in(&square.points, &disk, &tol).unwrap();
+/// assert!((closed - clipped).abs() < 1e-14);
+/// ```
+pub fn flattened_disk_area_in(ring: &[Coord<f64>], disk: &Ellipse, tol: &Tolerance) -> Option<f64> {
+    if disk.a != disk.b || disk.is_empty() {
+        return None;
+    }
+    if ring.len() < 3 {
+        return Some(0.0);
+    }
+    let (c, r2) = (disk.center, disk.a * disk.a);
+    let merge2 = tol.merge_m * tol.merge_m;
+    // The fan of the flattened arc from `from` to `to`, counter-clockwise (twice its area).
+    let fan = |from: Coord<f64>, to: Coord<f64>| -> Option<f64> {
+        let gap = to - from;
+        if gap.x * gap.x + gap.y * gap.y <= merge2 {
+            return Some(from.x * to.y - from.y * to.x);
+        }
+        let span = (to.y.atan2(to.x) - from.y.atan2(from.x)).rem_euclid(TAU);
+        let n = disk.arc_chords(span, tol)?;
+        Some(n as f64 * r2 * (span / n as f64).sin())
+    };
+    let mut twice = 0.0;
+    let mut inside = false;
+    // The circle's crossings in boundary order: the first entry, until an exit pairs with it at
+    // the end; the exit waiting for the next entry.
+    let (mut first_entry, mut pending_exit): (Option<Coord<f64>>, Option<Coord<f64>>) =
+        (None, None);
+    let mut exits = 0usize;
+    for k in 0..ring.len() {
+        let a = ring[k] - c;
+        let d = ring[(k + 1) % ring.len()] - ring[k];
+        let (qa, qb, qc) = (
+            d.x * d.x + d.y * d.y,
+            a.x * d.x + a.y * d.y,
+            a.x * a.x + a.y * a.y - r2,
+        );
+        let disc = qb * qb - qa * qc;
+        if !(qa > 0.0 && disc > 0.0) {
+            continue;
+        }
+        let root = disc.sqrt();
+        let (s1, s2) = ((-qb - root) / qa, (-qb + root) / qa);
+        let (lo, hi) = (s1.max(0.0), s2.min(1.0));
+        if !(lo < hi) {
+            continue;
+        }
+        inside = true;
+        let p = Coord {
+            x: a.x + lo * d.x,
+            y: a.y + lo * d.y,
+        };
+        let q = Coord {
+            x: a.x + hi * d.x,
+            y: a.y + hi * d.y,
+        };
+        twice += p.x * q.y - p.y * q.x;
+        if s1 > 0.0 {
+            match pending_exit.take() {
+                Some(from) => twice += fan(from, p)?,
+                None if first_entry.is_none() && exits == 0 => first_entry = Some(p),
+                None => return None,
+            }
+        }
+        if s2 < 1.0 {
+            if pending_exit.is_some() {
+                return None;
+            }
+            pending_exit = Some(q);
+            exits += 1;
+        }
+    }
+    match (pending_exit, first_entry) {
+        (Some(from), Some(to)) => twice += fan(from, to)?,
+        (None, None) => {}
+        _ => return None,
+    }
+    if !inside {
+        // No edge meets the circle: it holds the ring's centre or misses the ring.
+        let origin = Coord { x: 0.0, y: 0.0 };
+        let holds = (0..ring.len())
+            .all(|k| crate::orient2d(ring[k] - c, ring[(k + 1) % ring.len()] - c, origin) >= 0.0);
+        if !holds {
+            return Some(0.0);
+        }
+        let quarter = TAU / 4.0;
+        let n = disk.arc_chords(quarter, tol)?;
+        return Some(2.0 * n as f64 * r2 * (quarter / n as f64).sin());
+    }
+    Some(0.5 * twice)
 }
 
 #[cfg(test)]

@@ -85,7 +85,7 @@ pub mod region;
 pub use region::{ConvexRegion, Crossings};
 pub mod ellipse;
 #[doc(inline)]
-pub use ellipse::Ellipse;
+pub use ellipse::{Ellipse, flattened_disk_area_in};
 pub mod hyperbola;
 #[doc(inline)]
 pub use hyperbola::HyperbolicHalfPlane;

@@ -169,3 +169,78 @@ fn clipping_in_place_with_reused_buffers_equals_clipping_afresh() {
         assert!(fast.is_empty());
     }
 }
+
+/// A convex polygon of straight edges: a box around `(x, y)` cut by up to four lines through
+/// points near it.
+fn straight_polygon(scale: f64) -> impl Strategy<Value = CurvedPolygon> {
+    (
+        -1.0..1.0f64,
+        -1.0..1.0f64,
+        0.05..1.5f64,
+        0.05..1.5f64,
+        proptest::collection::vec((-1.0..1.0f64, -1.0..1.0f64, -3.2..3.2f64), 0..5),
+    )
+        .prop_map(move |(x, y, w, h, cuts)| {
+            let s = |v: f64| scale * v;
+            let mut p = CurvedPolygon::rectangle(c(s(x - w), s(y - h)), c(s(x + w), s(y + h)));
+            let tol = Tolerance::for_extent(4.0 * scale);
+            for (px, py, angle) in cuts {
+                let (sin, cos) = f64::sin_cos(angle);
+                let a = c(s(px), s(py));
+                let h = gvcover_geometry::HalfPlane::left_of(a, c(a.x + cos, a.y + sin)).unwrap();
+                let cut = clip_convex(&p, &h, CurveId(7), &tol);
+                if !cut.is_empty() {
+                    p = cut;
+                }
+            }
+            p
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The closed-form area of a straight convex polygon ∩ a flattened circle is the area of the
+    /// clipped polygon to rounding, at the paper's 6 m scale and at a 400 m field's: the arcs'
+    /// chord counts are the flattening's. The circles range from inside the polygon (the whole
+    /// flattened ring) through crossing it to holding it or missing it.
+    #[test]
+    fn closed_form_area_of_a_polygon_in_a_flattened_circle_is_the_clipped_area(
+        scale in prop_oneof![Just(1.5f64), Just(100.0f64)],
+        poly in prop_oneof![straight_polygon(1.5), straight_polygon(100.0)],
+        (x, y, r) in (-2.0..2.0f64, -2.0..2.0f64, 0.02..2.5f64),
+    ) {
+        // The polygon is drawn at either scale; the circle at `scale`, so some pairs are far apart.
+        let tol = Tolerance::for_extent(4.0 * scale);
+        let disk = Ellipse::circle(c(scale * x, scale * y), scale * r);
+        let clipped = clip_convex(&poly, &disk, CurveId(0), &tol).area();
+        let closed = gvcover_geometry::flattened_disk_area_in(&poly.points, &disk, &tol);
+        // Unpaired crossings (rounding at a tangency) leave the caller to clip; any other answer
+        // must be the clipped area.
+        if let Some(closed) = closed {
+            let size = poly.area().max(disk.area());
+            prop_assert!((closed - clipped).abs() <= 1e-11 * size, "{closed} vs {clipped}");
+        }
+    }
+}
+
+#[test]
+fn closed_form_area_covers_the_whole_circle_the_missed_circle_and_the_held_polygon() {
+    let tol = Tolerance::for_extent(4.0);
+    let area_of = |poly: &CurvedPolygon, disk: &Ellipse| {
+        gvcover_geometry::flattened_disk_area_in(&poly.points, disk, &tol).unwrap()
+    };
+    let square = CurvedPolygon::rectangle(c(-1.0, -1.0), c(1.0, 1.0));
+    // Inside: the whole flattened ring.
+    let inside = Ellipse::circle(c(0.1, -0.2), 0.5);
+    let ring = CurvedPolygon::from_region(&inside, CurveId(0), &tol).area();
+    assert!((area_of(&square, &inside) - ring).abs() < 1e-15);
+    assert!(ring < inside.area() && ring > inside.area() * (1.0 - 1e-4));
+    // Missed: nothing.
+    assert_eq!(area_of(&square, &Ellipse::circle(c(3.0, 0.0), 0.5)), 0.0);
+    // Holding the square: the square.
+    assert!((area_of(&square, &Ellipse::circle(c(0.0, 0.0), 2.0)) - 4.0).abs() < 1e-14);
+    // Not a circle: the caller clips.
+    let ellipse = Ellipse::new(c(0.0, 0.0), 0.5, 0.4, 0.0);
+    assert!(gvcover_geometry::flattened_disk_area_in(&square.points, &ellipse, &tol).is_none());
+}

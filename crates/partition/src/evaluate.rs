@@ -11,7 +11,7 @@ use gvcover_sensing::{
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::{DiskPartitionKind, Footprint, GvCells, Tie};
+use crate::{DiskPartitionKind, Footprint, Tie};
 
 /// Why a swarm cannot be evaluated.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -110,13 +110,13 @@ pub struct Evaluation {
     /// One report per agent, in input order.
     pub agents: Vec<AgentReport>,
     /// Disk swarms: each agent's cell before the intersection with `Ω`, with its edge tags
-    /// ([`crate::GvCells::convex`]), which the gradient of the same swarm reuses instead of
-    /// partitioning again. Empty for PTZ swarms.
+    /// ([`crate::GvCells::convex`]), which tells which neighbour bounds each edge. Empty for PTZ
+    /// swarms and for an evaluation made with [`Retain::ReportsOnly`].
     pub gv_cells: Vec<CurvedPolygon>,
     /// Disk swarms: each agent's covered cell before the intersection with `Ω`, its cell ∩ its
     /// flattened guaranteed disk with its edge tags ([`crate::gv::covered_cells`]), which
     /// `covered_measure` is taken over and the gradient of the same swarm reads. Empty for PTZ
-    /// swarms.
+    /// swarms and for an evaluation made with [`Retain::ReportsOnly`].
     pub covered_cells: Vec<CurvedPolygon>,
     /// The tolerances the evaluation was computed with. [`Footprint::ring`] with them flattens a
     /// report's footprints as the evaluation flattens them (a guaranteed disk's ring is the one
@@ -252,19 +252,62 @@ pub fn evaluate_disk(
     kind: DiskPartitionKind,
     tol: &Tolerance,
 ) -> Result<Evaluation, PartitionError> {
+    evaluate_disk_retaining(region, density, agents, kind, tol, Retain::ForGradient)
+}
+
+/// What a disk evaluation keeps beside its figures and reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Retain {
+    /// Each agent's tagged cell and covered cell ([`Evaluation::gv_cells`],
+    /// [`Evaluation::covered_cells`]), which the gradient of the same swarm reads instead of
+    /// partitioning again (what [`evaluate_disk`] does).
+    #[default]
+    ForGradient,
+    /// The figures and the reports alone: every covered cell is measured as it is made and
+    /// dropped. The evaluation is the same bit for bit but for the two empty lists; a gradient
+    /// of it partitions again. At 100,000 agents of the scale workload the covered cells (a
+    /// flattened disk each) are about 1 GB.
+    ReportsOnly,
+}
+
+/// [`evaluate_disk`], keeping what `retain` says.
+///
+/// ```
+/// use gvcover_partition::prelude::*;
+/// use gvcover_partition::evaluate::{Retain, evaluate_disk_retaining};
+/// let region = Region::rect([0.0, 0.0], [4.0, 2.0]).unwrap();
+/// let tol = Tolerance::for_region(&region);
+/// let agents = [DiskAgent::new([1.0, 1.0], 0.5, 0.1), DiskAgent::new([3.0, 1.0], 0.5, 0.1)];
+/// let (d, kind) = (Density::Uniform, DiskPartitionKind::Gv);
+/// let lean = evaluate_disk_retaining(&region, &d, &agents, kind, &tol, Retain::ReportsOnly).unwrap();
+/// let full = evaluate_disk(&region, &d, &agents, kind, &tol).unwrap();
+/// assert!(lean.covered_cells.is_empty() && full.covered_cells.len() == 2);
+/// assert_eq!(lean.h, full.h);
+/// ```
+pub fn evaluate_disk_retaining(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    retain: Retain,
+) -> Result<Evaluation, PartitionError> {
     crate::gv::check_disk_agents(agents)?;
-    let (GvCells { convex, cells }, covered_cells) =
-        crate::gv::gv_and_covered_cells_of_checked(region, agents, kind, tol);
     let region_measure = density.integrate_polygon(region.polygon());
-    // Per agent and independent: in parallel, collected in index order; the sums below run in
-    // that order, so the result does not depend on the number of threads. Each cell moves into
-    // its report.
-    let per_agent: Vec<PerAgent> = cells
-        .into_par_iter()
-        .zip(agents.par_iter())
-        .enumerate()
-        .map_init(Vec::new, |areas, (i, (cell, agent))| {
-            let (guaranteed, covered, footprint, disc) = match agent.guaranteed_disk() {
+    let keep = retain == Retain::ForGradient;
+    // Per agent and independent, as each agent's cells are made (in parallel, in index order);
+    // the sums below run in that order, so the result does not depend on the number of threads.
+    // Each cell moves into its report.
+    let per_agent: Vec<(PerAgent, Kept)> = crate::gv::cells_map(
+        region,
+        agents,
+        kind,
+        tol,
+        crate::gv::Want::Both,
+        Vec::new,
+        |areas, i, convex, covered_cell| {
+            let agent = &agents[i];
+            let (guaranteed, covered_measure, footprint, disc) = match agent.guaranteed_disk() {
                 Some(disk) => {
                     // `∫ φ` over the flattened disk, whose ring the report does not keep; with a
                     // uniform density its area, which depends on the radius alone: the flattened
@@ -274,16 +317,22 @@ pub fn evaluate_disk(
                     } else {
                         density.integrate_polygon(&closed_ring(&disk, tol))
                     };
+                    let covered = crate::awgv::cell_in_region(region, covered_cell, kind, tol);
                     (
                         Footprint::disk(agent.q, disk.a),
-                        crate::awgv::cell_in_region(region, &covered_cells[i], kind, tol),
+                        density.integrate(&covered),
                         footprint,
                         Some((agent.q, disk.a)),
                     )
                 }
-                None => (Footprint::Empty, MultiPolygon::new(vec![]), 0.0, None),
+                None => (
+                    Footprint::Empty,
+                    density.integrate(&MultiPolygon::new(vec![])),
+                    0.0,
+                    None,
+                ),
             };
-            let covered_measure = density.integrate(&covered);
+            let cell = crate::awgv::cell_in_region(region, &convex, kind, tol);
             let report = AgentReport {
                 quality: None,
                 footprint: Footprint::disk(agent.q, agent.radius_m),
@@ -292,18 +341,41 @@ pub fn evaluate_disk(
                 cell,
                 covered_measure,
             };
-            (report, footprint, disc)
-        })
-        .collect();
+            let kept = if keep {
+                (
+                    convex,
+                    CurvedPolygon {
+                        points: covered_cell.points.clone(),
+                        edges: covered_cell.edges.clone(),
+                    },
+                )
+            } else {
+                (CurvedPolygon::empty(), CurvedPolygon::empty())
+            };
+            ((report, footprint, disc), kept)
+        },
+    );
     let mut h = 0.0;
     let mut footprint_measure = 0.0;
     let mut discs = Vec::new();
     let mut reports = Vec::with_capacity(agents.len());
-    for (report, footprint, disc) in per_agent {
+    let (mut gv_cells, mut covered_cells) = if keep {
+        (
+            Vec::with_capacity(agents.len()),
+            Vec::with_capacity(agents.len()),
+        )
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    for ((report, footprint, disc), (convex, covered)) in per_agent {
         h += report.covered_measure;
         footprint_measure += footprint;
         discs.extend(disc);
         reports.push(report);
+        if keep {
+            gv_cells.push(convex);
+            covered_cells.push(covered);
+        }
     }
     let seen = crate::disk_union_measure(region, density, &discs, tol);
     let in_cells: f64 = reports
@@ -319,11 +391,15 @@ pub fn evaluate_disk(
         neutral_measure: (region_measure - in_cells).max(0.0),
         ties: Vec::new(),
         agents: reports,
-        gv_cells: convex,
+        gv_cells,
         covered_cells,
         tolerance: *tol,
     })
 }
+
+/// What [`evaluate_disk_retaining`] keeps of one agent: its tagged cell and covered cell, or two
+/// empty polygons.
+type Kept = (CurvedPolygon, CurvedPolygon);
 
 /// The flattened ring of `disk`, closed, as a polygon.
 fn closed_ring(disk: &gvcover_geometry::Ellipse, tol: &Tolerance) -> Polygon<f64> {

@@ -129,24 +129,6 @@ pub(crate) fn gv_cells_of_checked(
     GvCells { convex, cells }
 }
 
-/// The convex cells, the cells within `Ω` and the covered cells ([`covered_cells`]) of agents
-/// that passed [`check_disk_agents`], from one neighbour query per agent.
-pub(crate) fn gv_and_covered_cells_of_checked(
-    region: &Region,
-    agents: &[DiskAgent],
-    kind: DiskPartitionKind,
-    tol: &Tolerance,
-) -> (GvCells, Vec<CurvedPolygon>) {
-    let (convex, covered): (Vec<_>, Vec<_>) = cells_of(region, agents, kind, tol, Want::Both)
-        .into_iter()
-        .unzip();
-    let cells = convex
-        .par_iter()
-        .map(|c| cell_in_region(region, c, kind, tol))
-        .collect();
-    (GvCells { convex, cells }, covered)
-}
-
 /// The cells before the intersection with `Ω` (see [`GvCells::convex`]), for agents that passed
 /// [`DiskAgent::check`] (as [`gv_cells`] checks them); an agent with a non-finite position gets an
 /// empty cell and does not affect the others.
@@ -203,6 +185,31 @@ pub(crate) fn cells_of(
     tol: &Tolerance,
     want: Want,
 ) -> Vec<(CurvedPolygon, CurvedPolygon)> {
+    cells_map(
+        region,
+        agents,
+        kind,
+        tol,
+        want,
+        || (),
+        |(), _, convex, covered| (convex, finished(covered)),
+    )
+}
+
+/// [`cells_of`], each agent's pair handed to `each` as it is made: `each(state, i, convex,
+/// covered)`, with `state` one worker's (made by `init`), the convex cell owned and the covered
+/// cell borrowed from the worker's buffers (copy it out to keep it). A caller that keeps only
+/// measures of the covered cells keeps no polygon of them: at 100,000 agents the covered cells,
+/// a flattened disk each, are most of an evaluation's memory.
+pub(crate) fn cells_map<S, T: Send>(
+    region: &Region,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    want: Want,
+    init: impl Fn() -> S + Sync + Send,
+    each: impl Fn(&mut S, usize, CurvedPolygon, &CurvedPolygon) -> T + Sync + Send,
+) -> Vec<T> {
     let weights = pair_weights(agents, kind);
     let finite = |a: &DiskAgent| a.q.x.is_finite() && a.q.y.is_finite();
     let index = Index::new(agents, finite);
@@ -216,31 +223,34 @@ pub(crate) fn cells_of(
         index: &index,
         tol,
     };
+    let none = CurvedPolygon::empty();
     // One cell per agent, independent of the others: in parallel on rayon's pool (the caller's
     // thread count), collected in index order, so the result does not depend on the threads.
     // Each worker keeps its clipping buffers from cell to cell ([`CellScratch`]).
     agents
         .par_iter()
         .enumerate()
-        .map_init(CellScratch::default, |scratch, (i, a)| {
-            if !finite(a) {
-                return (CurvedPolygon::empty(), CurvedPolygon::empty());
-            }
-            let near = scan.near(i);
-            let convex = if want == Want::Covered {
-                CurvedPolygon::empty()
-            } else {
-                let own = frame_holding(&frame, a.q, weights[i], pad);
-                let frame = own.as_ref().unwrap_or(&frame);
-                cell_of(i, &scan, &near, frame, scratch)
-            };
-            let covered = if want == Want::Convex {
-                CurvedPolygon::empty()
-            } else {
-                covered_of(i, &scan, &near, scratch)
-            };
-            (convex, covered)
-        })
+        .map_init(
+            || (CellScratch::default(), init()),
+            |(scratch, state), (i, a)| {
+                if !finite(a) {
+                    return each(state, i, CurvedPolygon::empty(), &none);
+                }
+                let near = scan.near(i);
+                let convex = if want == Want::Covered {
+                    CurvedPolygon::empty()
+                } else {
+                    let own = frame_holding(&frame, a.q, weights[i], pad);
+                    let frame = own.as_ref().unwrap_or(&frame);
+                    cell_of(i, &scan, &near, frame, scratch)
+                };
+                if want == Want::Convex {
+                    return each(state, i, convex, &none);
+                }
+                covered_of(i, &scan, &near, scratch);
+                each(state, i, convex, &scratch.cell)
+            },
+        )
         .collect()
 }
 
@@ -266,8 +276,9 @@ impl Scan<'_> {
 }
 
 /// Where the neighbours come from, by increasing distance: a bucket grid when the swarm spreads
-/// evenly enough ([`Grid`], written for this), otherwise an R-tree.
-enum Index {
+/// evenly enough ([`Grid`], written for this), otherwise an R-tree. Also the union of the disks'
+/// ([`crate::union`]).
+pub(crate) enum Index {
     Grid(Grid),
     Tree(RTree<GeomWithData<[f64; 2], usize>>),
 }
@@ -280,7 +291,12 @@ impl Index {
             .filter(|(_, a)| finite(a))
             .map(|(i, a)| (a.q, i))
             .collect();
-        match Grid::new(&points) {
+        Self::of_points(&points)
+    }
+
+    /// The index of `points` (position, index), finite positions.
+    pub(crate) fn of_points(points: &[(Coord<f64>, usize)]) -> Self {
+        match Grid::new(points) {
             Some(grid) => Index::Grid(grid),
             None => Index::Tree(RTree::bulk_load(
                 points
@@ -292,7 +308,7 @@ impl Index {
     }
 
     /// The agents by increasing distance from `q`, with their distances.
-    fn by_distance(&self, q: Coord<f64>) -> Box<dyn Iterator<Item = (f64, usize)> + '_> {
+    pub(crate) fn by_distance(&self, q: Coord<f64>) -> Box<dyn Iterator<Item = (f64, usize)> + '_> {
         match self {
             Index::Grid(grid) => Box::new(grid.by_distance(q)),
             Index::Tree(tree) => Box::new(
@@ -440,21 +456,17 @@ fn finished(cell: &CurvedPolygon) -> CurvedPolygon {
     }
 }
 
-/// Agent `i`'s covered cell ([`covered_cells`]): a box around its guaranteed disk clipped by the
+/// Agent `i`'s covered cell ([`covered_cells`]), built in `scratch.cell`: a box around its guaranteed disk clipped by the
 /// neighbours whose boundaries may meet the disk, nearest first, then by the disk. A neighbour is
 /// passed over when its level bound shows that its region holds the disk (it cannot change the
 /// result); one that is not passed over is within `2 K ρ_i + r_i + r_j` of `q_i` (`K` its level's
 /// Lipschitz bound, `1 + O(r²/d²)`), inside the safe range. Every step is a function of the disk
 /// and of those neighbours in the order of their distances, so a subset of the swarm that holds
 /// them gives the same polygon bit for bit.
-fn covered_of(
-    i: usize,
-    scan: &Scan<'_>,
-    near: &[(f64, usize)],
-    scratch: &mut CellScratch,
-) -> CurvedPolygon {
+fn covered_of(i: usize, scan: &Scan<'_>, near: &[(f64, usize)], scratch: &mut CellScratch) {
     let Some(disk) = scan.agents[i].guaranteed_disk() else {
-        return CurvedPolygon::empty();
+        scratch.cell.clear();
+        return;
     };
     let CellScratch {
         cell,
@@ -486,7 +498,6 @@ fn covered_of(
     if !cell.is_empty() {
         clip_convex_in_place(cell, &disk, crate::SENSING_CURVE, scan.tol, clip);
     }
-    finished(cell)
 }
 
 /// How much wider than its guaranteed disk, relatively, the box is that a covered cell starts

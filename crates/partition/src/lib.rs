@@ -96,7 +96,8 @@ pub use union::disk_union_measure;
 pub mod evaluate;
 #[doc(inline)]
 pub use evaluate::{
-    AgentReport, Evaluation, PartitionError, PtzAgent, SENSING_CURVE, evaluate_disk, evaluate_ptz,
+    AgentReport, Evaluation, PartitionError, PtzAgent, Retain, SENSING_CURVE, evaluate_disk,
+    evaluate_disk_retaining, evaluate_ptz,
 };
 
 pub mod reuse;

@@ -6,17 +6,17 @@
 //! it lies in (its power distance there is the smallest, hence negative). The boundary between
 //! `P_i` and `P_j` is the radical axis, a line, and it cuts `D_i` only if the two disks overlap, so
 //! each piece is the disk clipped by the half-planes of its overlapping neighbours: local work,
-//! exact clipping ([`clip_convex`]), and one convex (or, for non-convex regions, boolean)
+//! exact clipping ([`clip_convex`]) in the order of the neighbours' distances, and one convex (or, for non-convex regions, boolean)
 //! intersection with `Ω` per disk. The union of all disks in one boolean operation grows faster
 //! than linearly and dominated the evaluation of large swarms.
 
 use gvcover_geometry::{
     Coord, CurveId, CurvedPolygon, Density, Ellipse, HalfPlane, Region, Tolerance, clip_convex,
-    clip_convex_if_cut,
+    clip_convex_if_cut, flattened_disk_area_in, point_in_convex,
 };
 use rayon::prelude::*;
-use rstar::RTree;
-use rstar::primitives::GeomWithData;
+
+use crate::gv::Index;
 
 /// Curve id of the radical-axis edges.
 const RADICAL_AXIS: CurveId = CurveId(u32::MAX - 3);
@@ -32,22 +32,50 @@ pub fn disk_union_measure(
     disks: &[(Coord<f64>, f64)],
     tol: &Tolerance,
 ) -> f64 {
+    union_measure(region, density, disks, tol, true)
+}
+
+/// [`disk_union_measure`]; `closed_form: false` clips every piece (the tests' reference for the
+/// closed form).
+fn union_measure(
+    region: &Region,
+    density: &Density,
+    disks: &[(Coord<f64>, f64)],
+    tol: &Tolerance,
+    closed_form: bool,
+) -> f64 {
     let valid = |&(c, r): &(Coord<f64>, f64)| {
         r > 0.0 && r.is_finite() && c.x.is_finite() && c.y.is_finite()
     };
-    let tree = RTree::bulk_load(
-        disks
-            .iter()
-            .enumerate()
-            .filter(|(_, d)| valid(d))
-            .map(|(i, (c, _))| GeomWithData::new([c.x, c.y], i))
-            .collect(),
-    );
+    let points: Vec<(Coord<f64>, usize)> = disks
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| valid(d))
+        .map(|(i, &(c, _))| (c, i))
+        .collect();
+    // The partition's index of neighbours by distance (a bucket grid for a swarm spread through
+    // its box): the disks that may overlap disk `i` come first.
+    let index = Index::of_points(&points);
+    drop(points);
     let r_max = disks
         .iter()
         .filter(|d| valid(d))
         .map(|d| d.1)
         .fold(0.0, f64::max);
+    let closed_form = closed_form && density.is_uniform() && region.is_convex();
+    // A convex `Ω` holds a polygon whose bounding box it holds.
+    let holds = |piece: &CurvedPolygon| {
+        piece.bounds().is_some_and(|(min, max)| {
+            [
+                min,
+                Coord { x: max.x, y: min.y },
+                max,
+                Coord { x: min.x, y: max.y },
+            ]
+            .into_iter()
+            .all(|p| point_in_convex(region.outer(), p))
+        })
+    };
     // Each disk's piece is independent: in parallel, summed in index order afterwards, so the
     // result does not depend on the number of threads.
     let pieces: Vec<f64> = disks
@@ -76,9 +104,11 @@ pub fn disk_union_measure(
             );
             let mut levels = Vec::new();
             let reach = ri + r_max;
-            for entry in tree.locate_within_distance([qi.x, qi.y], reach * reach) {
-                let j = entry.data;
-                if j == i || piece.is_empty() {
+            for (d, j) in index.by_distance(qi) {
+                if d > reach || piece.is_empty() {
+                    break;
+                }
+                if j == i {
                     continue;
                 }
                 let (qj, rj) = disks[j];
@@ -110,9 +140,19 @@ pub fn disk_union_measure(
                     piece = cut;
                 }
             }
-            if !piece.is_empty() {
-                piece = clip_convex(&piece, &disk, CurveId(0), tol);
+            if piece.is_empty() {
+                return 0.0;
             }
+            // With a uniform density and the piece inside a convex `Ω`, the measure is the area
+            // of the flattened disk within the piece, in closed form (the clipped disk, hundreds
+            // of vertices, was most of this function's time).
+            if closed_form
+                && holds(&piece)
+                && let Some(a) = flattened_disk_area_in(&piece.points, &disk, tol)
+            {
+                return a;
+            }
+            piece = clip_convex(&piece, &disk, CurveId(0), tol);
             if piece.is_empty() {
                 0.0
             } else {
@@ -135,6 +175,44 @@ mod tests {
             vec![],
         )
         .unwrap()
+    }
+
+    /// The closed-form measure of each piece is the clipped piece's to rounding: random swarms of
+    /// overlapping disks of unequal radii, at the paper's 6 m scale and over a 400 m field, some
+    /// disks across `∂Ω` (those are clipped either way).
+    #[test]
+    fn the_closed_form_is_the_clipped_measure() {
+        let mut state = 11u64;
+        let mut next = || {
+            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for side in [6.0, 400.0] {
+            for n in [5, 40, 200] {
+                let region = square(side);
+                let tol = Tolerance::for_extent(region.extent());
+                let spacing = side / (n as f64).sqrt();
+                let disks: Vec<_> = (0..n)
+                    .map(|_| {
+                        let q = Coord {
+                            x: side * (1.1 * next() - 0.05),
+                            y: side * (1.1 * next() - 0.05),
+                        };
+                        (q, spacing * (0.1 + 0.8 * next()))
+                    })
+                    .collect();
+                let closed = union_measure(&region, &Density::Uniform, &disks, &tol, true);
+                let clipped = union_measure(&region, &Density::Uniform, &disks, &tol, false);
+                assert!(
+                    (closed - clipped).abs() <= 1e-12 * region.area(),
+                    "{side} m, {n} disks: {closed} vs {clipped}"
+                );
+                assert!(closed > 0.0);
+            }
+        }
     }
 
     #[test]

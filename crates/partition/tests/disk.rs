@@ -1,8 +1,10 @@
 //! GV and Voronoi cells of disk sensors.
 
 use gvcover_geometry::boolean::{difference, intersection, multi_area};
-use gvcover_geometry::{Coord, Density, MultiPolygon, Region, Tolerance};
-use gvcover_partition::{DiskPartitionKind, evaluate_disk, gv_cells};
+use gvcover_geometry::{Coord, Density, Gaussian, MultiPolygon, Region, Tolerance};
+use gvcover_partition::{
+    DiskPartitionKind, Evaluation, Retain, evaluate_disk, evaluate_disk_retaining, gv_cells,
+};
 use gvcover_sensing::DiskAgent;
 use proptest::prelude::*;
 
@@ -293,5 +295,65 @@ proptest! {
                 }
             }
         }
+    }
+}
+
+/// A swarm of 64–150 agents (enough for the bucket grid) over a square of side `side` (the paper's
+/// 6 m or a 400 m field), some outside `Ω`, with a kind of cells; AWGV agents get unequal sensing
+/// radii.
+fn crowd() -> impl Strategy<Value = (Region, Vec<DiskAgent>, DiskPartitionKind)> {
+    (
+        prop_oneof![Just(6.0f64), Just(400.0f64)],
+        proptest::collection::vec(
+            (-0.05..1.05f64, -0.05..1.05f64, 0.02..0.2f64, 0.0..0.02f64),
+            64..150,
+        ),
+        prop_oneof![
+            Just(DiskPartitionKind::Gv),
+            Just(DiskPartitionKind::Voronoi),
+            Just(DiskPartitionKind::Awgv)
+        ],
+    )
+        .prop_map(|(side, pts, kind)| {
+            let agents = pts
+                .into_iter()
+                .map(|(x, y, r, u)| {
+                    let rs = if kind == DiskPartitionKind::Awgv {
+                        r
+                    } else {
+                        0.1
+                    };
+                    agent(side * x, side * y, side * rs, side * u)
+                })
+                .collect();
+            (square(side), agents, kind)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// `Retain::ReportsOnly` keeps no cell and changes nothing else, bit for bit (`gvcover eval`'s
+    /// table relies on it), for the three kinds of cells, under a uniform and a Gaussian density.
+    #[test]
+    fn an_evaluation_that_keeps_only_reports_is_the_full_one_without_its_cells(
+        (region, agents, kind) in crowd(),
+        gaussian in any::<bool>(),
+    ) {
+        let side = region.extent();
+        let density = if gaussian {
+            let s2 = (0.3 * side).powi(2);
+            Density::Gaussian(Gaussian::new(c(0.3 * side, 0.6 * side), [[s2, 0.0], [0.0, 0.5 * s2]]).unwrap())
+        } else {
+            Density::Uniform
+        };
+        let tol = Tolerance::for_extent(region.extent());
+        let full = evaluate_disk(&region, &density, &agents, kind, &tol).unwrap();
+        let lean = evaluate_disk_retaining(&region, &density, &agents, kind, &tol, Retain::ReportsOnly).unwrap();
+        prop_assert!(lean.gv_cells.is_empty() && lean.covered_cells.is_empty());
+        prop_assert_eq!(full.covered_cells.len(), agents.len());
+        prop_assert_eq!(full.gv_cells.len(), agents.len());
+        let stripped = Evaluation { gv_cells: Vec::new(), covered_cells: Vec::new(), ..full };
+        prop_assert_eq!(format!("{lean:?}"), format!("{stripped:?}"));
     }
 }

@@ -4,7 +4,9 @@ use gvcover_control::{
     ControlError, ControlLaw, GradientLaw, Velocities, disk_gradient, ptz_gradient,
 };
 use gvcover_geometry::Tolerance;
-use gvcover_partition::{Evaluation, PartitionError, evaluate_disk, evaluate_ptz};
+use gvcover_partition::{
+    Evaluation, PartitionError, Retain, evaluate_disk_retaining, evaluate_ptz,
+};
 use thiserror::Error;
 
 use crate::{GradientEntry, Scenario, Swarm};
@@ -25,8 +27,18 @@ pub enum EvaluateError {
 
 /// Evaluates the scenario's agents where they stand: PTZ cameras with the quality partition, disk
 /// sensors with GV or Voronoi cells, with the tolerances of [`Tolerance::for_extent`] for the
-/// region's extent.
+/// region's extent. The evaluation keeps what [`gradients_with`] reads.
 pub fn evaluate(scenario: &Scenario) -> Result<Evaluation, EvaluateError> {
+    evaluate_retaining(scenario, Retain::ForGradient)
+}
+
+/// [`evaluate()`], keeping of a disk swarm's cells what `retain` says: [`Retain::ReportsOnly`]
+/// for figures and reports alone (`gvcover eval`'s table), which measures every covered cell as
+/// it is made and keeps none (at 100,000 agents, about 1 GB less). PTZ evaluations keep no cells.
+pub fn evaluate_retaining(
+    scenario: &Scenario,
+    retain: Retain,
+) -> Result<Evaluation, EvaluateError> {
     let region = scenario.region();
     let tol = Tolerance::for_extent(region.extent());
     let result = match scenario.swarm() {
@@ -34,7 +46,7 @@ pub fn evaluate(scenario: &Scenario) -> Result<Evaluation, EvaluateError> {
             evaluate_ptz(region, scenario.density(), camera, agents, &tol)
         }
         Swarm::Disk { partition, agents } => {
-            evaluate_disk(region, scenario.density(), agents, *partition, &tol)
+            evaluate_disk_retaining(region, scenario.density(), agents, *partition, &tol, retain)
         }
     };
     result.map_err(EvaluateError::Partition)

@@ -26,7 +26,8 @@ mod write;
 // Evaluation and output.
 pub mod evaluate;
 pub use evaluate::{
-    EvalReportError, EvaluateError, eval_json, evaluate, gradients, gradients_with,
+    EvalReportError, EvaluateError, eval_json, evaluate, evaluate_retaining, gradients,
+    gradients_with,
 };
 pub mod report;
 pub use report::{

@@ -17,10 +17,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Parser, Subcommand, ValueEnum};
+use gvcover_partition::Retain;
 use gvcover_runner::problem::error_chain as chain;
 use gvcover_runner::{
     Distribution, Explorer, Geometry, Progress, Report, ReportError, RunError, RunOptions,
-    Scenario, VerifyOptions, evaluate, gradients_with, run_with_progress, serve, write_views,
+    Scenario, VerifyOptions, evaluate_retaining, gradients_with, run_with_progress, serve,
+    write_views,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -213,7 +215,13 @@ fn eval(path: &std::path::Path, json: bool, geometry: Geometry) -> Result<(), Fa
     let scenario = Scenario::load(path).map_err(Failure::input)?;
     let failed =
         |e: &dyn std::error::Error| Failure::internal(format!("{}: {}", path.display(), chain(e)));
-    let evaluation = evaluate(&scenario).map_err(|e| failed(&e))?;
+    // The table prints no gradient: its evaluation keeps no cell for one (Retain::ReportsOnly).
+    let retain = if json {
+        Retain::ForGradient
+    } else {
+        Retain::ReportsOnly
+    };
+    let evaluation = evaluate_retaining(&scenario, retain).map_err(|e| failed(&e))?;
     let report = Report::new(&scenario, &evaluation).map_err(|e| failed(&e))?;
     let mut out = BufWriter::new(std::io::stdout().lock());
     let written = if json {

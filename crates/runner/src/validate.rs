@@ -303,9 +303,11 @@ impl Checker<'_> {
     }
 
     /// Reports a field that the sensor kind does not use.
-    fn forbid<T>(&mut self, path: &str, field: Option<&Spanned<T>>, why: &str) {
+    /// Reports `field` as not applying here. The path is formatted only then (`format_args!`):
+    /// most fields are absent, and a scenario of 100,000 agents checks three per agent.
+    fn forbid<T>(&mut self, path: impl std::fmt::Display, field: Option<&Spanned<T>>, why: &str) {
         if let Some(f) = field {
-            self.report(path, Some(f.span()), None, why);
+            self.report(path.to_string(), Some(f.span()), None, why);
         }
     }
 
@@ -1095,7 +1097,7 @@ impl Checker<'_> {
         let raw = agent.get_ref();
         let (position, uncertainty) = self.agent_common(i, agent, Some(SensorKind::Ptz), base);
         self.forbid(
-            &format!("agents[{i}].radius"),
+            format_args!("agents[{i}].radius"),
             raw.radius.as_ref(),
             DISK_ONLY,
         );
@@ -1230,17 +1232,17 @@ impl Checker<'_> {
         let raw = agent.get_ref();
         let (position, uncertainty) = self.agent_common(i, agent, Some(SensorKind::Disk), base);
         self.forbid(
-            &format!("agents[{i}].pan_deg"),
+            format_args!("agents[{i}].pan_deg"),
             raw.pan_deg.as_ref(),
             PTZ_ONLY,
         );
         self.forbid(
-            &format!("agents[{i}].tilt_deg"),
+            format_args!("agents[{i}].tilt_deg"),
             raw.tilt_deg.as_ref(),
             PTZ_ONLY,
         );
         self.forbid(
-            &format!("agents[{i}].half_fov_deg"),
+            format_args!("agents[{i}].half_fov_deg"),
             raw.half_fov_deg.as_ref(),
             PTZ_ONLY,
         );
