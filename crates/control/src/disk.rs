@@ -32,8 +32,8 @@ use gvcover_geometry::{
 };
 use gvcover_partition::gv::covered_cells;
 use gvcover_partition::{
-    DiskPartitionKind, PairBoundary, PairConstraint, PairWeight, PartitionError, pair_constraint,
-    pair_weights,
+    DiskPartitionKind, Evaluation, PairBoundary, PairConstraint, PairWeight, PartitionError,
+    Retain, evaluate_disk_visiting, pair_constraint, pair_weights,
 };
 use gvcover_sensing::DiskAgent;
 use rayon::prelude::*;
@@ -112,9 +112,51 @@ pub fn disk_gradient_with_cells(
     let weights = pair_weights(agents, kind);
     let parts: Vec<Terms> = (0..agents.len())
         .into_par_iter()
-        .map(|j| agent_terms(region, density, agents, &weights, covered, j, tol))
+        .map(|j| agent_terms(region, density, agents, &weights, covered.get(j), j, tol))
         .collect();
-    let mut grad = vec![Coord { x: 0.0, y: 0.0 }; agents.len()];
+    sum_terms(agents.len(), parts)
+}
+
+/// [`evaluate_disk`](gvcover_partition::evaluate_disk) and [`disk_gradient`] in one pass: each
+/// covered cell's terms of the gradient are taken as the evaluation makes the cell
+/// ([`evaluate_disk_visiting`]), so no list of covered cells is kept (with
+/// [`Retain::ReportsOnly`]; at 100,000 agents about 1 GB) and each is read while it is in the
+/// cache. Both results are those of the two calls bit for bit; the evaluation keeps what
+/// `retain` says.
+///
+/// ```
+/// use gvcover_control::prelude::*;
+/// use gvcover_control::evaluate_disk_with_gradient;
+/// use gvcover_partition::evaluate::Retain;
+/// let region = Region::rect([0.0, 0.0], [4.0, 4.0]).unwrap();
+/// let tol = Tolerance::for_region(&region);
+/// let agents = [DiskAgent::new([0.2, 2.0], 0.6, 0.1), DiskAgent::new([1.0, 2.2], 0.6, 0.1)];
+/// let (d, kind) = (Density::Uniform, DiskPartitionKind::Gv);
+/// let (e, g) = evaluate_disk_with_gradient(&region, &d, &agents, kind, &tol, Retain::ReportsOnly).unwrap();
+/// assert_eq!(g, disk_gradient(&region, &d, &agents, kind, &tol).unwrap());
+/// assert!(e.covered_cells.is_empty());
+/// ```
+pub fn evaluate_disk_with_gradient(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    retain: Retain,
+) -> Result<(Evaluation, Vec<Coord<f64>>), ControlError> {
+    check_agents(agents)?;
+    let weights = pair_weights(agents, kind);
+    let (evaluation, parts) =
+        evaluate_disk_visiting(region, density, agents, kind, tol, retain, |j, cell| {
+            agent_terms(region, density, agents, &weights, Some(cell), j, tol)
+        })?;
+    Ok((evaluation, sum_terms(agents.len(), parts)))
+}
+
+/// The gradient from each covered cell's terms, summed in index order (so that it does not
+/// depend on the threads).
+fn sum_terms(n: usize, parts: Vec<Terms>) -> Vec<Coord<f64>> {
+    let mut grad = vec![Coord { x: 0.0, y: 0.0 }; n];
     for (j, t) in parts.into_iter().enumerate() {
         grad[j] = grad[j] + t.own;
         for (i, v) in t.pushes {
@@ -136,7 +178,7 @@ fn agent_terms(
     density: &Density,
     agents: &[DiskAgent],
     weights: &[PairWeight],
-    convex: &[CurvedPolygon],
+    cell: Option<&CurvedPolygon>,
     j: usize,
     tol: &Tolerance,
 ) -> Terms {
@@ -144,7 +186,7 @@ fn agent_terms(
         own: Coord { x: 0.0, y: 0.0 },
         pushes: Vec::new(),
     };
-    let (Some(disk), Some(cell)) = (agents[j].guaranteed_disk(), convex.get(j)) else {
+    let (Some(disk), Some(cell)) = (agents[j].guaranteed_disk(), cell) else {
         return terms;
     };
     if cell.is_empty() {

@@ -1,7 +1,7 @@
 //! Control laws: from a state to raw directions of motion (before the gains).
 
 use gvcover_geometry::{Coord, Density, Region, Tolerance};
-use gvcover_partition::Evaluation;
+use gvcover_partition::{Evaluation, Retain};
 
 use crate::{ControlError, PtzGradient, Swarm, centroid_direction, disk_gradient, ptz_gradient};
 
@@ -92,6 +92,24 @@ pub trait ControlLaw: Send + Sync {
         let _ = evaluation;
         self.velocities(region, density, swarm, tol)
     }
+
+    /// The evaluation of `swarm` (as [`crate::evaluate_swarm`] gives it, keeping what `retain`
+    /// says) and the directions there together, for a law that computes them in one pass;
+    /// `None`, the default, when it does not (the caller evaluates, then asks
+    /// [`velocities_evaluated`](Self::velocities_evaluated)). Both must be those of the two
+    /// calls bit for bit. [`GradientLaw`] does it for disk swarms: each covered cell's gradient
+    /// terms are taken as the cell is made, and the cells need not be kept.
+    fn evaluate_with_velocities(
+        &self,
+        region: &Region,
+        density: &Density,
+        swarm: &Swarm,
+        tol: &Tolerance,
+        retain: Retain,
+    ) -> Option<Result<(Evaluation, Velocities), ControlError>> {
+        let _ = (region, density, swarm, tol, retain);
+        None
+    }
 }
 
 /// Gradient ascent on `H` ([`docs/model.md` §8](https://github.com/gvcover/gvcover/blob/main/docs/model.md#8-control-eqs-30-37-notes-6-7)): [`ptz_gradient`] or [`disk_gradient`].
@@ -158,6 +176,23 @@ impl ControlLaw for GradientLaw {
             }
             Swarm::Disk { .. } => self.velocities(region, density, swarm, tol),
         }
+    }
+
+    fn evaluate_with_velocities(
+        &self,
+        region: &Region,
+        density: &Density,
+        swarm: &Swarm,
+        tol: &Tolerance,
+        retain: Retain,
+    ) -> Option<Result<(Evaluation, Velocities), ControlError>> {
+        let Swarm::Disk { partition, agents } = swarm else {
+            return None;
+        };
+        Some(
+            crate::evaluate_disk_with_gradient(region, density, agents, *partition, tol, retain)
+                .map(|(e, g)| (e, Velocities::Disk(g))),
+        )
     }
 }
 

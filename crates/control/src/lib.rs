@@ -87,7 +87,7 @@ pub mod ptz;
 pub use ptz::{PtzGradient, eroded_footprints, ptz_gradient, ptz_gradient_with};
 pub mod disk;
 #[doc(inline)]
-pub use disk::{disk_gradient, disk_gradient_with_cells};
+pub use disk::{disk_gradient, disk_gradient_with_cells, evaluate_disk_with_gradient};
 pub mod centroid;
 #[doc(inline)]
 pub use centroid::{centroid_direction, weighted_centroid};

@@ -50,7 +50,7 @@ use gvcover_geometry::{Coord, Density, Region, Tolerance};
 use std::sync::Mutex;
 
 use gvcover_partition::{
-    Evaluation, PtzAgent, PtzReuse, evaluate_disk, evaluate_ptz, evaluate_ptz_reusing,
+    Evaluation, PtzAgent, PtzReuse, Retain, evaluate_disk, evaluate_ptz, evaluate_ptz_reusing,
 };
 use gvcover_sensing::{DiskAgent, PtzCamera};
 
@@ -174,8 +174,18 @@ impl Stepper {
             }
         }
         let mut reuse = PtzReuse::default();
-        let evaluation = evaluate_swarm_reusing(&region, &density, &swarm, &tol, &mut reuse)?;
-        let velocities = law.velocities_evaluated(&region, &density, &swarm, &evaluation, &tol)?;
+        let fused =
+            law.evaluate_with_velocities(&region, &density, &swarm, &tol, Retain::ReportsOnly);
+        let (evaluation, velocities) = match fused {
+            Some(result) => result?,
+            None => {
+                let evaluation =
+                    evaluate_swarm_reusing(&region, &density, &swarm, &tol, &mut reuse)?;
+                let velocities =
+                    law.velocities_evaluated(&region, &density, &swarm, &evaluation, &tol)?;
+                (evaluation, velocities)
+            }
+        };
         Ok(Self {
             region,
             density,
@@ -232,6 +242,54 @@ impl Stepper {
             .unwrap_or_else(|poisoned| poisoned.into_inner());
         let e = evaluate_swarm_reusing(&self.region, &self.density, seen, &self.tol, &mut reuse)?;
         Ok((estimate, e))
+    }
+
+    /// [`planned`](Self::planned) and the law's directions for what the planner sees: in one
+    /// pass where the law can ([`ControlLaw::evaluate_with_velocities`]: the gradient law on a
+    /// disk swarm, whose evaluation then keeps no covered cell), otherwise the evaluation and
+    /// then [`ControlLaw::velocities_evaluated`]. The same results bit for bit either way.
+    fn planned_with_velocities(
+        &self,
+        truth: &Swarm,
+        step: u64,
+        localisation: Option<&dyn Localisation>,
+    ) -> Result<(Option<Swarm>, Evaluation, Velocities), ControlError> {
+        let estimate = localisation.map(|l| l.estimate(step, truth));
+        let seen = estimate.as_ref().unwrap_or(truth);
+        let fused = self.law.evaluate_with_velocities(
+            &self.region,
+            &self.density,
+            seen,
+            &self.tol,
+            Retain::ReportsOnly,
+        );
+        let (e, v) = match fused {
+            Some(result) => result?,
+            None => {
+                let e = {
+                    let mut reuse = self
+                        .reuse
+                        .lock()
+                        .unwrap_or_else(|poisoned| poisoned.into_inner());
+                    evaluate_swarm_reusing(
+                        &self.region,
+                        &self.density,
+                        seen,
+                        &self.tol,
+                        &mut reuse,
+                    )?
+                };
+                let v = self.law.velocities_evaluated(
+                    &self.region,
+                    &self.density,
+                    seen,
+                    &e,
+                    &self.tol,
+                )?;
+                (e, v)
+            }
+        };
+        Ok((estimate, e, v))
     }
 
     /// The source of the estimates, if any.
@@ -335,7 +393,36 @@ impl Stepper {
         let h_before = self.evaluation.h;
         let mut dt = self.config.dt_s;
         let mut halvings = 0;
-        let (swarm, evaluation) = loop {
+        let (swarm, seen, evaluation, velocities) = if self.config.monotone {
+            let (swarm, evaluation) = loop {
+                let mut candidate = advance_limited(
+                    &self.swarm,
+                    &self.velocities,
+                    &self.config.gains,
+                    dt,
+                    &self.limits,
+                );
+                self.apply_rules(&mut candidate);
+                let (seen, e) = self.planned(&candidate, self.steps + 1, self.localisation())?;
+                if e.h < h_before && halvings < self.config.max_halvings {
+                    dt *= 0.5;
+                    halvings += 1;
+                    continue;
+                }
+                break ((candidate, seen), e);
+            };
+            let (swarm, seen) = swarm;
+            let velocities = self.law.velocities_evaluated(
+                &self.region,
+                &self.density,
+                seen.as_ref().unwrap_or(&swarm),
+                &evaluation,
+                &self.tol,
+            )?;
+            (swarm, seen, evaluation, velocities)
+        } else {
+            // No candidate is refused: the evaluation and the law's directions in one pass where
+            // the law can.
             let mut candidate = advance_limited(
                 &self.swarm,
                 &self.velocities,
@@ -344,22 +431,10 @@ impl Stepper {
                 &self.limits,
             );
             self.apply_rules(&mut candidate);
-            let (seen, e) = self.planned(&candidate, self.steps + 1, self.localisation())?;
-            if self.config.monotone && e.h < h_before && halvings < self.config.max_halvings {
-                dt *= 0.5;
-                halvings += 1;
-                continue;
-            }
-            break ((candidate, seen), e);
+            let (seen, e, v) =
+                self.planned_with_velocities(&candidate, self.steps + 1, self.localisation())?;
+            (candidate, seen, e, v)
         };
-        let (swarm, seen) = swarm;
-        let velocities = self.law.velocities_evaluated(
-            &self.region,
-            &self.density,
-            seen.as_ref().unwrap_or(&swarm),
-            &evaluation,
-            &self.tol,
-        )?;
         if let (Some((_, estimate)), Some(seen)) = (&mut self.localisation, seen) {
             *estimate = seen;
         }
@@ -386,14 +461,8 @@ impl Stepper {
 
     /// [`set_swarm`](Self::set_swarm) for the state of step `step` (the estimate's draw).
     fn set_swarm_at(&mut self, swarm: Swarm, step: u64) -> Result<(), ControlError> {
-        let (seen, evaluation) = self.planned(&swarm, step, self.localisation())?;
-        let velocities = self.law.velocities_evaluated(
-            &self.region,
-            &self.density,
-            seen.as_ref().unwrap_or(&swarm),
-            &evaluation,
-            &self.tol,
-        )?;
+        let (seen, evaluation, velocities) =
+            self.planned_with_velocities(&swarm, step, self.localisation())?;
         if let (Some((_, estimate)), Some(seen)) = (&mut self.localisation, seen) {
             *estimate = seen;
         }
@@ -542,7 +611,10 @@ impl Stepper {
     }
 
     /// The evaluation of the current state (with noisy localisation, of its
-    /// [`estimate`](Self::estimate)).
+    /// [`estimate`](Self::estimate)). With a law that evaluates and steers in one pass
+    /// ([`ControlLaw::evaluate_with_velocities`]: the gradient law on disk sensors) it keeps no
+    /// tagged or covered cells ([`Retain::ReportsOnly`]); its figures and reports are those of
+    /// [`evaluate_swarm`] bit for bit.
     pub fn evaluation(&self) -> &Evaluation {
         &self.evaluation
     }

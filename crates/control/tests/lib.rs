@@ -8,6 +8,7 @@ mod collide;
 mod common;
 mod degenerate;
 mod disk;
+mod fused;
 mod gradient_check;
 mod keep_in;
 mod limits;

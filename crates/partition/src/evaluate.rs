@@ -292,13 +292,42 @@ pub fn evaluate_disk_retaining(
     tol: &Tolerance,
     retain: Retain,
 ) -> Result<Evaluation, PartitionError> {
+    evaluate_disk_visiting(region, density, agents, kind, tol, retain, |_, _| ()).map(|(e, _)| e)
+}
+
+/// [`evaluate_disk_retaining`] that also hands each agent's covered cell (before the
+/// intersection with `Ω`, as [`Evaluation::covered_cells`] would hold it), as it is made, to
+/// `visit(i, cell)`, and returns what `visit` gives in index order. A computation that reads
+/// each covered cell once, such as the gradient (`gvcover_control`'s
+/// `evaluate_disk_with_gradient`), runs in the same pass and needs no list of them: with
+/// [`Retain::ReportsOnly`] none is kept. `visit` runs on rayon's workers, in any order.
+///
+/// ```
+/// use gvcover_partition::prelude::*;
+/// use gvcover_partition::evaluate::{Retain, evaluate_disk_visiting};
+/// let region = Region::rect([0.0, 0.0], [4.0, 2.0]).unwrap();
+/// let tol = Tolerance::for_region(&region);
+/// let agents = [DiskAgent::new([1.0, 1.0], 0.5, 0.1), DiskAgent::new([3.0, 1.0], 0.5, 0.1)];
+/// let (d, kind) = (Density::Uniform, DiskPartitionKind::Gv);
+/// let (e, sizes) = evaluate_disk_visiting(&region, &d, &agents, kind, &tol, Retain::ReportsOnly, |_, cell| cell.points.len()).unwrap();
+/// assert!(e.covered_cells.is_empty() && sizes.iter().all(|&n| n > 100));
+/// ```
+pub fn evaluate_disk_visiting<T: Send>(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    retain: Retain,
+    visit: impl Fn(usize, &CurvedPolygon) -> T + Sync + Send,
+) -> Result<(Evaluation, Vec<T>), PartitionError> {
     crate::gv::check_disk_agents(agents)?;
     let region_measure = density.integrate_polygon(region.polygon());
     let keep = retain == Retain::ForGradient;
     // Per agent and independent, as each agent's cells are made (in parallel, in index order);
     // the sums below run in that order, so the result does not depend on the number of threads.
     // Each cell moves into its report.
-    let per_agent: Vec<(PerAgent, Kept)> = crate::gv::cells_map(
+    let per_agent: Vec<(PerAgent, Kept, T)> = crate::gv::cells_map(
         region,
         agents,
         kind,
@@ -341,6 +370,7 @@ pub fn evaluate_disk_retaining(
                 cell,
                 covered_measure,
             };
+            let visited = visit(i, covered_cell);
             let kept = if keep {
                 (
                     convex,
@@ -352,7 +382,7 @@ pub fn evaluate_disk_retaining(
             } else {
                 (CurvedPolygon::empty(), CurvedPolygon::empty())
             };
-            ((report, footprint, disc), kept)
+            ((report, footprint, disc), kept, visited)
         },
     );
     let mut h = 0.0;
@@ -367,7 +397,9 @@ pub fn evaluate_disk_retaining(
     } else {
         (Vec::new(), Vec::new())
     };
-    for ((report, footprint, disc), (convex, covered)) in per_agent {
+    let mut visits = Vec::with_capacity(agents.len());
+    for ((report, footprint, disc), (convex, covered), visited) in per_agent {
+        visits.push(visited);
         h += report.covered_measure;
         footprint_measure += footprint;
         discs.extend(disc);
@@ -382,7 +414,7 @@ pub fn evaluate_disk_retaining(
         .iter()
         .map(|r| r.cell_measure)
         .fold(0.0, |a, b| a + b);
-    Ok(Evaluation {
+    let evaluation = Evaluation {
         region_area: region.area(),
         region_measure,
         h,
@@ -394,7 +426,8 @@ pub fn evaluate_disk_retaining(
         gv_cells,
         covered_cells,
         tolerance: *tol,
-    })
+    };
+    Ok((evaluation, visits))
 }
 
 /// What [`evaluate_disk_retaining`] keeps of one agent: its tagged cell and covered cell, or two

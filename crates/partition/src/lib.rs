@@ -97,7 +97,7 @@ pub mod evaluate;
 #[doc(inline)]
 pub use evaluate::{
     AgentReport, Evaluation, PartitionError, PtzAgent, Retain, SENSING_CURVE, evaluate_disk,
-    evaluate_disk_retaining, evaluate_ptz,
+    evaluate_disk_retaining, evaluate_disk_visiting, evaluate_ptz,
 };
 
 pub mod reuse;

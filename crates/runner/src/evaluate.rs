@@ -90,6 +90,38 @@ pub fn gradients_with(
     Ok(entries(velocities))
 }
 
+/// The evaluation of the scenario and every agent's gradient, in one pass for disk sensors
+/// (`gvcover_control::evaluate_disk_with_gradient`: each covered cell's terms taken as it is made,
+/// none kept), an evaluation and then [`gradients_with`] for PTZ cameras. The same results as
+/// [`evaluate()`] and [`gradients_with`] bit for bit, but for the evaluation's lists of cells,
+/// which it does not keep ([`Retain::ReportsOnly`]): at 100,000 disk agents about 1 GB less.
+pub fn evaluate_with_gradients(
+    scenario: &Scenario,
+) -> Result<(Evaluation, Vec<GradientEntry>), EvaluateError> {
+    let region = scenario.region();
+    let tol = Tolerance::for_extent(region.extent());
+    match GradientLaw.evaluate_with_velocities(
+        region,
+        scenario.density(),
+        scenario.swarm(),
+        &tol,
+        Retain::ReportsOnly,
+    ) {
+        Some(result) => {
+            let (evaluation, velocities) = result.map_err(|e| match e {
+                ControlError::Partition(p) => EvaluateError::Partition(p),
+                other => EvaluateError::Gradient(other),
+            })?;
+            Ok((evaluation, entries(velocities)))
+        }
+        None => {
+            let evaluation = evaluate(scenario)?;
+            let gradient = gradients_with(scenario, &evaluation)?;
+            Ok((evaluation, gradient))
+        }
+    }
+}
+
 /// The report's entries of gradients.
 fn entries(velocities: Velocities) -> Vec<GradientEntry> {
     match velocities {
@@ -124,10 +156,9 @@ pub enum EvalReportError {
 
 /// The JSON document `gvcover eval --json` prints for `scenario` (with the default
 /// `--geometry all`), without the final newline: the evaluation with every agent's gradient,
-/// which reuses the evaluation's partition. The explorer's `POST /evaluate` answers with it.
+/// computed in the evaluation's pass ([`evaluate_with_gradients`]). The explorer's `POST /evaluate` answers with it.
 pub fn eval_json(scenario: &Scenario) -> Result<String, EvalReportError> {
-    let evaluation = evaluate(scenario)?;
-    let gradient = gradients_with(scenario, &evaluation)?;
+    let (evaluation, gradient) = evaluate_with_gradients(scenario)?;
     Ok(crate::Report::new(scenario, &evaluation)?
         .with_gradients(gradient)?
         .with_geometry(crate::Geometry::All)

@@ -26,8 +26,8 @@ mod write;
 // Evaluation and output.
 pub mod evaluate;
 pub use evaluate::{
-    EvalReportError, EvaluateError, eval_json, evaluate, evaluate_retaining, gradients,
-    gradients_with,
+    EvalReportError, EvaluateError, eval_json, evaluate, evaluate_retaining,
+    evaluate_with_gradients, gradients, gradients_with,
 };
 pub mod report;
 pub use report::{

@@ -21,7 +21,7 @@ use gvcover_partition::Retain;
 use gvcover_runner::problem::error_chain as chain;
 use gvcover_runner::{
     Distribution, Explorer, Geometry, Progress, Report, ReportError, RunError, RunOptions,
-    Scenario, VerifyOptions, evaluate_retaining, gradients_with, run_with_progress, serve,
+    Scenario, VerifyOptions, evaluate_retaining, evaluate_with_gradients, run_with_progress, serve,
     write_views,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -215,18 +215,18 @@ fn eval(path: &std::path::Path, json: bool, geometry: Geometry) -> Result<(), Fa
     let scenario = Scenario::load(path).map_err(Failure::input)?;
     let failed =
         |e: &dyn std::error::Error| Failure::internal(format!("{}: {}", path.display(), chain(e)));
-    // The table prints no gradient: its evaluation keeps no cell for one (Retain::ReportsOnly).
-    let retain = if json {
-        Retain::ForGradient
+    // The table prints no gradient and computes none; `--json` takes it in the evaluation's
+    // pass. Neither keeps the cells (Retain::ReportsOnly).
+    let (evaluation, gradient) = if json {
+        let (e, g) = evaluate_with_gradients(&scenario).map_err(|e| failed(&e))?;
+        (e, Some(g))
     } else {
-        Retain::ReportsOnly
+        let e = evaluate_retaining(&scenario, Retain::ReportsOnly).map_err(|e| failed(&e))?;
+        (e, None)
     };
-    let evaluation = evaluate_retaining(&scenario, retain).map_err(|e| failed(&e))?;
     let report = Report::new(&scenario, &evaluation).map_err(|e| failed(&e))?;
     let mut out = BufWriter::new(std::io::stdout().lock());
-    let written = if json {
-        // The gradient reuses the evaluation's cells; the table prints none, so it computes none.
-        let gradient = gradients_with(&scenario, &evaluation).map_err(|e| failed(&e))?;
+    let written = if let Some(gradient) = gradient {
         let report = report
             .with_gradients(gradient)
             .map_err(|e| failed(&e))?

@@ -3,7 +3,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use gvcover_runner::{GradientEntry, Scenario, evaluate, gradients, gradients_with};
+use gvcover_partition::Retain;
+use gvcover_runner::{
+    GradientEntry, Scenario, evaluate, evaluate_retaining, evaluate_with_gradients, gradients,
+    gradients_with,
+};
 
 fn shipped() -> Vec<PathBuf> {
     crate::common::shipped_scenarios()
@@ -34,6 +38,48 @@ fn the_gradient_from_the_evaluation_equals_a_fresh_one_bit_for_bit() {
         let (a, b): (Vec<_>, Vec<_>) = (
             reused.iter().map(bits).collect(),
             fresh.iter().map(bits).collect(),
+        );
+        assert_eq!(a, b, "{}", file.display());
+    }
+}
+
+/// `gvcover eval`'s two evaluations keep no cells (at 100,000 disk agents the covered cells were
+/// about 1 GB) and are otherwise the full evaluation, with the same gradient, bit for bit.
+#[test]
+fn the_eval_commands_evaluations_keep_no_cells_and_change_nothing_else() {
+    for file in shipped() {
+        let s = Scenario::load(&file).unwrap();
+        let full = evaluate(&s).unwrap();
+        let expected = gradients_with(&s, &full).unwrap();
+        let (one_pass, gradient) = evaluate_with_gradients(&s).unwrap();
+        let table = evaluate_retaining(&s, Retain::ReportsOnly).unwrap();
+        for e in [&one_pass, &table] {
+            assert!(
+                e.covered_cells.is_empty() && e.gv_cells.is_empty(),
+                "{}",
+                file.display()
+            );
+        }
+        let stripped = gvcover_partition::Evaluation {
+            gv_cells: Vec::new(),
+            covered_cells: Vec::new(),
+            ..full
+        };
+        assert_eq!(
+            format!("{one_pass:?}"),
+            format!("{stripped:?}"),
+            "{}",
+            file.display()
+        );
+        assert_eq!(
+            format!("{table:?}"),
+            format!("{stripped:?}"),
+            "{}",
+            file.display()
+        );
+        let (a, b): (Vec<_>, Vec<_>) = (
+            gradient.iter().map(bits).collect(),
+            expected.iter().map(bits).collect(),
         );
         assert_eq!(a, b, "{}", file.display());
     }
