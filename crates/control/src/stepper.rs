@@ -388,6 +388,20 @@ impl Stepper {
         &self.limits
     }
 
+    /// The state after a move of `dt` along the current velocities: the motion limits, then the
+    /// scenario's rules ([`apply_rules`](Self::apply_rules)).
+    fn candidate(&self, dt: f64) -> Swarm {
+        let mut candidate = advance_limited(
+            &self.swarm,
+            &self.velocities,
+            &self.config.gains,
+            dt,
+            &self.limits,
+        );
+        self.apply_rules(&mut candidate);
+        candidate
+    }
+
     /// One step (module docs). On error the state is unchanged.
     pub fn step(&mut self) -> Result<StepReport, ControlError> {
         let h_before = self.evaluation.h;
@@ -395,14 +409,7 @@ impl Stepper {
         let mut halvings = 0;
         let (swarm, seen, evaluation, velocities) = if self.config.monotone {
             let (swarm, evaluation) = loop {
-                let mut candidate = advance_limited(
-                    &self.swarm,
-                    &self.velocities,
-                    &self.config.gains,
-                    dt,
-                    &self.limits,
-                );
-                self.apply_rules(&mut candidate);
+                let candidate = self.candidate(dt);
                 let (seen, e) = self.planned(&candidate, self.steps + 1, self.localisation())?;
                 if e.h < h_before && halvings < self.config.max_halvings {
                     dt *= 0.5;
@@ -423,14 +430,7 @@ impl Stepper {
         } else {
             // No candidate is refused: the evaluation and the law's directions in one pass where
             // the law can.
-            let mut candidate = advance_limited(
-                &self.swarm,
-                &self.velocities,
-                &self.config.gains,
-                dt,
-                &self.limits,
-            );
-            self.apply_rules(&mut candidate);
+            let candidate = self.candidate(dt);
             let (seen, e, v) =
                 self.planned_with_velocities(&candidate, self.steps + 1, self.localisation())?;
             (candidate, seen, e, v)
