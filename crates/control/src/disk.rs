@@ -30,7 +30,7 @@ use gvcover_geometry::region::fast_hypot;
 use gvcover_geometry::{
     ConvexRegion, Coord, CurveId, CurvedPolygon, Density, HyperbolicHalfPlane, Region, Tolerance,
 };
-use gvcover_partition::gv::covered_cells;
+use gvcover_partition::gv::visit_covered_cells;
 use gvcover_partition::{
     DiskPartitionKind, Evaluation, PairBoundary, PairConstraint, PairWeight, PartitionError,
     Retain, evaluate_disk_visiting, pair_constraint, pair_weights,
@@ -79,11 +79,12 @@ pub fn disk_gradient(
     check_agents(agents)?;
     // The tagged covered cells before the intersection with Ω are all the gradient reads (Ω
     // enters through the weights), so neither the whole cells nor that intersection are
-    // computed.
-    let covered = covered_cells(region, agents, kind, tol);
-    Ok(disk_gradient_with_cells(
-        region, density, agents, kind, &covered, tol,
-    ))
+    // computed; each cell's terms are taken as it is made, and no list of them is kept.
+    let weights = pair_weights(agents, kind);
+    let parts = visit_covered_cells(region, agents, kind, tol, |j, cell| {
+        agent_terms(region, density, agents, &weights, Some(cell), j, tol)
+    });
+    Ok(sum_terms(agents.len(), parts))
 }
 
 pub(crate) fn check_agents(agents: &[DiskAgent]) -> Result<(), ControlError> {

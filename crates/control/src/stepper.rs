@@ -174,18 +174,8 @@ impl Stepper {
             }
         }
         let mut reuse = PtzReuse::default();
-        let fused =
-            law.evaluate_with_velocities(&region, &density, &swarm, &tol, Retain::ReportsOnly);
-        let (evaluation, velocities) = match fused {
-            Some(result) => result?,
-            None => {
-                let evaluation =
-                    evaluate_swarm_reusing(&region, &density, &swarm, &tol, &mut reuse)?;
-                let velocities =
-                    law.velocities_evaluated(&region, &density, &swarm, &evaluation, &tol)?;
-                (evaluation, velocities)
-            }
-        };
+        let (evaluation, velocities) =
+            evaluate_and_steer(&*law, &region, &density, &swarm, &tol, &mut reuse)?;
         Ok(Self {
             region,
             density,
@@ -256,39 +246,18 @@ impl Stepper {
     ) -> Result<(Option<Swarm>, Evaluation, Velocities), ControlError> {
         let estimate = localisation.map(|l| l.estimate(step, truth));
         let seen = estimate.as_ref().unwrap_or(truth);
-        let fused = self.law.evaluate_with_velocities(
+        let mut reuse = self
+            .reuse
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let (e, v) = evaluate_and_steer(
+            &*self.law,
             &self.region,
             &self.density,
             seen,
             &self.tol,
-            Retain::ReportsOnly,
-        );
-        let (e, v) = match fused {
-            Some(result) => result?,
-            None => {
-                let e = {
-                    let mut reuse = self
-                        .reuse
-                        .lock()
-                        .unwrap_or_else(|poisoned| poisoned.into_inner());
-                    evaluate_swarm_reusing(
-                        &self.region,
-                        &self.density,
-                        seen,
-                        &self.tol,
-                        &mut reuse,
-                    )?
-                };
-                let v = self.law.velocities_evaluated(
-                    &self.region,
-                    &self.density,
-                    seen,
-                    &e,
-                    &self.tol,
-                )?;
-                (e, v)
-            }
-        };
+            &mut reuse,
+        )?;
         Ok((estimate, e, v))
     }
 
@@ -659,6 +628,28 @@ impl Stepper {
     pub fn tolerance(&self) -> &Tolerance {
         &self.tol
     }
+}
+
+/// The evaluation of `swarm` and `law`'s directions there: in one pass where the law can
+/// ([`ControlLaw::evaluate_with_velocities`], the evaluation then keeping no cells), otherwise
+/// [`evaluate_swarm_reusing`] and then [`ControlLaw::velocities_evaluated`]. The same results
+/// bit for bit either way.
+fn evaluate_and_steer(
+    law: &dyn ControlLaw,
+    region: &Region,
+    density: &Density,
+    swarm: &Swarm,
+    tol: &Tolerance,
+    reuse: &mut PtzReuse,
+) -> Result<(Evaluation, Velocities), ControlError> {
+    if let Some(fused) =
+        law.evaluate_with_velocities(region, density, swarm, tol, Retain::ReportsOnly)
+    {
+        return fused;
+    }
+    let evaluation = evaluate_swarm_reusing(region, density, swarm, tol, reuse)?;
+    let velocities = law.velocities_evaluated(region, density, swarm, &evaluation, tol)?;
+    Ok((evaluation, velocities))
 }
 
 /// Evaluates a swarm with the partition crate: [`evaluate_ptz`] or [`evaluate_disk`].

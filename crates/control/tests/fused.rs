@@ -5,7 +5,7 @@
 
 use gvcover_control::{
     ControlError, ControlLaw, GradientLaw, Localisation, Stepper, StepperConfig, Swarm, Velocities,
-    disk_gradient_with_cells, evaluate_disk_with_gradient, law_by_name,
+    disk_gradient, disk_gradient_with_cells, evaluate_disk_with_gradient, law_by_name,
 };
 use gvcover_geometry::{Density, Gaussian, Region, Tolerance};
 use gvcover_partition::{DiskPartitionKind, Evaluation, Retain, evaluate_disk};
@@ -61,6 +61,9 @@ proptest! {
         let density = density(&region, gaussian);
         let full = evaluate_disk(&region, &density, &agents, kind, &tol).unwrap();
         let gradient = disk_gradient_with_cells(&region, &density, &agents, kind, &full.covered_cells, &tol);
+        // The gradient alone takes each covered cell's terms as it is made too.
+        let alone = disk_gradient(&region, &density, &agents, kind, &tol).unwrap();
+        prop_assert_eq!(format!("{alone:?}"), format!("{gradient:?}"));
         for retain in [Retain::ReportsOnly, Retain::ForGradient] {
             let (e, g) = evaluate_disk_with_gradient(&region, &density, &agents, kind, &tol, retain).unwrap();
             prop_assert_eq!(format!("{g:?}"), format!("{gradient:?}"));

@@ -257,6 +257,22 @@ impl Region {
         &r[..r.len() - 1]
     }
 
+    /// Whether the region is convex and holds the bounding box of `poly` (then it holds `poly`:
+    /// no clipping by `Ω` is needed); `false` for an empty polygon or a non-convex region.
+    pub fn convex_holds_box_of(&self, poly: &CurvedPolygon) -> bool {
+        self.convex
+            && poly.bounds().is_some_and(|(min, max)| {
+                [
+                    min,
+                    Coord { x: max.x, y: min.y },
+                    max,
+                    Coord { x: min.x, y: max.y },
+                ]
+                .into_iter()
+                .all(|p| crate::point_in_convex(self.outer(), p))
+            })
+    }
+
     /// Whether the region is convex (a convex outer ring and no holes).
     pub fn is_convex(&self) -> bool {
         self.convex
@@ -313,16 +329,7 @@ impl Region {
         }
         if self.convex {
             // A convex Ω that holds the polygon's bounding box holds the polygon: no clipping.
-            if let Some((min, max)) = poly.bounds()
-                && [
-                    min,
-                    Coord { x: max.x, y: min.y },
-                    max,
-                    Coord { x: min.x, y: max.y },
-                ]
-                .into_iter()
-                .all(|p| crate::point_in_convex(self.outer(), p))
-            {
+            if self.convex_holds_box_of(poly) {
                 return MultiPolygon::new(vec![poly.to_polygon()]);
             }
             let clipped = self.clip_convex(poly, tol);

@@ -369,7 +369,7 @@ pub fn flattened_disk_area_in(ring: &[Coord<f64>], disk: &Ellipse, tol: &Toleran
     // the end; the exit waiting for the next entry.
     let (mut first_entry, mut pending_exit): (Option<Coord<f64>>, Option<Coord<f64>>) =
         (None, None);
-    let mut exits = 0usize;
+    let mut seen_exit = false;
     for k in 0..ring.len() {
         let a = ring[k] - c;
         let d = ring[(k + 1) % ring.len()] - ring[k];
@@ -401,7 +401,7 @@ pub fn flattened_disk_area_in(ring: &[Coord<f64>], disk: &Ellipse, tol: &Toleran
         if s1 > 0.0 {
             match pending_exit.take() {
                 Some(from) => twice += fan(from, p)?,
-                None if first_entry.is_none() && exits == 0 => first_entry = Some(p),
+                None if first_entry.is_none() && !seen_exit => first_entry = Some(p),
                 None => return None,
             }
         }
@@ -410,7 +410,7 @@ pub fn flattened_disk_area_in(ring: &[Coord<f64>], disk: &Ellipse, tol: &Toleran
                 return None;
             }
             pending_exit = Some(q);
-            exits += 1;
+            seen_exit = true;
         }
     }
     match (pending_exit, first_entry) {
@@ -419,11 +419,9 @@ pub fn flattened_disk_area_in(ring: &[Coord<f64>], disk: &Ellipse, tol: &Toleran
         _ => return None,
     }
     if !inside {
-        // No edge meets the circle: it holds the ring's centre or misses the ring.
-        let origin = Coord { x: 0.0, y: 0.0 };
-        let holds = (0..ring.len())
-            .all(|k| crate::orient2d(ring[k] - c, ring[(k + 1) % ring.len()] - c, origin) >= 0.0);
-        if !holds {
+        // No edge enters the circle: the ring holds the whole circle (and its centre), or the
+        // two are disjoint.
+        if !crate::point_in_convex(ring, c) {
             return Some(0.0);
         }
         let quarter = TAU / 4.0;

@@ -142,17 +142,7 @@ pub fn cell_in_region(
         return region.intersect_convex(cell, tol);
     }
     // A convex Ω that holds the cell's bounding box holds the cell: no boolean operation.
-    if region.is_convex()
-        && let Some((min, max)) = cell.bounds()
-        && [
-            min,
-            Coord { x: max.x, y: min.y },
-            max,
-            Coord { x: min.x, y: max.y },
-        ]
-        .into_iter()
-        .all(|p| region.contains(p))
-    {
+    if region.convex_holds_box_of(cell) {
         return MultiPolygon::new(vec![cell.to_polygon()]);
     }
     region.intersect(&cell.to_polygon())

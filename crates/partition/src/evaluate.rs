@@ -327,7 +327,7 @@ pub fn evaluate_disk_visiting<T: Send>(
     // Per agent and independent, as each agent's cells are made (in parallel, in index order);
     // the sums below run in that order, so the result does not depend on the number of threads.
     // Each cell moves into its report.
-    let per_agent: Vec<(PerAgent, Kept, T)> = crate::gv::cells_map(
+    let per_agent: Vec<(PerAgent, Option<Kept>, T)> = crate::gv::cells_map(
         region,
         agents,
         kind,
@@ -354,12 +354,7 @@ pub fn evaluate_disk_visiting<T: Send>(
                         Some((agent.q, disk.a)),
                     )
                 }
-                None => (
-                    Footprint::Empty,
-                    density.integrate(&MultiPolygon::new(vec![])),
-                    0.0,
-                    None,
-                ),
+                None => (Footprint::Empty, 0.0, 0.0, None),
             };
             let cell = crate::awgv::cell_in_region(region, &convex, kind, tol);
             let report = AgentReport {
@@ -371,17 +366,7 @@ pub fn evaluate_disk_visiting<T: Send>(
                 covered_measure,
             };
             let visited = visit(i, covered_cell);
-            let kept = if keep {
-                (
-                    convex,
-                    CurvedPolygon {
-                        points: covered_cell.points.clone(),
-                        edges: covered_cell.edges.clone(),
-                    },
-                )
-            } else {
-                (CurvedPolygon::empty(), CurvedPolygon::empty())
-            };
+            let kept = keep.then(|| (convex, crate::gv::finished(covered_cell)));
             ((report, footprint, disc), kept, visited)
         },
     );
@@ -389,22 +374,15 @@ pub fn evaluate_disk_visiting<T: Send>(
     let mut footprint_measure = 0.0;
     let mut discs = Vec::new();
     let mut reports = Vec::with_capacity(agents.len());
-    let (mut gv_cells, mut covered_cells) = if keep {
-        (
-            Vec::with_capacity(agents.len()),
-            Vec::with_capacity(agents.len()),
-        )
-    } else {
-        (Vec::new(), Vec::new())
-    };
+    let (mut gv_cells, mut covered_cells) = (Vec::new(), Vec::new());
     let mut visits = Vec::with_capacity(agents.len());
-    for ((report, footprint, disc), (convex, covered), visited) in per_agent {
+    for ((report, footprint, disc), kept, visited) in per_agent {
         visits.push(visited);
         h += report.covered_measure;
         footprint_measure += footprint;
         discs.extend(disc);
         reports.push(report);
-        if keep {
+        if let Some((convex, covered)) = kept {
             gv_cells.push(convex);
             covered_cells.push(covered);
         }
@@ -430,8 +408,7 @@ pub fn evaluate_disk_visiting<T: Send>(
     Ok((evaluation, visits))
 }
 
-/// What [`evaluate_disk_retaining`] keeps of one agent: its tagged cell and covered cell, or two
-/// empty polygons.
+/// What [`Retain::ForGradient`] keeps of one agent: its tagged cell and covered cell.
 type Kept = (CurvedPolygon, CurvedPolygon);
 
 /// The flattened ring of `disk`, closed, as a polygon.

@@ -138,10 +138,15 @@ pub fn convex_cells(
     kind: DiskPartitionKind,
     tol: &Tolerance,
 ) -> Vec<CurvedPolygon> {
-    cells_of(region, agents, kind, tol, Want::Convex)
-        .into_iter()
-        .map(|(convex, _)| convex)
-        .collect()
+    cells_map(
+        region,
+        agents,
+        kind,
+        tol,
+        Want::Convex,
+        || (),
+        |(), _, convex, _| convex,
+    )
 }
 
 /// Each agent's covered cell before the intersection with `Ω`: its cell ∩ its flattened
@@ -162,13 +167,32 @@ pub fn covered_cells(
     kind: DiskPartitionKind,
     tol: &Tolerance,
 ) -> Vec<CurvedPolygon> {
-    cells_of(region, agents, kind, tol, Want::Covered)
-        .into_iter()
-        .map(|(_, covered)| covered)
-        .collect()
+    visit_covered_cells(region, agents, kind, tol, |_, cell| finished(cell))
 }
 
-/// Which cells [`cells_of`] builds (the one not asked for is left empty).
+/// Each agent's covered cell ([`covered_cells`]) handed, as it is made, to `visit(i, cell)`;
+/// what `visit` returns, in index order. A computation that reads each covered cell once (the
+/// gradient, `gvcover_control::disk_gradient`) keeps no list of them: at 100,000 agents they are
+/// about 1 GB. `visit` runs on rayon's workers, in any order.
+pub fn visit_covered_cells<T: Send>(
+    region: &Region,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    visit: impl Fn(usize, &CurvedPolygon) -> T + Sync + Send,
+) -> Vec<T> {
+    cells_map(
+        region,
+        agents,
+        kind,
+        tol,
+        Want::Covered,
+        || (),
+        |(), i, _, covered| visit(i, covered),
+    )
+}
+
+/// Which cells [`cells_map`] builds (the one not asked for is left empty).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Want {
     Convex,
@@ -177,27 +201,8 @@ pub(crate) enum Want {
 }
 
 /// Each agent's convex cell and covered cell ([`convex_cells`], [`covered_cells`]), as `want`
-/// asks, from one neighbour query per agent.
-pub(crate) fn cells_of(
-    region: &Region,
-    agents: &[DiskAgent],
-    kind: DiskPartitionKind,
-    tol: &Tolerance,
-    want: Want,
-) -> Vec<(CurvedPolygon, CurvedPolygon)> {
-    cells_map(
-        region,
-        agents,
-        kind,
-        tol,
-        want,
-        || (),
-        |(), _, convex, covered| (convex, finished(covered)),
-    )
-}
-
-/// [`cells_of`], each agent's pair handed to `each` as it is made: `each(state, i, convex,
-/// covered)`, with `state` one worker's (made by `init`), the convex cell owned and the covered
+/// asks, from one neighbour query per agent, handed to `each` as they are made: `each(state, i,
+/// convex, covered)`, with `state` one worker's (made by `init`), the convex cell owned and the covered
 /// cell borrowed from the worker's buffers (copy it out to keep it). A caller that keeps only
 /// measures of the covered cells keeps no polygon of them: at 100,000 agents the covered cells,
 /// a flattened disk each, are most of an evaluation's memory.
@@ -276,8 +281,8 @@ impl Scan<'_> {
 }
 
 /// Where the neighbours come from, by increasing distance: a bucket grid when the swarm spreads
-/// evenly enough ([`Grid`], written for this), otherwise an R-tree. Also the union of the disks'
-/// ([`crate::union`]).
+/// evenly enough ([`Grid`], written for this), otherwise an R-tree. The union of the disks
+/// ([`crate::union`]) finds its overlapping disks with it too.
 pub(crate) enum Index {
     Grid(Grid),
     Tree(RTree<GeomWithData<[f64; 2], usize>>),
@@ -449,15 +454,16 @@ fn cell_of(
 
 /// The finished cell, copied out of the scratch at its size (`Vec::clone` allocates exactly its
 /// length).
-fn finished(cell: &CurvedPolygon) -> CurvedPolygon {
+pub(crate) fn finished(cell: &CurvedPolygon) -> CurvedPolygon {
     CurvedPolygon {
         points: cell.points.clone(),
         edges: cell.edges.clone(),
     }
 }
 
-/// Agent `i`'s covered cell ([`covered_cells`]), built in `scratch.cell`: a box around its guaranteed disk clipped by the
-/// neighbours whose boundaries may meet the disk, nearest first, then by the disk. A neighbour is
+/// Agent `i`'s covered cell ([`covered_cells`]), built in `scratch.cell`: a box around its
+/// guaranteed disk clipped by the neighbours whose boundaries may meet the disk, nearest first,
+/// then by the disk. A neighbour is
 /// passed over when its level bound shows that its region holds the disk (it cannot change the
 /// result); one that is not passed over is within `2 K ρ_i + r_i + r_j` of `q_i` (`K` its level's
 /// Lipschitz bound, `1 + O(r²/d²)`), inside the safe range. Every step is a function of the disk
@@ -473,19 +479,8 @@ fn covered_of(i: usize, scan: &Scan<'_>, near: &[(f64, usize)], scratch: &mut Ce
         clip,
         outside,
     } = scratch;
-    // Wider than the disk, so that no side is tangent to it (as in `union.rs`).
-    let half = disk.a * (1.0 + COVERED_BOX_MARGIN);
-    let q = disk.center;
-    cell.set_rectangle(
-        Coord {
-            x: q.x - half,
-            y: q.y - half,
-        },
-        Coord {
-            x: q.x + half,
-            y: q.y + half,
-        },
-    );
+    let (min, max) = crate::union::box_around(disk.center, disk.a);
+    cell.set_rectangle(min, max);
     clipped_cell(
         i,
         scan,
@@ -499,10 +494,6 @@ fn covered_of(i: usize, scan: &Scan<'_>, near: &[(f64, usize)], scratch: &mut Ce
         clip_convex_in_place(cell, &disk, crate::SENSING_CURVE, scan.tol, clip);
     }
 }
-
-/// How much wider than its guaranteed disk, relatively, the box is that a covered cell starts
-/// from.
-const COVERED_BOX_MARGIN: f64 = 1e-3;
 
 /// How many nearest agents [`cell_of`] fetches at once; the scan goes on in the index past them
 /// when the pruning bound asks for more.

@@ -6,13 +6,13 @@
 //! it lies in (its power distance there is the smallest, hence negative). The boundary between
 //! `P_i` and `P_j` is the radical axis, a line, and it cuts `D_i` only if the two disks overlap, so
 //! each piece is the disk clipped by the half-planes of its overlapping neighbours: local work,
-//! exact clipping ([`clip_convex`]) in the order of the neighbours' distances, and one convex (or, for non-convex regions, boolean)
-//! intersection with `Ω` per disk. The union of all disks in one boolean operation grows faster
+//! exact clipping ([`clip_convex`]) in the order of the neighbours' distances, and one convex
+//! (or, for non-convex regions, boolean) intersection with `Ω` per disk. The union of all disks in one boolean operation grows faster
 //! than linearly and dominated the evaluation of large swarms.
 
 use gvcover_geometry::{
     Coord, CurveId, CurvedPolygon, Density, Ellipse, HalfPlane, Region, Tolerance, clip_convex,
-    clip_convex_if_cut, flattened_disk_area_in, point_in_convex,
+    clip_convex_if_cut, flattened_disk_area_in,
 };
 use rayon::prelude::*;
 
@@ -21,8 +21,27 @@ use crate::gv::Index;
 /// Curve id of the radical-axis edges.
 const RADICAL_AXIS: CurveId = CurveId(u32::MAX - 3);
 
-/// How much wider than its disk, relatively, the box is that a power-cell piece starts from.
+/// How much wider than its disk, relatively, the box is that a power-cell piece (and a covered
+/// cell, `gv.rs`) starts from.
 const BOX_MARGIN: f64 = 1e-3;
+
+/// The corners `(min, max)` of the box around the disk `(c, r)` that its power-cell piece and
+/// its covered cell start from: [`BOX_MARGIN`] wider than the disk, so that no side is tangent
+/// to it (a tangency seen as two crossings or none, as rounding decides, would split the
+/// flattened arcs differently at every scale).
+pub(crate) fn box_around(c: Coord<f64>, r: f64) -> (Coord<f64>, Coord<f64>) {
+    let half = r * (1.0 + BOX_MARGIN);
+    (
+        Coord {
+            x: c.x - half,
+            y: c.y - half,
+        },
+        Coord {
+            x: c.x + half,
+            y: c.y + half,
+        },
+    )
+}
 
 /// `∫ φ` over `Ω ∩ ∪_i D_i` for the disks `(centre, radius)` (radii `≤ 0` and non-finite entries are
 /// no disk). Identical disks count once (the lower index keeps the piece).
@@ -47,35 +66,22 @@ fn union_measure(
     let valid = |&(c, r): &(Coord<f64>, f64)| {
         r > 0.0 && r.is_finite() && c.x.is_finite() && c.y.is_finite()
     };
-    let points: Vec<(Coord<f64>, usize)> = disks
-        .iter()
-        .enumerate()
-        .filter(|(_, d)| valid(d))
-        .map(|(i, &(c, _))| (c, i))
-        .collect();
     // The partition's index of neighbours by distance (a bucket grid for a swarm spread through
     // its box): the disks that may overlap disk `i` come first.
-    let index = Index::of_points(&points);
-    drop(points);
+    let index = Index::of_points(
+        &disks
+            .iter()
+            .enumerate()
+            .filter(|(_, d)| valid(d))
+            .map(|(i, &(c, _))| (c, i))
+            .collect::<Vec<_>>(),
+    );
     let r_max = disks
         .iter()
         .filter(|d| valid(d))
         .map(|d| d.1)
         .fold(0.0, f64::max);
-    let closed_form = closed_form && density.is_uniform() && region.is_convex();
-    // A convex `Ω` holds a polygon whose bounding box it holds.
-    let holds = |piece: &CurvedPolygon| {
-        piece.bounds().is_some_and(|(min, max)| {
-            [
-                min,
-                Coord { x: max.x, y: min.y },
-                max,
-                Coord { x: min.x, y: max.y },
-            ]
-            .into_iter()
-            .all(|p| point_in_convex(region.outer(), p))
-        })
-    };
+    let closed_form = closed_form && density.is_uniform();
     // Each disk's piece is independent: in parallel, summed in index order afterwards, so the
     // result does not depend on the number of threads.
     let pieces: Vec<f64> = disks
@@ -91,17 +97,8 @@ fn union_measure(
             // seen as two crossings or none (rounding decides, differently at every scale) would
             // split the flattened arcs differently.
             let disk = Ellipse::circle(qi, ri);
-            let half = ri * (1.0 + BOX_MARGIN);
-            let mut piece = CurvedPolygon::rectangle(
-                Coord {
-                    x: qi.x - half,
-                    y: qi.y - half,
-                },
-                Coord {
-                    x: qi.x + half,
-                    y: qi.y + half,
-                },
-            );
+            let (min, max) = box_around(qi, ri);
+            let mut piece = CurvedPolygon::rectangle(min, max);
             let mut levels = Vec::new();
             let reach = ri + r_max;
             for (d, j) in index.by_distance(qi) {
@@ -147,7 +144,7 @@ fn union_measure(
             // of the flattened disk within the piece, in closed form (the clipped disk, hundreds
             // of vertices, was most of this function's time).
             if closed_form
-                && holds(&piece)
+                && region.convex_holds_box_of(&piece)
                 && let Some(a) = flattened_disk_area_in(&piece.points, &disk, tol)
             {
                 return a;

@@ -156,7 +156,8 @@ pub enum EvalReportError {
 
 /// The JSON document `gvcover eval --json` prints for `scenario` (with the default
 /// `--geometry all`), without the final newline: the evaluation with every agent's gradient,
-/// computed in the evaluation's pass ([`evaluate_with_gradients`]). The explorer's `POST /evaluate` answers with it.
+/// computed in the evaluation's pass ([`evaluate_with_gradients`]). The explorer's
+/// `POST /evaluate` answers with it.
 pub fn eval_json(scenario: &Scenario) -> Result<String, EvalReportError> {
     let (evaluation, gradient) = evaluate_with_gradients(scenario)?;
     Ok(crate::Report::new(scenario, &evaluation)?
