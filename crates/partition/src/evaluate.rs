@@ -114,8 +114,9 @@ pub struct Evaluation {
     /// swarms and for an evaluation made with [`Retain::ReportsOnly`].
     pub gv_cells: Vec<CurvedPolygon>,
     /// Disk swarms: each agent's covered cell before the intersection with `Ω`, its cell ∩ its
-    /// flattened guaranteed disk with its edge tags ([`crate::gv::covered_cells`]), which
-    /// `covered_measure` is taken over and the gradient of the same swarm reads. Empty for PTZ
+    /// flattened guaranteed disk with its edge tags ([`crate::gv::covered_cells`]), whose measure
+    /// within `Ω` is `covered_measure` (to rounding where a uniform density's is taken in closed
+    /// form) and which the gradient of the same swarm reads. Empty for PTZ
     /// swarms and for an evaluation made with [`Retain::ReportsOnly`].
     pub covered_cells: Vec<CurvedPolygon>,
     /// The tolerances the evaluation was computed with. [`Footprint::ring`] with them flattens a
@@ -264,7 +265,8 @@ pub enum Retain {
     #[default]
     ForGradient,
     /// The figures and the reports alone: every covered cell is measured as it is made and
-    /// dropped. The evaluation is the same bit for bit but for the two empty lists; a gradient
+    /// dropped (with a uniform density and `Ω` out of the way, in closed form, before the disk
+    /// would clip it). The evaluation is the same bit for bit but for the two empty lists; a gradient
     /// of it partitions again. At 100,000 agents of the scale workload the covered cells (a
     /// flattened disk each) are about 1 GB.
     ReportsOnly,
@@ -292,7 +294,8 @@ pub fn evaluate_disk_retaining(
     tol: &Tolerance,
     retain: Retain,
 ) -> Result<Evaluation, PartitionError> {
-    evaluate_disk_visiting(region, density, agents, kind, tol, retain, |_, _| ()).map(|(e, _)| e)
+    let none = None::<&fn(usize, &CurvedPolygon)>;
+    evaluate_disk_cells(region, density, agents, kind, tol, retain, none).map(|(e, _)| e)
 }
 
 /// [`evaluate_disk_retaining`] that also hands each agent's covered cell (before the
@@ -321,13 +324,30 @@ pub fn evaluate_disk_visiting<T: Send>(
     retain: Retain,
     visit: impl Fn(usize, &CurvedPolygon) -> T + Sync + Send,
 ) -> Result<(Evaluation, Vec<T>), PartitionError> {
+    let (e, visits) =
+        evaluate_disk_cells(region, density, agents, kind, tol, retain, Some(&visit))?;
+    Ok((e, visits.into_iter().flatten().collect()))
+}
+
+/// [`evaluate_disk_visiting`] with the visit optional: without one (and with
+/// [`Retain::ReportsOnly`]) no covered cell is clipped by its disk where its measure has a
+/// closed form ([`crate::gv::Covered::area_in_closed_form`]).
+fn evaluate_disk_cells<T: Send>(
+    region: &Region,
+    density: &Density,
+    agents: &[DiskAgent],
+    kind: DiskPartitionKind,
+    tol: &Tolerance,
+    retain: Retain,
+    visit: Option<&(impl Fn(usize, &CurvedPolygon) -> T + Sync + Send)>,
+) -> Result<(Evaluation, Vec<Option<T>>), PartitionError> {
     crate::gv::check_disk_agents(agents)?;
     let region_measure = density.integrate_polygon(region.polygon());
     let keep = retain == Retain::ForGradient;
     // Per agent and independent, as each agent's cells are made (in parallel, in index order);
     // the sums below run in that order, so the result does not depend on the number of threads.
     // Each cell moves into its report.
-    let per_agent: Vec<(PerAgent, Option<Kept>, T)> = crate::gv::cells_map(
+    let per_agent: Vec<(PerAgent, Option<Kept>, Option<T>)> = crate::gv::cells_map(
         region,
         agents,
         kind,
@@ -346,10 +366,22 @@ pub fn evaluate_disk_visiting<T: Send>(
                     } else {
                         density.integrate_polygon(&closed_ring(&disk, tol))
                     };
-                    let covered = crate::awgv::cell_in_region(region, covered_cell, kind, tol);
+                    // With a uniform density and `Ω` out of the way, the area in closed form,
+                    // which spares clipping by the flattened disk when nothing else reads the
+                    // polygon (the table); in any case the same way, so that what is kept or
+                    // visited does not change the figures.
+                    let measure = density
+                        .is_uniform()
+                        .then(|| covered_cell.area_in_closed_form(region))
+                        .flatten()
+                        .unwrap_or_else(|| {
+                            let covered = covered_cell.polygon();
+                            density
+                                .integrate(&crate::awgv::cell_in_region(region, covered, kind, tol))
+                        });
                     (
                         Footprint::disk(agent.q, disk.a),
-                        density.integrate(&covered),
+                        measure,
                         footprint,
                         Some((agent.q, disk.a)),
                     )
@@ -365,8 +397,8 @@ pub fn evaluate_disk_visiting<T: Send>(
                 cell,
                 covered_measure,
             };
-            let visited = visit(i, covered_cell);
-            let kept = keep.then(|| (convex, crate::gv::finished(covered_cell)));
+            let visited = visit.map(|visit| visit(i, covered_cell.polygon()));
+            let kept = keep.then(|| (convex, crate::gv::finished(covered_cell.polygon())));
             ((report, footprint, disc), kept, visited)
         },
     );

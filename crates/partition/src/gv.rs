@@ -19,8 +19,9 @@
 //! `d_ij ≥ 2R + r_i + max_k (r_k + s_k) − s_i` (with every `s = 0`, GV's bound, bit for bit).
 
 use gvcover_geometry::{
-    ClipScratch, ConvexRegion, Coord, CurveId, CurvedPolygon, MultiPolygon, OutsideScratch, Region,
-    Tolerance, clip_convex_in_place, clip_outside_in_place,
+    ClipScratch, ConvexRegion, Coord, CurveId, CurvedPolygon, Ellipse, MultiPolygon,
+    OutsideScratch, Region, Tolerance, clip_convex_in_place, clip_outside_in_place,
+    flattened_disk_area_in,
 };
 use gvcover_sensing::DiskAgent;
 use rayon::prelude::*;
@@ -188,7 +189,7 @@ pub fn visit_covered_cells<T: Send>(
         tol,
         Want::Covered,
         || (),
-        |(), i, _, covered| visit(i, covered),
+        |(), i, _, covered| visit(i, covered.polygon()),
     )
 }
 
@@ -202,10 +203,10 @@ pub(crate) enum Want {
 
 /// Each agent's convex cell and covered cell ([`convex_cells`], [`covered_cells`]), as `want`
 /// asks, from one neighbour query per agent, handed to `each` as they are made: `each(state, i,
-/// convex, covered)`, with `state` one worker's (made by `init`), the convex cell owned and the covered
-/// cell borrowed from the worker's buffers (copy it out to keep it). A caller that keeps only
-/// measures of the covered cells keeps no polygon of them: at 100,000 agents the covered cells,
-/// a flattened disk each, are most of an evaluation's memory.
+/// convex, covered)`, with `state` one worker's (made by `init`), the convex cell owned and the
+/// covered cell in the worker's buffers ([`Covered`]: copy its polygon out to keep it). A caller
+/// that keeps only measures of the covered cells keeps no polygon of them: at 100,000 agents the
+/// covered cells, a flattened disk each, are most of an evaluation's memory.
 pub(crate) fn cells_map<S, T: Send>(
     region: &Region,
     agents: &[DiskAgent],
@@ -213,7 +214,7 @@ pub(crate) fn cells_map<S, T: Send>(
     tol: &Tolerance,
     want: Want,
     init: impl Fn() -> S + Sync + Send,
-    each: impl Fn(&mut S, usize, CurvedPolygon, &CurvedPolygon) -> T + Sync + Send,
+    each: impl Fn(&mut S, usize, CurvedPolygon, &mut Covered<'_>) -> T + Sync + Send,
 ) -> Vec<T> {
     let weights = pair_weights(agents, kind);
     let finite = |a: &DiskAgent| a.q.x.is_finite() && a.q.y.is_finite();
@@ -228,7 +229,6 @@ pub(crate) fn cells_map<S, T: Send>(
         index: &index,
         tol,
     };
-    let none = CurvedPolygon::empty();
     // One cell per agent, independent of the others: in parallel on rayon's pool (the caller's
     // thread count), collected in index order, so the result does not depend on the threads.
     // Each worker keeps its clipping buffers from cell to cell ([`CellScratch`]).
@@ -239,7 +239,8 @@ pub(crate) fn cells_map<S, T: Send>(
             || (CellScratch::default(), init()),
             |(scratch, state), (i, a)| {
                 if !finite(a) {
-                    return each(state, i, CurvedPolygon::empty(), &none);
+                    let none = &mut Covered::none(scratch, kind, tol);
+                    return each(state, i, CurvedPolygon::empty(), none);
                 }
                 let near = scan.near(i);
                 let convex = if want == Want::Covered {
@@ -250,13 +251,76 @@ pub(crate) fn cells_map<S, T: Send>(
                     cell_of(i, &scan, &near, frame, scratch)
                 };
                 if want == Want::Convex {
-                    return each(state, i, convex, &none);
+                    return each(state, i, convex, &mut Covered::none(scratch, kind, tol));
                 }
-                covered_of(i, &scan, &near, scratch);
-                each(state, i, convex, &scratch.cell)
+                let disk = covered_of(i, &scan, &near, scratch);
+                let CellScratch { cell, clip, .. } = scratch;
+                let covered = &mut Covered {
+                    cell,
+                    clip,
+                    disk,
+                    convex: kind != DiskPartitionKind::Awgv,
+                    tol,
+                };
+                each(state, i, convex, covered)
             },
         )
         .collect()
+}
+
+/// One agent's covered cell as [`cells_map`] hands it out, in the worker's buffers: the disk's
+/// box clipped by the neighbours, until [`polygon`](Self::polygon) clips it by the flattened
+/// guaranteed disk. A measure of it alone needs no clipping by the disk
+/// ([`area_in_closed_form`](Self::area_in_closed_form)), which is about half the cost of making
+/// a covered cell (the disk's flattened arcs are most of its vertices).
+pub(crate) struct Covered<'a> {
+    cell: &'a mut CurvedPolygon,
+    clip: &'a mut ClipScratch,
+    /// The guaranteed disk, until it has clipped `cell` (`None` after, and for an agent without
+    /// one, whose `cell` is empty).
+    disk: Option<Ellipse>,
+    /// Whether `cell` is convex (GV, Voronoi; an AWGV cell need not be).
+    convex: bool,
+    tol: &'a Tolerance,
+}
+
+impl<'a> Covered<'a> {
+    /// No covered cell (not asked for, or an agent that is not finite).
+    fn none(scratch: &'a mut CellScratch, kind: DiskPartitionKind, tol: &'a Tolerance) -> Self {
+        scratch.cell.clear();
+        Covered {
+            cell: &mut scratch.cell,
+            clip: &mut scratch.clip,
+            disk: None,
+            convex: kind != DiskPartitionKind::Awgv,
+            tol,
+        }
+    }
+
+    /// The covered cell ([`covered_cells`]), clipped by the disk the first time it is asked for.
+    pub(crate) fn polygon(&mut self) -> &CurvedPolygon {
+        if let Some(disk) = self.disk.take()
+            && !self.cell.is_empty()
+        {
+            clip_convex_in_place(self.cell, &disk, crate::SENSING_CURVE, self.tol, self.clip);
+        }
+        self.cell
+    }
+
+    /// The covered cell's area when `Ω` needs no part in it (a convex `Ω` holding the box of the
+    /// disk's box clipped by the neighbours), in closed form ([`flattened_disk_area_in`]: the
+    /// area of the polygon [`polygon`](Self::polygon) gives, to rounding, without clipping by the
+    /// flattened disk); `None` where that does not apply (a non-convex cell, a cell `Ω` may cut,
+    /// a tangency the closed form leaves to clipping, or the polygon already asked for). Every
+    /// measure of an evaluation takes the same way, so the figures do not depend on what else
+    /// it keeps.
+    pub(crate) fn area_in_closed_form(&self, region: &Region) -> Option<f64> {
+        let disk = self.disk.as_ref()?;
+        if !self.convex || !region.convex_holds_box_of(self.cell) {
+            return None;
+        }
+        flattened_disk_area_in(&self.cell.points, disk, self.tol)
+    }
 }
 
 /// What every cell's scan of its neighbours reads.
@@ -461,18 +525,24 @@ pub(crate) fn finished(cell: &CurvedPolygon) -> CurvedPolygon {
     }
 }
 
-/// Agent `i`'s covered cell ([`covered_cells`]), built in `scratch.cell`: a box around its
-/// guaranteed disk clipped by the neighbours whose boundaries may meet the disk, nearest first,
-/// then by the disk. A neighbour is
+/// Agent `i`'s covered cell ([`covered_cells`]) before the disk clips it, built in
+/// `scratch.cell`: a box around its guaranteed disk clipped by the neighbours whose boundaries
+/// may meet the disk, nearest first; and the disk, which clips it next ([`Covered::polygon`]).
+/// `None` (and an empty cell) for an agent without a guaranteed disk. A neighbour is
 /// passed over when its level bound shows that its region holds the disk (it cannot change the
 /// result); one that is not passed over is within `2 K ρ_i + r_i + r_j` of `q_i` (`K` its level's
 /// Lipschitz bound, `1 + O(r²/d²)`), inside the safe range. Every step is a function of the disk
 /// and of those neighbours in the order of their distances, so a subset of the swarm that holds
 /// them gives the same polygon bit for bit.
-fn covered_of(i: usize, scan: &Scan<'_>, near: &[(f64, usize)], scratch: &mut CellScratch) {
+fn covered_of(
+    i: usize,
+    scan: &Scan<'_>,
+    near: &[(f64, usize)],
+    scratch: &mut CellScratch,
+) -> Option<Ellipse> {
     let Some(disk) = scan.agents[i].guaranteed_disk() else {
         scratch.cell.clear();
-        return;
+        return None;
     };
     let CellScratch {
         cell,
@@ -490,9 +560,7 @@ fn covered_of(i: usize, scan: &Scan<'_>, near: &[(f64, usize)], scratch: &mut Ce
         clip,
         outside,
     );
-    if !cell.is_empty() {
-        clip_convex_in_place(cell, &disk, crate::SENSING_CURVE, scan.tol, clip);
-    }
+    Some(disk)
 }
 
 /// How many nearest agents [`cell_of`] fetches at once; the scan goes on in the index past them

@@ -2,6 +2,7 @@
 
 use gvcover_geometry::boolean::{difference, intersection, multi_area};
 use gvcover_geometry::{Coord, Density, Gaussian, MultiPolygon, Region, Tolerance};
+use gvcover_partition::awgv::cell_in_region;
 use gvcover_partition::{
     DiskPartitionKind, Evaluation, Retain, evaluate_disk, evaluate_disk_retaining, gv_cells,
 };
@@ -355,5 +356,32 @@ proptest! {
         prop_assert_eq!(full.gv_cells.len(), agents.len());
         let stripped = Evaluation { gv_cells: Vec::new(), covered_cells: Vec::new(), ..full };
         prop_assert_eq!(format!("{lean:?}"), format!("{stripped:?}"));
+    }
+
+    /// Each covered measure is the measure of the covered cell the evaluation keeps, within `Ω`:
+    /// where it is taken in closed form (a uniform density, `Ω` holding the cell) to rounding,
+    /// elsewhere exactly, at 6 m and 400 m, for GV, Voronoi and AWGV cells.
+    #[test]
+    fn each_covered_measure_is_the_measure_of_its_covered_cell(
+        (region, agents, kind) in crowd(),
+        gaussian in any::<bool>(),
+    ) {
+        let side = region.extent();
+        let density = if gaussian {
+            let s2 = (0.3 * side).powi(2);
+            Density::Gaussian(Gaussian::new(c(0.3 * side, 0.6 * side), [[s2, 0.0], [0.0, 0.5 * s2]]).unwrap())
+        } else {
+            Density::Uniform
+        };
+        let tol = Tolerance::for_extent(side);
+        let e = evaluate_disk(&region, &density, &agents, kind, &tol).unwrap();
+        for (i, (report, cell)) in e.agents.iter().zip(&e.covered_cells).enumerate() {
+            let clipped = density.integrate(&cell_in_region(&region, cell, kind, &tol));
+            let disk = agents[i].guaranteed_disk().map_or(0.0, |d| d.a * d.a);
+            prop_assert!(
+                (report.covered_measure - clipped).abs() <= 1e-13 * disk.max(f64::MIN_POSITIVE),
+                "agent {i}: {} against the cell's {clipped}", report.covered_measure
+            );
+        }
     }
 }
