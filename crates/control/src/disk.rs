@@ -394,28 +394,46 @@ fn agent_terms(
         if !(hi > lo) {
             continue;
         }
-        // Quadrature knots over the run, widened by one piece each way: the flattening's chord
-        // bound, but turns of up to `QUADRATURE_TURN_RAD` (all Gauss-Legendre needs), so a few
-        // pieces where the cell has a vertex every 0.015 rad.
+        // Quadrature knots: the flattening's chord bound, but turns of up to
+        // `QUADRATURE_TURN_RAD` (all Gauss-Legendre needs), so a few pieces where the cell has a
+        // vertex every 0.015 rad.
         let quadrature = Tolerance {
             max_turn_rad: tol.max_turn_rad.max(QUADRATURE_TURN_RAD),
             ..*tol
         };
         let mut arc = Vec::new();
-        h.flatten_arc(lo, hi, &quadrature, &mut arc);
-        let knots: Vec<(f64, Coord<f64>)> = std::iter::once((lo, h.point(lo)))
+        h.flatten_arc(-t_disk, t_disk, &quadrature, &mut arc);
+        let grid: Vec<(f64, Coord<f64>)> = std::iter::once((-t_disk, h.point(-t_disk)))
             .chain(arc.iter().map(|&(p, t)| (t, p)))
-            .chain(std::iter::once((hi, h.point(hi))))
+            .chain(std::iter::once((t_disk, h.point(t_disk))))
             .collect();
+        // The knots are those of the whole part of the branch in the disk, `|t| ≤ T`, a function
+        // of the pair and the disk alone, and `[lo, hi]` only chooses which of its pieces are
+        // integrated: those that meet it. It cannot be the knots' range itself: the runs' ends
+        // are vertices of `j`'s flattened covered cell, placed by every clip of that cell. A
+        // neighbour of `j` beyond the safe range of `i` that cuts the box around `C_j` (not
+        // `∂H_ji ∩ C_j`) changes the polygon that the boundaries clipped after it are flattened
+        // across, and so their chords and the vertices where they end a run, by up to the
+        // flattening's accuracy; knots that followed them gave a local view an integral a few
+        // ulps off the full-information one (`crates/control/tests/local.rs`). Where two views
+        // choose different pieces, those only one of them integrates lie outside the other's
+        // widened runs, where the weight is zero, and the pieces both integrate have the same
+        // knots, weights and terms, so the sums agree bit for bit.
+        let from = grid.partition_point(|&(t, _)| t <= lo).saturating_sub(1);
+        let to = grid.partition_point(|&(t, _)| t < hi).min(grid.len() - 1);
+        let knots = &grid[from..=to];
         // Nearly straight parts of a hyperbola have long flattening pieces, and straight
         // (Voronoi) boundaries none at all; the integrand varies on the scale of the distance to
-        // the foci, so pieces are kept short for the quadrature. A uniform density needs none:
-        // its integral has a closed form ([`focal_antiderivative`]), and the knots only have to
-        // separate crossings, for which the flattening's chord bound is enough.
+        // the foci, so pieces are kept short for the quadrature (each piece is split on its own,
+        // so the shared pieces above stay the same). A uniform density needs none: its integral
+        // has a closed form ([`focal_antiderivative`]), and the knots only have to separate
+        // crossings, for which the flattening's chord bound is enough.
+        let subdivided;
         let knots = if density.is_uniform() {
             knots
         } else {
-            subdivide_long(|t| h.point(t), &knots, max_len)
+            subdivided = subdivide_long(|t| h.point(t), knots, max_len);
+            &subdivided[..]
         };
         // The chords between the knots lie in the knots' box: an edge of `Ω` that misses the box
         // cannot cross them, nor a hyperbola that misses the box's circumscribed disk.
@@ -433,7 +451,7 @@ fn agent_terms(
         );
         cutters.extend(density_cutter(density));
         let refined =
-            refine_knots_with_points(|t| h.point(t), |p| h.param(p), &knots, &cutters, pad);
+            refine_knots_with_points(|t| h.point(t), |p| h.param(p), knots, &cutters, pad);
         let qi = agents[i].q;
         let weight_at = |p: Coord<f64>| {
             f64::from(u8::from(disk_in(p) && in_cell(p, i) && in_omega(p))) * density.step_factor(p)

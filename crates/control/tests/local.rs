@@ -185,3 +185,63 @@ fn the_lattice_of_communication_square_flies_the_full_information_run_bit_for_bi
     }
     assert_ne!(full[0], full[29], "the agents move");
 }
+
+/// A swarm a random seed of the bit-for-bit proptest above found (CI's seed misses it): agent
+/// 2's neighbour 0 hears agent 1, which agent 2 does not and which clips the box around agent
+/// 0's disk first (it is agent 0's nearest), so the boundaries clipped after it are flattened
+/// across another polygon, and the vertices where agent 0's covered cell's run on agent 2's
+/// boundary ends sit differently in the two evaluations (`1e-5` in the hyperbola's parameter).
+/// The integral along that run must not follow them: it took its knots from the run's ends,
+/// and agent 2's local `y` direction was 4 ulps off the full-information one.
+/// (Agents 3 and 4, coincident without uncertainty, far from both, play no part.)
+#[test]
+fn a_neighbours_neighbour_out_of_range_leaves_the_gradient_bit_for_bit() {
+    let points = [
+        (
+            6.899837293263499,
+            6.402522175730791,
+            0.7664093130992146,
+            0.10252936712879357,
+        ),
+        (6.388302557888298, 6.852806914092198, 0.3, 0.0),
+        (7.8082444137832105, 5.626010554293412, 0.3, 0.0),
+        (0.0, 0.0, 0.3, 0.0),
+        (0.0, 0.0, 0.3, 0.0),
+        (
+            7.884181393903529,
+            6.976682413460357,
+            0.3,
+            0.05568596168331676,
+        ),
+        (
+            11.657757580268726,
+            8.821217294698878,
+            0.6492317941736471,
+            0.027952306251763814,
+        ),
+        (
+            1.613799955789893,
+            5.706130718595096,
+            0.5514532679469318,
+            0.01655195445721943,
+        ),
+    ];
+    let region = square(12.0);
+    let tol = Tolerance::for_region(&region);
+    let agents = points
+        .iter()
+        .map(|&(x, y, rs, ru)| disk(x, y, rs, ru))
+        .collect();
+    let swarm = Swarm::disk(DiskPartitionKind::Gv, agents);
+    let law = GradientLaw;
+    let full = law
+        .velocities(&region, &Density::Uniform, &swarm, &tol)
+        .unwrap();
+    let range = safe_range_m(&swarm).unwrap() + 0.030898281078231553;
+    assert_eq!(neighbours(&swarm, 2, range), vec![0, 2, 5]);
+    assert_eq!(neighbours(&swarm, 0, range), vec![0, 1, 2, 5]);
+    let views = local_views(&law, &region, &Density::Uniform, &swarm, range, &tol).unwrap();
+    assert_eq!(bits(&views.velocities), bits(&full), "range {range} m");
+    let e = gvcover_control::evaluate_swarm(&region, &Density::Uniform, &swarm, &tol).unwrap();
+    assert_eq!(views.h_local.to_bits(), e.h.to_bits());
+}
