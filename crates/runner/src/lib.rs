@@ -81,3 +81,9 @@ pub use export::{ExportError, ExportFormat, ExportOptions, export};
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeExample;
+
+/// The unit tests' scratch directories: the integration tests' guard, one file for both.
+#[cfg(test)]
+#[path = "../tests/scratch.rs"]
+#[allow(unreachable_pub)]
+mod scratch;

@@ -84,10 +84,8 @@ pub fn write_file(dir: &Path, name: &str, contents: &[u8]) -> io::Result<PathBuf
 mod tests {
     use super::*;
 
-    fn scratch(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("gvcover-output-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+    fn scratch(name: &str) -> crate::scratch::Scratch {
+        let dir = crate::scratch::Scratch::new(&format!("output-{name}"));
         std::fs::create_dir_all(&dir).unwrap();
         dir
     }
@@ -100,7 +98,6 @@ mod tests {
             f.write_all(b"t,H\n0,1\n").unwrap();
         }
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -114,6 +111,5 @@ mod tests {
         f.commit().unwrap();
         assert_eq!(std::fs::read(dir.join("a.csv")).unwrap(), b"new");
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

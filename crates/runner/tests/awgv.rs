@@ -95,5 +95,4 @@ fn awgv_run_raises_h() {
     assert!(summary.h > summary.h_initial, "{summary:?}");
     let final_toml = std::fs::read_to_string(dir.join("final.toml")).unwrap();
     assert!(final_toml.contains("kind = \"awgv\""));
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -12,11 +12,44 @@ pub fn scenarios() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenarios")
 }
 
-/// A fresh, empty (not yet created) directory under the system's temporary directory.
-pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gvcover-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+pub use crate::scratch::Scratch;
+
+/// A fresh (not yet created) directory under the system's temporary directory, unique to the
+/// caller and removed when the guard is dropped, pass or fail: hold it for the whole test.
+pub fn scratch(name: &str) -> Scratch {
+    Scratch::new(name)
+}
+
+/// A file in a scratch directory of its own, which goes with it: the guard derefs to the file's
+/// path, and dropping it removes the directory.
+#[derive(Debug)]
+pub struct ScratchFile {
+    file: PathBuf,
+    _dir: Scratch,
+}
+
+impl ScratchFile {
+    /// `dir/name`, which keeps `dir` for as long as it lives.
+    pub fn new(dir: Scratch, name: &str) -> Self {
+        Self {
+            file: dir.join(name),
+            _dir: dir,
+        }
+    }
+}
+
+impl std::ops::Deref for ScratchFile {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.file
+    }
+}
+
+impl AsRef<Path> for ScratchFile {
+    fn as_ref(&self) -> &Path {
+        &self.file
+    }
 }
 
 /// Runs `scenario` to its end into `dir` (which must not hold results), without progress.
@@ -100,4 +133,24 @@ pub fn export_ok(input: &Path, format: &str, out: &Path, extra: &[&str]) {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
+}
+
+#[test]
+fn a_scratch_directory_is_unique_and_removed_when_its_test_panics() {
+    let (a, b) = (scratch("same"), scratch("same"));
+    assert_ne!(
+        *a, *b,
+        "two tests naming the same scratch get two directories"
+    );
+    let mut made = None;
+    let unwound = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let dir = scratch("panics");
+        std::fs::create_dir_all(dir.join("run/figures")).unwrap();
+        std::fs::write(dir.join("run/figures/h.png"), b"x").unwrap();
+        made = Some(dir.to_path_buf());
+        panic!("a failing test");
+    }));
+    assert!(unwound.is_err());
+    let made = made.unwrap();
+    assert!(!made.exists(), "{} is left", made.display());
 }

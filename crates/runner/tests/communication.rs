@@ -153,5 +153,4 @@ fn a_short_range_changes_the_run_and_every_agent_believes_it_covers_at_least_its
     assert!(json.contains("\"H_local\""), "{json}");
     let back = parse(&std::fs::read_to_string(dir.join("final.toml")).unwrap());
     assert_eq!(back.communication(), local.communication());
-    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -133,7 +133,6 @@ fn failed_agents_stop_and_the_survivors_run_as_if_alone() {
     assert_eq!(fin.swarm().len(), 4);
     assert!(fin.events().is_empty());
     assert!((evaluate(&fin).unwrap().h - summary.h).abs() <= 1e-9 * summary.h);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -248,7 +247,6 @@ fn gvcover_run_rejects_bad_events_with_exit_2() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("events[0].fail[0] = 7"), "{stderr}");
     assert!(!dir.join("out").exists());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The run directory of a run with failures reads back whole (`gvcover run` writes its replay
@@ -320,5 +318,4 @@ fn a_failure_run_directory_reads_back_with_the_swarm_of_each_step() {
         page.contains("\"failed\":[1,4]"),
         "the replay marks the failed agents"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -9,6 +9,8 @@ use gvcover_runner::{
     gradients_with,
 };
 
+use crate::common::Scratch;
+
 fn shipped() -> Vec<PathBuf> {
     crate::common::shipped_scenarios()
 }
@@ -130,8 +132,8 @@ fn eval_geometry_chooses_the_rings_and_needs_json() {
     assert!(bad.stdout.is_empty());
 }
 
-/// A fresh, existing directory under the system's temporary directory.
-fn scratch(name: &str) -> PathBuf {
+/// A fresh, existing directory under the system's temporary directory, removed when dropped.
+fn scratch(name: &str) -> Scratch {
     let dir = crate::common::scratch(&format!("fast-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     dir

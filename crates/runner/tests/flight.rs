@@ -60,7 +60,6 @@ fn flown_square_run_stays_within_the_uncertainty_radius_after_the_transient() {
             .vehicle()
             .is_some()
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -76,7 +75,6 @@ fn a_slow_vehicle_falls_behind_and_says_so() {
     let v = summary.vehicle.expect("flown");
     assert!(!v.within_uncertainty, "{v:?}");
     assert!(v.max_horizontal_deviation_m > 0.05);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -6,20 +6,21 @@ use std::path::{Path, PathBuf};
 use gvcover_geometry::Coord;
 use gvcover_runner::{Scenario, Swarm};
 
-use crate::common::{export_ok, gvcover, gvcover_ok, scratch};
+use crate::common::{ScratchFile, export_ok, gvcover, gvcover_ok, scratch};
 
 fn field_dir() -> PathBuf {
     crate::common::scenarios().join("missions")
 }
 
 /// The shipped field with its agents' positions replaced by a launch line (`launch`, put before
-/// the first table) and, when `altitude` is set, each agent's `altitude_m`.
+/// the first table) and, when `altitude` is set, each agent's `altitude_m`; the scenario's path,
+/// which removes its directory when dropped.
 fn field_with_launch(
     name: &str,
     launch: &str,
     altitude: bool,
     edit: impl Fn(String) -> String,
-) -> PathBuf {
+) -> ScratchFile {
     let dir = scratch(name);
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::copy(field_dir().join("field.geojson"), dir.join("field.geojson")).unwrap();
@@ -38,9 +39,8 @@ fn field_with_launch(
         }
         out.push(line.to_string());
     }
-    let path = dir.join("field.toml");
-    std::fs::write(&path, edit(out.join("\n"))).unwrap();
-    path
+    std::fs::write(dir.join("field.toml"), edit(out.join("\n"))).unwrap();
+    ScratchFile::new(dir, "field.toml")
 }
 
 /// `gvcover run SCENARIO --quiet --out RUN_DIR`, which must succeed.
@@ -123,7 +123,6 @@ fn launch_places_the_agents_on_a_grid_and_the_run_spreads_them_out() {
             "uav-{i}: station {e:?}, end {end:?}"
         );
     }
-    let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
 
 /// `[lon, lat]` of the take-off item and of the first waypoint of a `.plan` file.
@@ -170,7 +169,6 @@ fn a_launched_run_with_a_failure_exports_the_survivors_plans() {
             );
         }
     }
-    let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
 
 #[test]
@@ -206,9 +204,6 @@ fn launch_lonlat_is_the_same_point_and_altitudes_default_to_the_lowest_kept() {
     let t = ptz_positions(&Scenario::load(&tight).unwrap());
     let d = (t[0].0.x - t[1].0.x).hypot(t[0].0.y - t[1].0.y);
     assert!((d - 5.0).abs() < 1e-9, "{d}");
-    for p in [local, geo, tight] {
-        let _ = std::fs::remove_dir_all(p.parent().unwrap());
-    }
 }
 
 fn exit_2(path: &Path) -> String {
@@ -266,7 +261,4 @@ fn a_launch_in_the_barn_outside_the_field_or_with_positions_exits_2() {
         e.contains("agents[0].position") && e.contains("leave out position"),
         "{e}"
     );
-    for p in [barn, outside, edge, both] {
-        let _ = std::fs::remove_dir_all(p.parent().unwrap());
-    }
 }

@@ -17,6 +17,7 @@ mod maps;
 mod missions;
 mod noise;
 mod run;
+mod scratch;
 mod session;
 mod sweep;
 mod validation;

@@ -189,7 +189,6 @@ fn a_csv_raster_and_its_errors_name_the_file() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("none.csv") && e.contains("cannot read"), "{e}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Writes a single-band 32-bit float GeoTIFF, `north_first` row-major, with the pixel scale
@@ -279,7 +278,6 @@ fn a_geotiff_in_metres_is_read_from_its_georeference() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("map.tif") && e.contains("TIFF"), "{e}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -338,5 +336,4 @@ fn a_geotiff_in_degrees_covers_the_geographic_field() {
         e.contains("map.tif") && e.contains("does not cover the region"),
         "{e}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -12,6 +12,10 @@ use std::sync::atomic::AtomicBool;
 use cap::Cap;
 use gvcover_runner::{RunOptions, Scenario, run};
 
+#[allow(unreachable_pub)]
+mod scratch;
+use scratch::Scratch;
+
 /// The system allocator, counting the bytes in use and their peak (the `cap` crate).
 #[global_allocator]
 static ALLOCATOR: Cap<System> = Cap::new(System, usize::MAX);
@@ -26,13 +30,12 @@ fn peak_after_run(steps: u32) -> usize {
         f64::from(steps) * 0.01
     );
     let scenario = Scenario::parse(&text, "long.toml".as_ref()).unwrap();
-    let dir = std::env::temp_dir().join(format!("gvcover-memory-{steps}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = Scratch::new(&format!("memory-{steps}"));
     let stop = AtomicBool::new(false);
     let summary = run(
         &scenario,
         &RunOptions {
-            out_dir: dir.clone(),
+            out_dir: dir.to_path_buf(),
             force: false,
         },
         &stop,
@@ -48,7 +51,6 @@ fn peak_after_run(steps: u32) -> usize {
         .lines()
         .count();
     assert_eq!(rows, 1 + 3 * (steps as usize + 1));
-    std::fs::remove_dir_all(&dir).unwrap();
     peak
 }
 

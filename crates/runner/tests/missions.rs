@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::common::{export, export_ok, run_to, scenarios, scratch};
+use crate::common::{ScratchFile, export, export_ok, run_to, scenarios, scratch};
 use gvcover_runner::{GainScale, Scenario};
 
 fn case1() -> String {
@@ -62,7 +62,6 @@ fn missing_gains_exit_2_from_the_command() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("control.gains"));
     assert!(!dir.join("out").exists());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -133,7 +132,6 @@ fn a_run_never_moves_faster_than_its_limits() {
     }
     // The cap binds: the paper's gains move the first agent faster than that at the start.
     assert!(fastest > 0.0199, "{fastest}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -163,7 +161,6 @@ fn a_flown_run_that_leaves_its_uncertainty_warns_on_stderr() {
         stderr.contains("warning:") && stderr.contains("uncertainty"),
         "{stderr}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 // ---- Geographic input and export -------------------------------------------------------------
@@ -173,19 +170,19 @@ fn field_dir() -> PathBuf {
 }
 
 /// The shipped field scenario and its GeoJSON, copied into a scratch directory with the GeoJSON
-/// changed by `edit`; returns the scenario's path.
+/// changed by `edit`; returns the scenario's path, which removes the directory when dropped.
 fn field_copy(
     name: &str,
     toml_edit: impl Fn(String) -> String,
     geo_edit: impl Fn(String) -> String,
-) -> PathBuf {
+) -> ScratchFile {
     let dir = scratch(name);
     std::fs::create_dir_all(&dir).unwrap();
     let toml = std::fs::read_to_string(field_dir().join("field.toml")).unwrap();
     let geo = std::fs::read_to_string(field_dir().join("field.geojson")).unwrap();
     std::fs::write(dir.join("field.toml"), toml_edit(toml)).unwrap();
     std::fs::write(dir.join("field.geojson"), geo_edit(geo)).unwrap();
-    dir.join("field.toml")
+    ScratchFile::new(dir, "field.toml")
 }
 
 fn gvcover(args: &[&str]) -> std::process::Output {
@@ -306,17 +303,6 @@ fn bad_geojson_exits_2_naming_the_file_feature_and_problem() {
     );
     let e = eval_error(&p);
     assert!(e.contains("not both"), "{e}");
-    for name in [
-        "geo-bowtie",
-        "geo-hole",
-        "geo-range",
-        "geo-point",
-        "geo-origin",
-        "geo-missing",
-        "geo-both",
-    ] {
-        let _ = std::fs::remove_dir_all(scratch(name));
-    }
 }
 
 #[test]
@@ -337,7 +323,6 @@ fn a_no_fly_feature_becomes_a_hole() {
     );
     let s = Scenario::load(&p).unwrap();
     assert_eq!(s.region().polygon().interiors().len(), 2);
-    let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
 
 #[test]
@@ -375,7 +360,6 @@ fn position_lonlat_places_an_agent_in_the_frame() {
         e.contains("agents[0].position_lonlat") && e.contains("geographic region"),
         "{e}"
     );
-    let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
 
 #[test]
@@ -415,7 +399,6 @@ fn waypoints_come_back_to_the_planned_positions_within_a_centimetre() {
         // Nadir camera: pitch −90°, yaw 90 (the pan 0 points east).
         assert_eq!(rows[3][4].parse::<f64>().unwrap(), -90.0);
     }
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -465,7 +448,6 @@ fn plan_files_have_the_fields_qgroundcontrol_reads() {
         "lat first: {first}"
     );
     assert_eq!(v["rallyPoints"]["version"], 2);
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -492,8 +474,6 @@ fn export_refuses_uavs_too_close_naming_the_pair_and_writes_nothing() {
     assert!(!out.exists(), "nothing is written");
     // A smaller margin lets it through: 4 m ≥ 2 + 2 + 0.
     export_ok(&p, "waypoints", &out, &["--min-separation-m", "0"]);
-    let _ = std::fs::remove_dir_all(&out);
-    let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
 
 #[test]
@@ -519,7 +499,6 @@ fn export_refuses_a_station_over_the_barn() {
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("UAV 2") && e.contains("no-fly zone 0"), "{e}");
     assert!(!out.exists());
-    let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
 
 #[test]
@@ -577,7 +556,6 @@ fn export_of_a_run_and_its_trajectory() {
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("geographic frame"));
-    let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }
 
 #[test]
@@ -634,7 +612,6 @@ fn coverage_geojson_has_every_kind_and_closed_counter_clockwise_rings() {
             && text.contains("<kml xmlns=\"http://www.opengis.net/kml/2.2\">")
     );
     assert_eq!(text.matches("<Placemark>").count(), 1 + 1 + 8 * 4 + 1);
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -673,7 +650,6 @@ fn a_real_camera_gives_the_inscribed_cone_and_reports_focal_lengths() {
         .collect();
     assert_eq!(zoom[4].parse::<f64>().unwrap(), 3.0);
     assert!((zoom[5].parse::<f64>().unwrap() - f).abs() < 1e-6);
-    let _ = std::fs::remove_dir_all(&dir);
     // Both forms, or a bad camera, are refused.
     let text = std::fs::read_to_string(field_dir().join("field.toml")).unwrap();
     let both = text.replace(
@@ -745,5 +721,4 @@ fn keep_in_region_moves_an_agent_off_the_barn_and_is_written_back() {
         "{q:?} is {} m from the barn",
         dx.hypot(dy)
     );
-    let _ = std::fs::remove_dir_all(p.parent().unwrap());
 }

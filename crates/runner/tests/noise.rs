@@ -64,9 +64,6 @@ fn a_noisy_run_is_the_same_bit_for_bit_for_a_seed_and_differs_for_another() {
     let c = scratch("noise-c");
     run_to(&other, &c);
     assert_ne!(read(&a, "trajectory.csv"), read(&c, "trajectory.csv"));
-    for dir in [a, b, c] {
-        std::fs::remove_dir_all(dir).unwrap();
-    }
 }
 
 #[test]

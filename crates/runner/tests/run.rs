@@ -28,7 +28,7 @@ fn run_writes_the_complete_set_and_final_toml_continues_it() {
     let summary = run(
         &scenario,
         &RunOptions {
-            out_dir: dir.clone(),
+            out_dir: dir.to_path_buf(),
             force: false,
         },
         &stop,
@@ -96,7 +96,6 @@ fn run_writes_the_complete_set_and_final_toml_continues_it() {
             "trajectory.csv"
         ]
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -125,8 +124,6 @@ fn runs_are_deterministic_apart_from_the_wall_time() {
     sa["wall_time_s"] = Value::Null;
     sb["wall_time_s"] = Value::Null;
     assert_eq!(sa, sb);
-    std::fs::remove_dir_all(&a).unwrap();
-    std::fs::remove_dir_all(&b).unwrap();
 }
 
 #[test]
@@ -137,7 +134,7 @@ fn a_stopped_run_writes_everything_up_to_its_last_step_marked_interrupted() {
     let summary = run(
         &scenario,
         &RunOptions {
-            out_dir: dir.clone(),
+            out_dir: dir.to_path_buf(),
             force: false,
         },
         &stop,
@@ -157,7 +154,6 @@ fn a_stopped_run_writes_everything_up_to_its_last_step_marked_interrupted() {
     let series = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
     assert_eq!(series.lines().count(), 1 + 1 + 3);
     assert!(Scenario::load(&dir.join("final.toml")).is_ok());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -166,27 +162,26 @@ fn existing_results_are_kept_without_force() {
     let scenario = short_square(0.4);
     let stop = AtomicBool::new(false);
     let options = RunOptions {
-        out_dir: dir.clone(),
+        out_dir: dir.to_path_buf(),
         force: false,
     };
     run(&scenario, &options, &stop, &mut |_, _| ()).unwrap();
     let before = std::fs::read(dir.join("summary.json")).unwrap();
     match run(&scenario, &options, &stop, &mut |_, _| ()) {
-        Err(RunError::OutputExists { dir: d }) => assert_eq!(d, dir),
+        Err(RunError::OutputExists { dir: d }) => assert_eq!(d, *dir),
         other => panic!("expected OutputExists, got {other:?}"),
     }
     assert_eq!(std::fs::read(dir.join("summary.json")).unwrap(), before);
     run(
         &scenario,
         &RunOptions {
-            out_dir: dir.clone(),
+            out_dir: dir.to_path_buf(),
             force: true,
         },
         &stop,
         &mut |_, _| (),
     )
     .unwrap();
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -244,7 +239,6 @@ fn gvcover_run_exit_codes() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--force"));
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -327,7 +321,6 @@ fn large_runs_need_yes_and_threads_do_not_change_results() {
             .code(),
         Some(2)
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The control issue's acceptance run: the Section 5.2 square scenario for its whole 150 s.
@@ -374,7 +367,6 @@ fn paper_square_run_raises_h_respects_limits_and_counts_falls_as_recounted() {
     }
     assert_eq!(falls, summary.steps_h_fell);
     assert!((largest - summary.largest_h_fall).abs() <= 1e-12 * summary.h);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// A swarm symmetric about x = 3 in the (symmetric) 6 m square stays symmetric: mirrored agents
@@ -454,7 +446,6 @@ half_fov_deg = 18.0
             "tilt {ta}, {tb}; fov {fa}, {fb}"
         );
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// Every scenario file shipped (`scenarios/` and `scenarios/paper/`) parses, validates and runs
@@ -503,7 +494,7 @@ fn every_shipped_scenario_runs_a_few_steps() {
         let summary = run(
             &scenario,
             &RunOptions {
-                out_dir: dir.clone(),
+                out_dir: dir.to_path_buf(),
                 force: false,
             },
             &stop,
@@ -512,6 +503,5 @@ fn every_shipped_scenario_runs_a_few_steps() {
         .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
         assert_eq!(summary.steps, 3, "{}", file.display());
         assert!(summary.h.is_finite() && (0.0..=1.0).contains(&summary.coverage));
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

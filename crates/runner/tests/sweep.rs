@@ -168,7 +168,6 @@ fn sweep_writes_one_row_per_run_with_the_contract_columns() {
     let text = std::fs::read_to_string(base()).unwrap();
     let one = run_one(&text, &base(), &params, r.seed, 1e-9, None);
     assert_eq!(one.timeless(), r.timeless());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -195,7 +194,6 @@ fn ensemble_starts_move_by_at_most_perturb_m() {
         }
     }
     assert!(moved > 1e-4, "the starts hardly moved: {moved}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -215,7 +213,6 @@ fn invalid_runs_are_refused_naming_the_file_the_axis_and_the_run() {
     assert!(e.contains("run 2 of 2"), "{e}");
     assert!(e.contains("agents[0].half_fov_deg = 40"), "{e}");
     assert!(!out.exists(), "something ran");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -246,7 +243,6 @@ fn axis_path_outside_the_scenario_format_is_an_error_before_anything_runs() {
         e.contains("agents[9]: the base scenario's agents has 6 elements"),
         "{e}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -311,7 +307,6 @@ fn bad_sweep_input_exits_2_with_the_message() {
         assert!(e.contains(expected), "{}: {e}", file.display());
     }
     assert!(!out.exists());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -343,7 +338,6 @@ fn failed_run_is_recorded_and_the_sweep_goes_on_then_exits_1_naming_it() {
     );
     assert!(rows[1].coverage.is_none());
     assert!(rows[0].error.is_none() && rows[2].error.is_none());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// SplitMix64, for the kill times.
@@ -420,7 +414,6 @@ fn sweep_killed_repeatedly_at_random_moments_ends_with_the_same_table() {
     assert_eq!(timeless(&rows(&out)), want);
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     assert_eq!(csv.lines().count(), 19);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -448,7 +441,6 @@ fn half_written_last_line_is_repaired_and_its_run_made_again() {
     assert_eq!(o.status.code(), Some(0), "{e}");
     assert!(e.contains("3 runs recorded (2 resumed"), "{e}");
     assert_eq!(timeless(&rows(&out)), want);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -521,7 +513,6 @@ fn shards_merge_into_the_unsharded_table_and_other_sweeps_are_refused() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let o = run_sweep(&file, &shards[0], &["--shard", "1/5"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// A resumed sweep reads its rows back from `results.jsonl`: every float must come back bit for

@@ -89,7 +89,6 @@ fn replay_frames_are_the_csv_rows_and_every_step_within_the_budget() {
             assert!(ring.as_array().unwrap().len() >= 6);
         }
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -103,7 +102,6 @@ fn the_paper_run_keeps_every_step_in_at_most_5_mb() {
     assert_eq!((info.frames, info.steps), (751, 751));
     assert!(html.len() <= 5_000_000, "{} bytes", html.len());
     assert!(html.len() >= FRAME_BUDGET_BYTES / 4, "{} bytes", html.len());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -174,7 +172,6 @@ fn run_writes_replay_and_figures_unless_told_not_to_and_replay_needs_a_run() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("final.toml"));
     assert!(!dir.join("replay.html").exists());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 fn explorer() -> (Explorer, Scenario) {

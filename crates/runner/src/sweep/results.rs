@@ -315,7 +315,7 @@ mod tests {
 
     #[test]
     fn half_written_last_line_is_cut_off() {
-        let dir = std::env::temp_dir().join(format!("gvcover-rows-{}", std::process::id()));
+        let dir = crate::scratch::Scratch::new("rows");
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("results.jsonl");
         let whole = format!("{}{}", json_line(&row("a")), json_line(&row("b")));
@@ -336,7 +336,6 @@ mod tests {
         assert_eq!(read_rows(&path).unwrap().len(), 2);
         std::fs::write(&path, format!("garbage\n{whole}")).unwrap();
         assert!(read_rows(&path).is_err());
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
