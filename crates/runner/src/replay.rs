@@ -8,9 +8,10 @@
 //! **Where the data comes from.** The CSV files of a run hold the states and the figures, not the
 //! cells and footprints. The replay reads the run directory ([`RunData`]) and re-evaluates the
 //! sampled frames from `trajectory.csv` with the scenario of `final.toml` (the partition of
-//! [`crate::evaluate()`], the same code as `gvcover eval`), in parallel. The states and
-//! `timeseries.csv` rows of each frame are copied as read, so `agents(i)` and `metrics(i)` are the
-//! files' numbers; the drawn geometry is the re-evaluation at those states.
+//! [`crate::evaluate()`], the same code as `gvcover eval`, keeping none of the cells a gradient
+//! reads), in parallel. The states and `timeseries.csv` rows of each frame are copied as read, so
+//! `agents(i)` and `metrics(i)` are the files' numbers; the drawn geometry is the re-evaluation
+//! at those states.
 //!
 //! **Frame budget.** Every step is a frame while the page's geometry (estimated from the larger
 //! of the first and the last frame) stays within [`FRAME_BUDGET_BYTES`]; beyond that, evenly
@@ -28,13 +29,13 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use gvcover_geometry::{Coord, MultiPolygon};
-use gvcover_partition::Evaluation;
+use gvcover_partition::{Evaluation, Retain};
 use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::output::write_file;
 use crate::rundir::{RunData, RunDirError};
-use crate::{EvaluateError, Swarm, evaluate};
+use crate::{EvaluateError, Swarm, evaluate_retaining};
 
 /// The template: markup, style and script; `/*GVCOVER_DATA*/null` is replaced by the data.
 const TEMPLATE: &str = include_str!("../assets/replay.html");
@@ -454,11 +455,16 @@ impl Ends {
     }
 }
 
-/// The evaluation of step `k` of `run`.
+/// The evaluation of step `k` of `run`, which keeps no cell for a gradient
+/// ([`Retain::ReportsOnly`]): the page and the figures draw the reports, which are the same bit
+/// for bit. A disk swarm's kept cells were most of the views' memory (the covered cells, a
+/// flattened disk each, and the tagged cells of the two ends and of a frame, alive at once).
 pub(crate) fn evaluate_at(run: &RunData, k: usize) -> Result<Evaluation, ReplayError> {
-    evaluate(&run.scenario_at(k)).map_err(|source| ReplayError::Evaluate {
-        t_s: run.states.get(k).map_or(0.0, |s| s.0),
-        source,
+    evaluate_retaining(&run.scenario_at(k), Retain::ReportsOnly).map_err(|source| {
+        ReplayError::Evaluate {
+            t_s: run.states.get(k).map_or(0.0, |s| s.0),
+            source,
+        }
     })
 }
 

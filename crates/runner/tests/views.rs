@@ -104,6 +104,33 @@ fn the_paper_run_keeps_every_step_in_at_most_5_mb() {
     assert!(html.len() >= FRAME_BUDGET_BYTES / 4, "{} bytes", html.len());
 }
 
+/// The views evaluate to draw: they keep none of the cells a gradient reads (at 10,000 disk
+/// agents those were most of `gvcover run`'s peak memory), and their reports are `evaluate()`'s
+/// bit for bit, so the page and the figures are the same.
+#[test]
+fn the_views_keep_no_gradient_cells_and_report_what_evaluate_reports() {
+    let dir = scratch("views-lean");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenarios/gv-square.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("duration = 60.0", "duration = 1.0");
+    run_to(&Scenario::parse(&text, &path).unwrap(), &dir);
+    let run = RunData::read(&dir).unwrap();
+    let ends = Ends::of(&run).unwrap();
+    let last = run.series.len() - 1;
+    for (lean, k) in [(&ends.start, 0), (&ends.end, last)] {
+        let full = gvcover_runner::evaluate(&run.scenario_at(k)).unwrap();
+        assert!(!full.covered_cells.is_empty() && !full.gv_cells.is_empty());
+        assert!(lean.covered_cells.is_empty() && lean.gv_cells.is_empty());
+        let drawn = gvcover_partition::Evaluation {
+            gv_cells: Vec::new(),
+            covered_cells: Vec::new(),
+            ..full
+        };
+        assert_eq!(format!("{lean:?}"), format!("{drawn:?}"), "step {k}");
+    }
+}
+
 #[test]
 fn run_writes_replay_and_figures_unless_told_not_to_and_replay_needs_a_run() {
     let dir = scratch("views-cli");
