@@ -84,10 +84,10 @@ pub fn write_figures(run: &RunData, ends: &Ends, dir: &Path) -> Result<Vec<PathB
     let s = &run.scenario;
     let name = s.name();
     let region = s.region();
-    let last = run.states.len().saturating_sub(1);
+    let last = run.trajectory.steps().saturating_sub(1);
     let (t0, t1) = (
-        run.states.first().map_or(0.0, |x| x.0),
-        run.states.get(last).map_or(0.0, |x| x.0),
+        run.trajectory.time(0).unwrap_or(0.0),
+        run.trajectory.time(last).unwrap_or(0.0),
     );
     let (start_swarm, end_swarm) = (run.swarm_at(0), run.swarm_at(last));
     // The agents keep their scenario numbers and colours when some have failed.
@@ -172,14 +172,14 @@ pub fn write_figures(run: &RunData, ends: &Ends, dir: &Path) -> Result<Vec<PathB
         )
     })?;
     if s.swarm().len() <= FULL_FIGURES_AGENTS {
-        let steps: Vec<usize> = thin(run.states.len()).collect();
+        let steps: Vec<usize> = thin(run.trajectory.steps()).collect();
         // The end figure's agents are those still in the partition (`end_swarm`).
         let paths: Vec<Vec<Coord<f64>>> = end_ids
             .iter()
             .map(|&i| {
                 steps
                     .iter()
-                    .filter_map(|&k| run.states[k].1.get(i))
+                    .filter_map(|&k| run.trajectory.state(k, i))
                     .filter_map(|st| match st[..] {
                         [x, y, ..] => Some(Coord { x, y }),
                         _ => None,

@@ -65,7 +65,7 @@ pub mod rundir;
 pub mod serve;
 pub mod views;
 pub use replay::{ReplayError, ReplayInfo};
-pub use rundir::{RunData, RunDirError};
+pub use rundir::{RunData, RunDirError, Trajectory};
 pub use serve::{Explorer, ServeError, serve};
 pub use views::{Views, ViewsError, write_views};
 // Studies: sweeps over parameters and seeds.

@@ -27,6 +27,7 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::slice::ChunksExact;
 
 use gvcover_geometry::{Coord, MultiPolygon};
 use gvcover_partition::{Evaluation, Retain};
@@ -256,7 +257,13 @@ impl Encoder {
     /// figures. The evaluation's agent `j` is the run's agent `alive[j]`; the others have failed
     /// (`"failed"`: their indices): empty cells and footprints, quality `null`, measure 0, so that
     /// every list of the frame is indexed by the run's agents.
-    fn frame(&self, out: &mut String, states: &[Vec<f64>], e: &Evaluation, alive: &[usize]) {
+    fn frame(
+        &self,
+        out: &mut String,
+        states: ChunksExact<'_, f64>,
+        e: &Evaluation,
+        alive: &[usize],
+    ) {
         // slot[i]: the evaluation's index of the run's agent i, if it is in the partition.
         let mut slot = vec![None; states.len()];
         for (j, &i) in alive.iter().enumerate() {
@@ -266,7 +273,7 @@ impl Encoder {
         }
         let agent = |i: usize| slot[i].and_then(|j| e.agents.get(j));
         out.push_str("{\"agents\":[");
-        for (k, s) in states.iter().enumerate() {
+        for (k, s) in states.clone().enumerate() {
             if k > 0 {
                 out.push(',');
             }
@@ -446,7 +453,7 @@ pub struct Ends {
 impl Ends {
     /// Evaluates the first and the last step of `run` (in parallel).
     pub fn of(run: &RunData) -> Result<Self, ReplayError> {
-        let last = run.states.len().saturating_sub(1);
+        let last = run.trajectory.steps().saturating_sub(1);
         let (start, end) = rayon::join(|| evaluate_at(run, 0), || evaluate_at(run, last));
         Ok(Self {
             start: start?,
@@ -462,7 +469,7 @@ impl Ends {
 pub(crate) fn evaluate_at(run: &RunData, k: usize) -> Result<Evaluation, ReplayError> {
     evaluate_retaining(&run.scenario_at(k), Retain::ReportsOnly).map_err(|source| {
         ReplayError::Evaluate {
-            t_s: run.states.get(k).map_or(0.0, |s| s.0),
+            t_s: run.trajectory.time(k).unwrap_or(0.0),
             source,
         }
     })
@@ -481,10 +488,12 @@ pub fn replay_html(run: &RunData, ends: &Ends) -> Result<(String, ReplayInfo), R
         quantum: QUANTUM_REL * extent,
         simplify_m: SIMPLIFY_REL * extent * crowd,
     };
-    let total = run.states.len();
+    let total = run.trajectory.steps();
     let encode = |k: usize, e: &Evaluation| {
         let mut s = String::new();
-        encoder.frame(&mut s, &run.states[k].1, e, &run.alive_at(k));
+        if let Some(states) = run.trajectory.step(k) {
+            encoder.frame(&mut s, states, e, &run.alive_at(k));
+        }
         s
     };
     // The size of one frame, from the first and the last, chooses the frames.
@@ -536,7 +545,7 @@ pub fn replay_html(run: &RunData, ends: &Ends) -> Result<(String, ReplayInfo), R
     };
     string(&mut data, &note);
     data.push_str(",\"times\":");
-    nums(&mut data, picks.iter().map(|&k| run.states[k].0));
+    nums(&mut data, picks.iter().map(|&k| run.trajectory.times()[k]));
     let row = |out: &mut String, k: usize| {
         let r = run.series[k];
         nums(out, [r.t_s, r.h, r.coverage, r.quality_ratio]);

@@ -6,6 +6,7 @@
 //! the same `f64`), so a state rebuilt from `trajectory.csv` is the state the run wrote, up to
 //! the rounding of angles between degrees and radians.
 
+use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
 use gvcover_geometry::Coord;
@@ -69,12 +70,68 @@ pub struct RunData {
     pub scenario: Scenario,
     /// `timeseries.csv`, one row per step and the start.
     pub series: Vec<SeriesRow>,
-    /// `trajectory.csv`: per step (and the start), its time and each agent's state as the file
-    /// writes it: `[x, y, z, pan_deg, tilt_deg, half_fov_deg]` for PTZ cameras, `[x, y]` for disks.
-    /// Every agent of [`scenario`](Self::scenario), failed ones included.
-    pub states: Vec<(f64, Vec<Vec<f64>>)>,
+    /// `trajectory.csv`: per step (and the start), its time and each agent's state. Every agent
+    /// of [`scenario`](Self::scenario), failed ones included.
+    pub trajectory: Trajectory,
     /// The agents that failed, in time order (`summary.json`); empty without failures.
     pub failed: Vec<FailedAgent>,
+}
+
+/// The states of `trajectory.csv`, per step (and the start) its time and each agent's state as
+/// the file writes it: `[x, y, z, pan_deg, tilt_deg, half_fov_deg]` for PTZ cameras, `[x, y]`
+/// for disks.
+///
+/// The numbers are held in one array, step by step and agent by agent, 8 bytes each: a vector
+/// per row cost 40 bytes more a row (1.01 million rows for 10,000 agents and 100 steps), and the
+/// file is read a line at a time, never whole (55 MB for those rows).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trajectory {
+    /// Each step's time, seconds.
+    times: Vec<f64>,
+    /// Agents per step.
+    agents: usize,
+    /// Numbers per state: 6 (PTZ) or 2 (disk).
+    width: usize,
+    /// `times.len() × agents × width` numbers.
+    values: Vec<f64>,
+}
+
+impl Trajectory {
+    /// Steps, the start included.
+    pub fn steps(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Agents of each step.
+    pub fn agents(&self) -> usize {
+        self.agents
+    }
+
+    /// Each step's time, seconds.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// The time of step `k`, seconds.
+    pub fn time(&self, k: usize) -> Option<f64> {
+        self.times.get(k).copied()
+    }
+
+    /// The states of step `k`, agent by agent.
+    pub fn step(&self, k: usize) -> Option<std::slice::ChunksExact<'_, f64>> {
+        let n = self.agents * self.width;
+        let start = k.checked_mul(n)?;
+        let values = self.values.get(start..start.checked_add(n)?)?;
+        (k < self.times.len() && self.width > 0).then(|| values.chunks_exact(self.width))
+    }
+
+    /// The state of agent `i` at step `k`.
+    pub fn state(&self, k: usize, i: usize) -> Option<&[f64]> {
+        if i >= self.agents {
+            return None;
+        }
+        self.step(k)?.nth(i)
+    }
 }
 
 /// `summary.json`'s part that a reader of the run needs.
@@ -178,6 +235,117 @@ fn number(path: &Path, line: usize, field: &str, text: &str) -> Result<f64, RunD
     }
 }
 
+/// `trajectory.csv` at `path`, streamed line by line: whole steps of `agents` states (PTZ
+/// cameras' or disks'), in agent order, each step's rows at one time. `steps` is the number of
+/// steps `timeseries.csv` has, which the array is made for (a file with more grows it).
+fn read_trajectory(
+    path: &Path,
+    agents: usize,
+    ptz: bool,
+    steps: usize,
+) -> Result<Trajectory, RunDirError> {
+    let io = |source| RunDirError::Read {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    // The shortest row `gvcover run` writes (`t,i,x,y,,,,` with one-digit numbers) has 12
+    // bytes: so many rows can the file hold, whatever timeseries.csv says.
+    let most_rows = file
+        .metadata()
+        .map_or(0, |m| usize::try_from(m.len() / 12).unwrap_or(usize::MAX));
+    let width = if ptz { 6 } else { 2 };
+    let mut trajectory = Trajectory {
+        times: Vec::with_capacity(steps.min(most_rows)),
+        agents,
+        width,
+        values: Vec::with_capacity(
+            steps
+                .saturating_mul(agents)
+                .min(most_rows)
+                .saturating_mul(width),
+        ),
+    };
+    let names = ["x", "y", "z", "pan_deg", "tilt_deg", "half_fov_deg"];
+    let mut reader = std::io::BufReader::with_capacity(1 << 16, file);
+    let mut text = String::new();
+    // Agents read of the step being read.
+    let mut filled = 0;
+    let mut rows = || -> Result<(), RunDirError> {
+        for k in 0.. {
+            text.clear();
+            if reader.read_line(&mut text).map_err(io)? == 0 {
+                break;
+            }
+            if k == 0 {
+                continue;
+            }
+            let line = k + 1;
+            // As `str::lines` ends a line: at `\n`, or at `\r\n`.
+            let row = text
+                .strip_suffix('\n')
+                .map_or(text.as_str(), |r| r.strip_suffix('\r').unwrap_or(r));
+            let columns = row.split(',').count();
+            if columns < 8 {
+                return Err(RunDirError::Csv {
+                    path: path.to_path_buf(),
+                    line,
+                    message: format!("expected at least 8 columns, found {columns}"),
+                });
+            }
+            let mut cols = row.split(',');
+            let mut next = || cols.next().unwrap_or_default();
+            let t = number(path, line, "t", next())?;
+            let index_text = next();
+            let index: usize = index_text.trim().parse().map_err(|_| RunDirError::Csv {
+                path: path.to_path_buf(),
+                line,
+                message: format!("agent = {index_text:?} is not an index"),
+            })?;
+            let mut state = [0.0; 6];
+            for (c, v) in state.iter_mut().take(width).enumerate() {
+                *v = number(path, line, names[c], next())?;
+            }
+            if trajectory.times.is_empty() || filled == agents {
+                trajectory.times.push(t);
+                filled = 0;
+            }
+            let t_step = trajectory.times.last().copied().unwrap_or(t);
+            if index != filled || t.to_bits() != t_step.to_bits() {
+                return Err(RunDirError::Csv {
+                    path: path.to_path_buf(),
+                    line,
+                    message: format!(
+                        "expected agent {filled} at t = {t_step}, found agent {index} at t = {t}"
+                    ),
+                });
+            }
+            trajectory.values.extend_from_slice(&state[..width]);
+            filled += 1;
+        }
+        Ok(())
+    };
+    if let Err(e) = rows() {
+        // A file that is not text says so first, wherever it is not, as when the whole file was
+        // read before its rows were.
+        if matches!(e, RunDirError::Csv { .. }) {
+            let mut rest = String::new();
+            while reader.read_line(&mut rest).map_err(io)? > 0 {
+                rest.clear();
+            }
+        }
+        return Err(e);
+    }
+    if trajectory.times.is_empty() || filled != agents {
+        return Err(RunDirError::Csv {
+            path: path.to_path_buf(),
+            line: 1,
+            message: format!("expected whole steps of {agents} agents"),
+        });
+    }
+    Ok(trajectory)
+}
+
 impl RunData {
     /// Reads the run in `dir`.
     pub fn read(dir: &Path) -> Result<Self, RunDirError> {
@@ -185,8 +353,8 @@ impl RunData {
         let text = read(&toml_path)?;
         let scenario = Scenario::parse(&text, &toml_path).map_err(RunDirError::Scenario)?;
         let series_path = dir.join("timeseries.csv");
-        let mut series = Vec::new();
         let series_text = read(&series_path)?;
+        let mut series = Vec::with_capacity(series_text.lines().count().saturating_sub(1));
         // `t,H,coverage,quality_ratio`, then the columns of `[noise]` and `[communication]`
         // (`Simulation::series_columns`), which the header names.
         let width = series_text
@@ -218,71 +386,24 @@ impl RunData {
         let agents = scenario.swarm().len() + failed.len();
         let ptz = matches!(scenario.swarm(), Swarm::Ptz { .. });
         let path = dir.join("trajectory.csv");
-        let mut states: Vec<(f64, Vec<Vec<f64>>)> = Vec::new();
-        for (k, row) in read(&path)?.lines().enumerate().skip(1) {
-            let line = k + 1;
-            let cols: Vec<&str> = row.split(',').collect();
-            if cols.len() < 8 {
-                return Err(RunDirError::Csv {
-                    path,
-                    line,
-                    message: format!("expected at least 8 columns, found {}", cols.len()),
-                });
-            }
-            let t = number(&path, line, "t", cols[0])?;
-            let index: usize = cols[1].trim().parse().map_err(|_| RunDirError::Csv {
-                path: path.clone(),
-                line,
-                message: format!("agent = {:?} is not an index", cols[1]),
-            })?;
-            let names = ["x", "y", "z", "pan_deg", "tilt_deg", "half_fov_deg"];
-            let width = if ptz { 6 } else { 2 };
-            let state = (0..width)
-                .map(|c| number(&path, line, names[c], cols[2 + c]))
-                .collect::<Result<Vec<f64>, _>>()?;
-            let starts_step = states.last().is_none_or(|(_, s)| s.len() == agents);
-            if starts_step {
-                states.push((t, Vec::with_capacity(agents)));
-            }
-            let Some((t_step, step)) = states.last_mut() else {
-                continue;
-            };
-            if index != step.len() || t.to_bits() != t_step.to_bits() {
-                return Err(RunDirError::Csv {
-                    path,
-                    line,
-                    message: format!(
-                        "expected agent {} at t = {t_step}, found agent {index} at t = {t}",
-                        step.len()
-                    ),
-                });
-            }
-            step.push(state);
-        }
-        if states.last().is_some_and(|(_, s)| s.len() != agents) || states.is_empty() {
-            return Err(RunDirError::Csv {
-                path,
-                line: 1,
-                message: format!("expected whole steps of {agents} agents"),
-            });
-        }
-        if states.len() != series.len() {
+        let trajectory = read_trajectory(&path, agents, ptz, series.len())?;
+        if trajectory.steps() != series.len() {
             return Err(RunDirError::Csv {
                 path: series_path,
                 line: 1,
                 message: format!(
                     "{} rows, but trajectory.csv has {} steps",
                     series.len(),
-                    states.len()
+                    trajectory.steps()
                 ),
             });
         }
         let scenario = if failed.is_empty() {
             scenario
         } else {
-            let last = states.last().map(|(_, s)| s);
+            let last = trajectory.steps().saturating_sub(1);
             let swarm = whole_swarm(scenario.swarm(), &failed, |i| {
-                last.and_then(|s| s.get(i)).cloned()
+                trajectory.state(last, i).map(<[f64]>::to_vec)
             })
             .ok_or_else(|| RunDirError::Csv {
                 path: dir.join("summary.json"),
@@ -297,7 +418,7 @@ impl RunData {
         Ok(Self {
             scenario,
             series,
-            states,
+            trajectory,
             failed,
         })
     }
@@ -305,7 +426,7 @@ impl RunData {
     /// The agents out of the partition at step `k`, increasing: those failed by then (a failed
     /// agent's last planned row is the one at its `at_s`).
     pub fn failed_by(&self, k: usize) -> Vec<usize> {
-        let t = self.states.get(k).map_or(0.0, |s| s.0);
+        let t = self.trajectory.time(k).unwrap_or(0.0);
         let mut out: Vec<usize> = self
             .failed
             .iter()
@@ -341,7 +462,7 @@ impl RunData {
     /// Every agent of the run (failed ones included) with its state of step `k`.
     pub fn whole_swarm_at(&self, k: usize) -> Swarm {
         let mut swarm = self.scenario.swarm().clone();
-        let Some((_, states)) = self.states.get(k) else {
+        let Some(states) = self.trajectory.step(k) else {
             return swarm;
         };
         match &mut swarm {

@@ -299,6 +299,6 @@ fn run_of_every_shipped_scenario_writes_a_run_directory_that_reads_back() {
         }
         let run = gvcover_runner::RunData::read(&out)
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-        assert_eq!(run.states.len(), 7, "{}", file.display());
+        assert_eq!(run.trajectory.steps(), 7, "{}", file.display());
     }
 }

@@ -295,8 +295,8 @@ fn a_failure_run_directory_reads_back_with_the_swarm_of_each_step() {
     for i in [1, 4] {
         assert_eq!(agents[i].uncertainty, given[i].uncertainty);
     }
-    assert_eq!(run.states.len(), 9);
-    for k in 0..run.states.len() {
+    assert_eq!(run.trajectory.steps(), 9);
+    for k in 0..run.trajectory.steps() {
         let alive = run.alive_at(k);
         // Step 3 starts at 0.6 s: its row is the last planned with all six.
         let expected: &[usize] = if k <= 3 {

@@ -1,4 +1,5 @@
-//! Memory stays bounded over long runs: the time series and trajectories stream to disk.
+//! Memory stays bounded over long runs: the time series and trajectories stream to disk, and a
+//! run read back (for its replay and figures) holds its states as numbers, not a vector a row.
 //!
 //! A separate test binary (not a module of `tests/lib.rs`) because it installs a counting global
 //! allocator (the `cap` crate; the workspace forbids `unsafe` code of its own), and the one test
@@ -10,7 +11,7 @@ use std::alloc::System;
 use std::sync::atomic::AtomicBool;
 
 use cap::Cap;
-use gvcover_runner::{RunOptions, Scenario, run};
+use gvcover_runner::{RunData, RunOptions, Scenario, run};
 
 #[allow(unreachable_pub)]
 mod scratch;
@@ -20,8 +21,9 @@ use scratch::Scratch;
 #[global_allocator]
 static ALLOCATOR: Cap<System> = Cap::new(System, usize::MAX);
 
-/// Runs `steps` steps and returns the peak of bytes in use so far in the process.
-fn peak_after_run(steps: u32) -> usize {
+/// Runs `steps` steps and returns the peak of bytes in use so far in the process, and the run's
+/// directory.
+fn peak_after_run(steps: u32) -> (usize, Scratch) {
     let text = format!(
         "name = \"long\"\n[region]\nouter = [[0, 0], [4, 0], [4, 4], [0, 4]]\n[sensor]\nkind = \"disk\"\n\
          [control]\nlaw = \"centroid\"\ndt = 0.01\nduration = {}\n[control.gains]\nxy = 0.5\n\
@@ -51,20 +53,36 @@ fn peak_after_run(steps: u32) -> usize {
         .lines()
         .count();
     assert_eq!(rows, 1 + 3 * (steps as usize + 1));
-    peak
+    (peak, dir)
 }
 
 #[test]
-fn memory_does_not_grow_with_the_number_of_steps() {
+fn memory_does_not_grow_with_the_steps_and_a_run_reads_back_as_numbers() {
     // The peak only grows, so the long run after the short one can raise it only by what the
     // long run needs beyond the short one.
-    let short = peak_after_run(100);
-    let long = peak_after_run(3000);
+    let (short, _) = peak_after_run(100);
+    let (long, dir) = peak_after_run(3000);
     eprintln!("peak bytes in use: {short} after 100 steps, {long} after 3000 more");
     // Thirty times the steps; the trajectory alone would be about 3000 × 3 rows × 80 bytes =
     // 720 kB if it were kept. Allow a tenth of that for allocator and buffer noise.
     assert!(
         long <= short + 72_000,
         "peak grew from {short} to {long} bytes"
+    );
+
+    // Read back for the replay and the figures, the run holds its states in one array: 8 bytes
+    // a number (two a disk), and a time per step, beside the time series' four numbers a step.
+    // A vector per row was about three times that (24 bytes of vector and 16 of numbers a row,
+    // 32 bytes a step).
+    let before = ALLOCATOR.allocated();
+    let read = RunData::read(&dir).unwrap();
+    let held = ALLOCATOR.allocated() - before;
+    let steps = read.trajectory.steps();
+    assert_eq!(steps, 3001);
+    let numbers = steps * (3 * 2 + 1 + 4);
+    eprintln!("the run read back holds {held} bytes, {numbers} numbers");
+    assert!(
+        held <= 8 * numbers + 16_000,
+        "{held} bytes for {numbers} numbers"
     );
 }

@@ -131,6 +131,126 @@ fn the_views_keep_no_gradient_cells_and_report_what_evaluate_reports() {
     }
 }
 
+/// A shipped scenario shortened to `duration` seconds.
+fn shortened(file: &str, duration: f64) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/scenarios")
+        .join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text: Vec<String> = text
+        .lines()
+        .map(|l| match l.trim() {
+            t if t.starts_with("duration = ") => format!("duration = {duration}"),
+            _ => l.to_string(),
+        })
+        .collect();
+    Scenario::parse(&text.join("\n"), &path).unwrap()
+}
+
+/// `trajectory.csv`'s rows, every column a number (`None` where empty).
+fn trajectory_rows(dir: &Path) -> Vec<Vec<Option<f64>>> {
+    std::fs::read_to_string(dir.join("trajectory.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().ok()).collect())
+        .collect()
+}
+
+/// The run read back holds every row of `trajectory.csv` at its step and agent, PTZ cameras'
+/// six numbers and disks' two, and nothing beyond: the replay and the figures read the states
+/// from one array now, not from a vector per row.
+#[test]
+fn a_run_read_back_holds_every_row_of_its_trajectory() {
+    for (file, width) in [("paper/5.2-case1-square.toml", 6), ("gv-square.toml", 2)] {
+        let dir = scratch("trajectory-rows");
+        run_to(&shortened(file, 1.0), &dir);
+        let run = RunData::read(&dir).unwrap();
+        let t = &run.trajectory;
+        let n = t.agents();
+        assert_eq!(n, run.scenario.swarm().len(), "{file}");
+        let rows = trajectory_rows(&dir);
+        assert_eq!(t.steps() * n, rows.len(), "{file}");
+        assert_eq!((t.steps(), t.times().len()), (run.series.len(), t.steps()));
+        for (r, row) in rows.iter().enumerate() {
+            let (k, i) = (r / n, r % n);
+            assert_eq!(t.time(k), row[0], "{file}: row {r}");
+            assert_eq!(row[1], Some(i as f64));
+            let want: Vec<f64> = row[2..2 + width].iter().map(|v| v.unwrap()).collect();
+            assert_eq!(t.state(k, i), Some(&want[..]), "{file}: row {r}");
+            assert!(row[2 + width..].iter().all(Option::is_none));
+        }
+        assert_eq!(t.step(0).unwrap().len(), n);
+        assert_eq!(t.time(t.steps()), None);
+        assert!(t.step(t.steps()).is_none());
+        assert!(t.state(0, n).is_none() && t.state(t.steps(), 0).is_none());
+    }
+}
+
+/// What `RunData::read` says of a `trajectory.csv` that `gvcover run` did not write: the file,
+/// the line and the problem, as when the whole file was read at once.
+#[test]
+fn a_broken_trajectory_names_its_line() {
+    let dir = scratch("trajectory-broken");
+    run_to(&shortened("gv-square.toml", 0.2), &dir);
+    let good = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let lines: Vec<&str> = good.lines().collect();
+    let path = dir.join("trajectory.csv");
+    let error = |text: &str| {
+        std::fs::write(&path, text).unwrap();
+        RunData::read(&dir).map(|_| ()).unwrap_err().to_string()
+    };
+    let p = path.display();
+    let with = |k: usize, row: &str| {
+        let mut l = lines.clone();
+        l[k] = row;
+        l.join("\n") + "\n"
+    };
+    assert_eq!(
+        error(&with(3, "0,2,1,2,,,")),
+        format!("{p}:4: expected at least 8 columns, found 7")
+    );
+    assert_eq!(
+        error(&with(3, "0,x2,1,2,,,,")),
+        format!("{p}:4: agent = \"x2\" is not an index")
+    );
+    assert_eq!(
+        error(&with(3, "0,2,nan,2,,,,")),
+        format!("{p}:4: x = \"nan\" is not a finite number")
+    );
+    assert_eq!(
+        error(&with(3, "0,3,1,2,,,,")),
+        format!("{p}:4: expected agent 2 at t = 0, found agent 3 at t = 0")
+    );
+    assert_eq!(
+        error(&lines[..lines.len() - 1].join("\n")),
+        format!("{p}:1: expected whole steps of 6 agents")
+    );
+    assert_eq!(
+        error("t,agent,x,y,z,pan_deg,tilt_deg,half_fov_deg\n"),
+        format!("{p}:1: expected whole steps of 6 agents")
+    );
+    // A blank line is a row too; CRLF and a missing last newline read as the file written.
+    assert_eq!(
+        error(&format!("{good}\n")),
+        format!(
+            "{p}:{}: expected at least 8 columns, found 1",
+            lines.len() + 1
+        )
+    );
+    for same in [good.replace('\n', "\r\n"), good.trim_end().to_string()] {
+        std::fs::write(&path, same).unwrap();
+        let run = RunData::read(&dir).unwrap();
+        assert_eq!(run.trajectory.steps() * 6, lines.len() - 1);
+    }
+    std::fs::remove_file(&path).unwrap();
+    let e = RunData::read(&dir).map(|_| ()).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!("{p}: cannot read (is this a directory written by `gvcover run`?)")
+    );
+}
+
 #[test]
 fn run_writes_replay_and_figures_unless_told_not_to_and_replay_needs_a_run() {
     let dir = scratch("views-cli");
