@@ -331,6 +331,16 @@ fn crowd() -> impl Strategy<Value = (Region, Vec<DiskAgent>, DiskPartitionKind)>
         })
 }
 
+/// The uniform density, or a Gaussian off the centre of the square of side `side`.
+fn crowd_density(side: f64, gaussian: bool) -> Density {
+    if !gaussian {
+        return Density::Uniform;
+    }
+    let s2 = (0.3 * side).powi(2);
+    let centre = c(0.3 * side, 0.6 * side);
+    Density::Gaussian(Gaussian::new(centre, [[s2, 0.0], [0.0, 0.5 * s2]]).unwrap())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(12))]
 
@@ -342,12 +352,7 @@ proptest! {
         gaussian in any::<bool>(),
     ) {
         let side = region.extent();
-        let density = if gaussian {
-            let s2 = (0.3 * side).powi(2);
-            Density::Gaussian(Gaussian::new(c(0.3 * side, 0.6 * side), [[s2, 0.0], [0.0, 0.5 * s2]]).unwrap())
-        } else {
-            Density::Uniform
-        };
+        let density = crowd_density(side, gaussian);
         let tol = Tolerance::for_extent(region.extent());
         let full = evaluate_disk(&region, &density, &agents, kind, &tol).unwrap();
         let lean = evaluate_disk_retaining(&region, &density, &agents, kind, &tol, Retain::ReportsOnly).unwrap();
@@ -367,12 +372,7 @@ proptest! {
         gaussian in any::<bool>(),
     ) {
         let side = region.extent();
-        let density = if gaussian {
-            let s2 = (0.3 * side).powi(2);
-            Density::Gaussian(Gaussian::new(c(0.3 * side, 0.6 * side), [[s2, 0.0], [0.0, 0.5 * s2]]).unwrap())
-        } else {
-            Density::Uniform
-        };
+        let density = crowd_density(side, gaussian);
         let tol = Tolerance::for_extent(side);
         let e = evaluate_disk(&region, &density, &agents, kind, &tol).unwrap();
         for (i, (report, cell)) in e.agents.iter().zip(&e.covered_cells).enumerate() {
