@@ -216,22 +216,36 @@ impl Stepper {
         Ok(self)
     }
 
-    /// What the planner sees of `truth` at step `step`, and its evaluation: the estimate of
-    /// `localisation` (`Some`), or the truth itself (`None`).
-    fn planned(
+    /// What the planner sees of `truth` at step `step` (the estimate of `localisation` if
+    /// `Some`, or the truth itself) and what `work` makes of it with the stepper's reuse cache.
+    fn seen_by_planner<T>(
         &self,
         truth: &Swarm,
         step: u64,
         localisation: Option<&dyn Localisation>,
-    ) -> Result<(Option<Swarm>, Evaluation), ControlError> {
+        work: impl FnOnce(&Swarm, &mut PtzReuse) -> Result<T, ControlError>,
+    ) -> Result<(Option<Swarm>, T), ControlError> {
         let estimate = localisation.map(|l| l.estimate(step, truth));
         let seen = estimate.as_ref().unwrap_or(truth);
         let mut reuse = self
             .reuse
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
-        let e = evaluate_swarm_reusing(&self.region, &self.density, seen, &self.tol, &mut reuse)?;
-        Ok((estimate, e))
+        let done = work(seen, &mut reuse)?;
+        Ok((estimate, done))
+    }
+
+    /// What the planner sees of `truth` at step `step`, and its evaluation
+    /// ([`seen_by_planner`](Self::seen_by_planner)).
+    fn planned(
+        &self,
+        truth: &Swarm,
+        step: u64,
+        localisation: Option<&dyn Localisation>,
+    ) -> Result<(Option<Swarm>, Evaluation), ControlError> {
+        self.seen_by_planner(truth, step, localisation, |seen, reuse| {
+            evaluate_swarm_reusing(&self.region, &self.density, seen, &self.tol, reuse)
+        })
     }
 
     /// [`planned`](Self::planned) and the law's directions for what the planner sees: in one
@@ -244,20 +258,17 @@ impl Stepper {
         step: u64,
         localisation: Option<&dyn Localisation>,
     ) -> Result<(Option<Swarm>, Evaluation, Velocities), ControlError> {
-        let estimate = localisation.map(|l| l.estimate(step, truth));
-        let seen = estimate.as_ref().unwrap_or(truth);
-        let mut reuse = self
-            .reuse
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        let (e, v) = evaluate_and_steer(
-            &*self.law,
-            &self.region,
-            &self.density,
-            seen,
-            &self.tol,
-            &mut reuse,
-        )?;
+        let (estimate, (e, v)) =
+            self.seen_by_planner(truth, step, localisation, |seen, reuse| {
+                evaluate_and_steer(
+                    &*self.law,
+                    &self.region,
+                    &self.density,
+                    seen,
+                    &self.tol,
+                    reuse,
+                )
+            })?;
         Ok((estimate, e, v))
     }
 

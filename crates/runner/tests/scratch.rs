@@ -15,6 +15,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// The name is `gvcover-test-NAME-PID-K`: the process id keeps parallel test processes apart,
 /// and `K`, counted in the process, keeps apart the tests that run in parallel threads of one
 /// process, even where they pass the same `NAME`.
+///
+/// Written here rather than taken from `tempfile`: its `TempDir` creates the directory, and
+/// many of these tests need a path that does not exist yet (`gvcover run --out DIR` creates it,
+/// a refusal leaves nothing).
 #[derive(Debug)]
 pub struct Scratch(PathBuf);
 
